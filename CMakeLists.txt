@@ -1,0 +1,35 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Top-level build: engine library, GStreamer element, samples and tests.
+cmake_minimum_required(VERSION 3.25)
+project(retexture VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+option(RETEXTURE_BUILD_TESTS "Build the tests" ON)
+
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs video calib3d)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MAXFLOW REQUIRED IMPORTED_TARGET maxflow)
+pkg_check_modules(GST REQUIRED IMPORTED_TARGET gstreamer-1.0>=1.20 gstreamer-video-1.0>=1.20)
+if(RETEXTURE_BUILD_TESTS)
+  pkg_check_modules(GSTCHECK REQUIRED IMPORTED_TARGET gstreamer-check-1.0>=1.20)
+  find_package(GTest REQUIRED)
+endif()
+
+include(GNUInstallDirs)
+add_subdirectory(src)
+add_subdirectory(gst-plugin)
+add_subdirectory(samples)
+if(RETEXTURE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+include(cmake/Install.cmake OPTIONAL)

@@ -1,0 +1,89 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// EngineConfig: every tunable of the retexturing engine, with defaults and validation.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "retexture/status.hpp"
+
+namespace retexture {
+
+enum class TextureWrap { Repeat, Mirror, Clamp };
+
+// Where the Poisson solve takes Dirichlet values (see PoissonMapper).
+enum class PoissonBoundary {
+  MeshEdges,  // Guo et al. eq. 7 on every mesh-edge pixel; the interior of each triangle is solved
+  Free,       // one anchor pixel; the whole region integrates eq. 2-5 in the least-squares sense
+};
+
+enum class RegionSource { None, Mask, Rect, Color };
+
+struct RectI {
+  int x = 0, y = 0, width = 0, height = 0;
+  bool empty() const { return width <= 0 || height <= 0; }
+};
+
+struct ColorRgb {
+  uint8_t r = 0, g = 0, b = 0;
+};
+
+struct EngineConfig {
+  // Texture: a PNG or JPEG file.
+  std::string texturePath;
+
+  // Region at the key frame: exactly one source.
+  RegionSource regionSource = RegionSource::None;
+  std::string regionMaskPath;  // Mask: 8-bit image, non-zero = region
+  RectI regionRect;            // Rect: GrabCut inside it
+  ColorRgb regionColor;        // Color: largest connected region of this colour
+  int regionTolerance = 40;    // chroma distance, 0-255
+  bool scaleMismatchedMask = false;  // true: scale (nearest) with a warning; false: error
+
+  uint64_t keyFrame = 0;  // frames before it pass through
+
+  // Mesh (Guo et al., "Mesh Generation").
+  int meshSpacing = 16;      // px between boundary samples and fill nodes, 4-128
+  double cannyLow = 50.0;    // Canny hysteresis thresholds on 8-bit luma
+  double cannyHigh = 150.0;
+
+  // Poisson texture coordinates (eq. 2-9).
+  double k1 = 0.6;
+  double k2 = 0.3;
+  PoissonBoundary poissonBoundary = PoissonBoundary::MeshEdges;
+  double solverTolerance = 1e-8;  // relative residual of the conjugate-gradient solve
+  int solverMaxIterations = 4000;
+
+  // Initial texture placement.
+  double textureScale = 1.0;    // texture px per image px, > 0
+  double textureAngle = 0.0;    // degrees, about the region's centre
+  double textureOffsetX = 0.0;  // texture px
+  double textureOffsetY = 0.0;
+  TextureWrap textureWrap = TextureWrap::Repeat;
+
+  // Compositing (eq. 10-12): m_t; 1 shows the texture's own colours, 0 keeps the image's luma.
+  double shadingWeight = 0.6;
+
+  // Tracking (pyramidal Lucas-Kanade).
+  int lkWindow = 21;              // odd, 5-101
+  int lkLevels = 3;               // 0-8
+  double fbThreshold = 1.0;       // px of forward-backward error before a node is flagged
+  double minTrackedFraction = 0.3;  // below this fraction of good nodes the engine is Lost
+  int reacquireInterval = 15;     // frames between region re-acquisition attempts while Lost
+
+  // Unstable-node repair and visibility (their own stages).
+  bool stabilize = true;
+  double matchThreshold = 30.0;   // mean YCbCr patch difference, 0-255
+  double motionThreshold = 4.0;   // px from the neighbours' median motion
+  bool visibility = true;
+
+  bool debugOverlay = false;
+
+  // Explains the first invalid value, or succeeds.
+  Status check() const;
+};
+
+const char* toString(RegionSource source);
+const char* toString(TextureWrap wrap);
+
+}  // namespace retexture

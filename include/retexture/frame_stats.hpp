@@ -1,0 +1,63 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// FrameStats: what the engine did with one frame, for logging, bus messages and benchmarks.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace retexture {
+
+enum class EngineState {
+  WaitingForKeyFrame,  // before key-frame, frames pass through
+  Tracking,            // retexturing every frame
+  Lost,                // tracking failed; frames pass through while the region is re-acquired
+  Idle,                // the region was empty or an error occurred; passthrough until reinit
+};
+
+const char* toString(EngineState state);
+
+enum class FrameEvent {
+  None,
+  Initialised,   // this frame became the key frame
+  EmptyRegion,   // the region source found nothing (warning); Idle until reinit
+  TrackingLost,  // entered Lost on this frame
+  Reacquired,    // left Lost on this frame
+  Error,         // a failure; message says what
+};
+
+struct StageTimes {
+  int64_t init = 0;        // key-frame initialisation: region + mesh + Poisson
+  int64_t pyramid = 0;     // luma + pyramid
+  int64_t track = 0;       // LK + forward-backward
+  int64_t stabilize = 0;   // unstable-node detection and repair
+  int64_t visibility = 0;  // trimap + graph cut + mesh update
+  int64_t warp = 0;        // UV transfer from the key frame
+  int64_t composite = 0;   // texture sampling + YCbCr compositing
+  int64_t total = 0;
+};
+
+struct FrameStats {
+  EngineState state = EngineState::WaitingForKeyFrame;
+  FrameEvent event = FrameEvent::None;
+  std::string message;  // for Error and EmptyRegion
+  std::string warning;  // non-fatal, e.g. a mask scaled to the frame size
+  uint64_t frameIndex = 0;
+  bool modified = false;  // the frame's pixels were changed
+
+  int nodes = 0;
+  int trackedNodes = 0;  // LK succeeded and passed the forward-backward check
+  int unstable = 0;
+  int unstableMatch = 0;
+  int unstableOrientation = 0;
+  int unstableMotion = 0;
+  int repaired = 0;
+
+  int bandPixels = 0;
+  int nodesAdded = 0;
+  int nodesRemoved = 0;
+  int64_t cutUs = 0;
+
+  StageTimes us;  // microseconds per stage
+};
+
+}  // namespace retexture

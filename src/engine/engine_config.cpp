@@ -1,0 +1,89 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// EngineConfig validation: explains the first out-of-range value.
+#include <cmath>
+#include <sstream>
+
+#include "retexture/engine_config.hpp"
+
+namespace retexture {
+namespace {
+
+template <typename T>
+bool outside(T value, T lo, T hi) {
+  return !(value >= lo && value <= hi);  // also catches NaN
+}
+
+template <typename T>
+Status range(const char* name, T value, T lo, T hi) {
+  std::ostringstream os;
+  os << name << " is " << value << "; it must be between " << lo << " and " << hi;
+  return Status::error(os.str());
+}
+
+}  // namespace
+
+const char* toString(RegionSource source) {
+  switch (source) {
+    case RegionSource::None: return "none";
+    case RegionSource::Mask: return "region-mask";
+    case RegionSource::Rect: return "region-rect";
+    case RegionSource::Color: return "region-color";
+  }
+  return "unknown";
+}
+
+const char* toString(TextureWrap wrap) {
+  switch (wrap) {
+    case TextureWrap::Repeat: return "repeat";
+    case TextureWrap::Mirror: return "mirror";
+    case TextureWrap::Clamp: return "clamp";
+  }
+  return "unknown";
+}
+
+Status EngineConfig::check() const {
+  if (texturePath.empty()) return Status::error("no texture: set the path of a PNG or JPEG image");
+  switch (regionSource) {
+    case RegionSource::None:
+      return Status::error("no region: set one of region-mask, region-rect or region-color");
+    case RegionSource::Mask:
+      if (regionMaskPath.empty()) return Status::error("region-mask: the mask path is empty");
+      break;
+    case RegionSource::Rect:
+      if (regionRect.empty() || regionRect.x < 0 || regionRect.y < 0)
+        return Status::error("region-rect must be x,y,w,h with x, y >= 0 and w, h > 0");
+      break;
+    case RegionSource::Color: break;
+  }
+  if (outside(regionTolerance, 0, 255)) return range("region-tolerance", regionTolerance, 0, 255);
+  if (outside(meshSpacing, 4, 128)) return range("mesh-spacing", meshSpacing, 4, 128);
+  if (outside(cannyLow, 0.0, 1000.0)) return range("canny-low", cannyLow, 0.0, 1000.0);
+  if (outside(cannyHigh, cannyLow, 1000.0)) return range("canny-high", cannyHigh, cannyLow, 1000.0);
+  if (outside(k1, 0.0, 10.0)) return range("k1", k1, 0.0, 10.0);
+  if (outside(k2, 0.0, 10.0)) return range("k2", k2, 0.0, 10.0);
+  if (outside(solverTolerance, 1e-14, 1e-2))
+    return range("solver-tolerance", solverTolerance, 1e-14, 1e-2);
+  if (outside(solverMaxIterations, 1, 100000))
+    return range("solver-max-iterations", solverMaxIterations, 1, 100000);
+  if (outside(textureScale, 0.01, 100.0)) return range("texture-scale", textureScale, 0.01, 100.0);
+  if (outside(textureAngle, -360.0, 360.0))
+    return range("texture-angle", textureAngle, -360.0, 360.0);
+  if (outside(textureOffsetX, -1e6, 1e6)) return range("texture-offset-x", textureOffsetX, -1e6, 1e6);
+  if (outside(textureOffsetY, -1e6, 1e6)) return range("texture-offset-y", textureOffsetY, -1e6, 1e6);
+  if (outside(shadingWeight, 0.0, 1.0)) return range("shading-weight", shadingWeight, 0.0, 1.0);
+  if (outside(lkWindow, 5, 101) || lkWindow % 2 == 0)
+    return Status::error("lk-window is " + std::to_string(lkWindow) +
+                         "; it must be an odd number between 5 and 101");
+  if (outside(lkLevels, 0, 8)) return range("lk-levels", lkLevels, 0, 8);
+  if (outside(fbThreshold, 0.01, 100.0)) return range("fb-threshold", fbThreshold, 0.01, 100.0);
+  if (outside(minTrackedFraction, 0.0, 1.0))
+    return range("min-tracked-fraction", minTrackedFraction, 0.0, 1.0);
+  if (outside(reacquireInterval, 1, 10000))
+    return range("reacquire-interval", reacquireInterval, 1, 10000);
+  if (outside(matchThreshold, 0.0, 255.0)) return range("match-threshold", matchThreshold, 0.0, 255.0);
+  if (outside(motionThreshold, 0.0, 1000.0))
+    return range("motion-threshold", motionThreshold, 0.0, 1000.0);
+  return Status::success();
+}
+
+}  // namespace retexture

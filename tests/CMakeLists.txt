@@ -1,0 +1,8 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# All tests run under CTest: unit (GoogleTest), element (GstHarness), pipeline (gst-launch), gate.
+include(GoogleTest)
+add_subdirectory(synth)
+add_subdirectory(unit)
+add_subdirectory(element)
+add_subdirectory(pipeline)
+add_subdirectory(bench)

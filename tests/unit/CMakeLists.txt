@@ -1,0 +1,11 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# One GoogleTest executable per stage file: tests/unit/test_<stage>.cpp.
+file(GLOB UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(source ${UNIT_TEST_SOURCES})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE retexture_internal GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    RETEXTURE_IMAGE_BIN="$<TARGET_FILE:retexture-image>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endforeach()
