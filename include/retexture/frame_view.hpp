@@ -23,8 +23,13 @@ const char* toString(PixelFormat format);
 int bytesPerPixel(PixelFormat format);  // of plane 0
 bool isYuv(PixelFormat format);
 
+// How Y'CbCr samples relate to R'G'B' (YUV formats only; RGB input is composited with BT.601).
+enum class YuvMatrix { Bt601, Bt709 };
+
 struct FrameView {
   PixelFormat format = PixelFormat::BGR;
+  YuvMatrix matrix = YuvMatrix::Bt601;
+  bool limitedRange = true;  // Y in 16-235, Cb/Cr in 16-240 (the usual for video)
   int width = 0;
   int height = 0;
   uint8_t* data[3] = {nullptr, nullptr, nullptr};

@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Texture: the replacement texture as BT.601 Y, Cb, Cr planes, ready for sampling.
+// Texture: the replacement texture, kept as BGR+luma and as Y'CbCr for the frame's colorimetry.
 #pragma once
 
 #include <opencv2/core.hpp>
 #include <string>
 
+#include "retexture/frame_view.hpp"
 #include "retexture/status.hpp"
 
 namespace retexture {
@@ -16,14 +17,21 @@ class Texture {
   // From an 8-bit BGR image.
   Status fromBgr(const cv::Mat3b& bgr);
 
-  bool empty() const { return ycrcb_.empty(); }
-  int width() const { return ycrcb_.cols; }
-  int height() const { return ycrcb_.rows; }
-  // 3-channel 8-bit, channel order Y, Cr, Cb (OpenCV's COLOR_BGR2YCrCb), full range BT.601.
-  const cv::Mat3b& ycrcb() const { return ycrcb_; }
+  bool empty() const { return bgry_.empty(); }
+  int width() const { return bgry_.cols; }
+  int height() const { return bgry_.rows; }
+
+  // B, G, R and BT.601 full-range luma Y, per texel: for RGB-family frames.
+  const cv::Mat4b& bgry() const { return bgry_; }
+  // Y, Cb, Cr per texel in the given matrix and range (cached; recomputed only when they change).
+  const cv::Mat3b& yuv(YuvMatrix matrix, bool limitedRange);
 
  private:
-  cv::Mat3b ycrcb_;
+  cv::Mat3b bgr_;
+  cv::Mat4b bgry_;
+  cv::Mat3b yuv_;
+  YuvMatrix yuvMatrix_ = YuvMatrix::Bt601;
+  bool yuvLimited_ = true;
 };
 
 }  // namespace retexture
