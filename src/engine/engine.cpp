@@ -1,27 +1,40 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Engine: public facade; forwards to EngineImpl.
+// Engine: the public facade over EngineImpl, and still-image retexturing.
 #include "retexture/engine.hpp"
+
+#include "engine/engine_impl.hpp"
 
 namespace retexture {
 
-class EngineImpl {
- public:
-  explicit EngineImpl(const EngineConfig& c) : config(c), error(c.check()) {}
-  EngineConfig config;
-  Status error;
-};
-
 Engine::Engine(const EngineConfig& config) : impl_(std::make_unique<EngineImpl>(config)) {}
 Engine::~Engine() = default;
-bool Engine::valid() const { return impl_->error.ok(); }
-const Status& Engine::error() const { return impl_->error; }
-const EngineConfig& Engine::config() const { return impl_->config; }
-Status Engine::update(const EngineConfig& config) {
-  impl_->config = config;
-  return config.check();
+bool Engine::valid() const { return impl_->error().ok(); }
+const Status& Engine::error() const { return impl_->error(); }
+const EngineConfig& Engine::config() const { return impl_->config(); }
+Status Engine::update(const EngineConfig& config) { return impl_->update(config); }
+void Engine::reinit() { impl_->reinit(); }
+FrameStats Engine::process(FrameView& frame) { return impl_->process(frame); }
+
+const char* toString(EngineState state) {
+  switch (state) {
+    case EngineState::WaitingForKeyFrame: return "waiting-for-key-frame";
+    case EngineState::Tracking: return "tracking";
+    case EngineState::Lost: return "lost";
+    case EngineState::Idle: return "idle";
+  }
+  return "unknown";
 }
-void Engine::reinit() {}
-FrameStats Engine::process(FrameView&) { return FrameStats(); }
-Status retextureImage(const EngineConfig& config, FrameView&, FrameStats*) { return config.check(); }
+
+Status retextureImage(const EngineConfig& config, FrameView& image, FrameStats* stats) {
+  EngineConfig still = config;
+  still.keyFrame = 0;
+  Engine engine(still);
+  if (!engine.valid()) return engine.error();
+  const FrameStats result = engine.process(image);
+  if (stats) *stats = result;
+  if (result.event != FrameEvent::Initialised)
+    return Status::error(result.message.empty() ? "the image was not retextured" : result.message);
+  return Status::success();
+}
 
 }  // namespace retexture

@@ -1,0 +1,327 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// EngineImpl: the per-frame orchestration and the WaitingForKeyFrame -> Tracking -> Lost machine.
+#include "engine/engine_impl.hpp"
+
+#include <chrono>
+#include <new>
+#include <opencv2/imgproc.hpp>
+
+#include "mapping/poisson_mapper.hpp"
+#include "mesh/mesh_builder.hpp"
+#include "region/color_region.hpp"
+#include "region/rect_region.hpp"
+#include "region/region_mask.hpp"
+#include "render/debug_overlay.hpp"
+#include "render/frame_luma.hpp"
+#include "tracking/node_repair.hpp"
+
+namespace retexture {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+int64_t since(Clock::time_point start) {
+  return std::chrono::duration_cast<std::chrono::microseconds>(Clock::now() - start).count();
+}
+
+TrackerOptions trackerOptions(const EngineConfig& c) {
+  return TrackerOptions{c.lkWindow, c.lkLevels, c.fbThreshold};
+}
+
+double meshArea(const std::vector<cv::Point2f>& positions, const std::vector<cv::Vec3i>& tris) {
+  double area = 0.0;
+  for (const cv::Vec3i& t : tris) area += Mesh::signedArea(positions, t);
+  return area;
+}
+
+// Parameters whose change invalidates the key frame's mesh or UV map.
+bool structural(const EngineConfig& a, const EngineConfig& b) {
+  return a.texturePath != b.texturePath || a.regionSource != b.regionSource ||
+         a.regionMaskPath != b.regionMaskPath || a.regionRect.x != b.regionRect.x ||
+         a.regionRect.y != b.regionRect.y || a.regionRect.width != b.regionRect.width ||
+         a.regionRect.height != b.regionRect.height || a.regionColor.r != b.regionColor.r ||
+         a.regionColor.g != b.regionColor.g || a.regionColor.b != b.regionColor.b ||
+         a.regionTolerance != b.regionTolerance || a.meshSpacing != b.meshSpacing ||
+         a.cannyLow != b.cannyLow || a.cannyHigh != b.cannyHigh || a.k1 != b.k1 || a.k2 != b.k2 ||
+         a.poissonBoundary != b.poissonBoundary || a.textureScale != b.textureScale ||
+         a.textureAngle != b.textureAngle || a.textureOffsetX != b.textureOffsetX ||
+         a.textureOffsetY != b.textureOffsetY || a.lkWindow != b.lkWindow ||
+         a.lkLevels != b.lkLevels;
+}
+
+}  // namespace
+
+EngineImpl::EngineImpl(const EngineConfig& config)
+    : config_(config), tracker_(trackerOptions(config)) {
+  error_ = config_.check();
+  if (error_.ok()) error_ = loadInputs(config_, true, true);
+}
+
+Status EngineImpl::loadInputs(const EngineConfig& config, bool texture, bool mask) {
+  try {
+    if (texture) {
+      Texture loaded;
+      Status st = loaded.load(config.texturePath);
+      if (!st) return st;
+      texture_ = std::move(loaded);
+    }
+    if (mask && config.regionSource == RegionSource::Mask) {
+      cv::Mat1b raw;
+      Status st = RegionMask::load(config.regionMaskPath, raw);
+      if (!st) return st;
+      rawMask_ = raw;
+    }
+  } catch (const cv::Exception& e) {
+    return Status::error(std::string("OpenCV error while loading inputs: ") + e.what());
+  }
+  return Status::success();
+}
+
+Status EngineImpl::update(const EngineConfig& config) {
+  Status st = config.check();
+  if (!st) return st;
+  const bool reloadTexture = !error_.ok() || config.texturePath != config_.texturePath;
+  const bool reloadMask = !error_.ok() || config.regionMaskPath != config_.regionMaskPath ||
+                          config.regionSource != config_.regionSource;
+  st = loadInputs(config, reloadTexture, reloadMask);
+  if (!st) return st;
+  const bool reinitNeeded = !error_.ok() || structural(config, config_);
+  if (config.lkWindow != config_.lkWindow || config.lkLevels != config_.lkLevels ||
+      config.fbThreshold != config_.fbThreshold)
+    tracker_ = NodeTracker(trackerOptions(config));
+  config_ = config;
+  error_ = Status::success();
+  if (reinitNeeded && state_ != EngineState::WaitingForKeyFrame) needInit_ = true;
+  return Status::success();
+}
+
+FrameStats EngineImpl::process(FrameView& frame) {
+  FrameStats stats;
+  const Clock::time_point start = Clock::now();
+  stats.frameIndex = frameIndex_++;
+  if (!error_.ok()) {
+    stats.state = EngineState::Idle;
+    stats.event = FrameEvent::Error;
+    stats.message = error_.message();
+    return stats;
+  }
+  if (!frame.valid()) {
+    stats.state = state_;
+    stats.event = FrameEvent::Error;
+    stats.message = "invalid frame: bad size, stride or plane pointers";
+    return stats;
+  }
+  try {
+    runFrame(frame, stats);
+  } catch (const cv::Exception& e) {
+    state_ = EngineState::Idle;
+    stats.event = FrameEvent::Error;
+    stats.message = std::string("OpenCV error: ") + e.what();
+  } catch (const std::bad_alloc&) {
+    state_ = EngineState::Idle;
+    stats.event = FrameEvent::Error;
+    stats.message = "out of memory";
+  }
+  stats.state = state_;
+  stats.us.total = since(start);
+  return stats;
+}
+
+void EngineImpl::runFrame(FrameView& frame, FrameStats& stats) {
+  const cv::Size size(frame.width, frame.height);
+  if (state_ != EngineState::WaitingForKeyFrame && (size != size_ || frame.format != format_))
+    needInit_ = true;  // caps change: the key frame no longer matches
+  size_ = size;
+  format_ = frame.format;
+
+  if (needInit_) {
+    needInit_ = false;
+    initialise(frame, stats);
+    return;
+  }
+  switch (state_) {
+    case EngineState::WaitingForKeyFrame:
+      if (stats.frameIndex >= config_.keyFrame) initialise(frame, stats);
+      break;
+    case EngineState::Tracking: track(frame, stats); break;
+    case EngineState::Lost: tryReacquire(frame, stats); break;
+    case EngineState::Idle: break;
+  }
+}
+
+Status EngineImpl::selectRegion(const FrameView& frame, cv::Mat1b& region, std::string* warning,
+                                bool* isError) const {
+  *isError = false;
+  const cv::Size size(frame.width, frame.height);
+  switch (config_.regionSource) {
+    case RegionSource::Mask:
+      if (rawMask_.size() != size && !config_.scaleMismatchedMask) *isError = true;
+      return RegionMask::prepare(rawMask_, size, config_.scaleMismatchedMask, region, warning);
+    case RegionSource::Rect:
+      return RectRegion::select(FrameLuma::toBgr(frame), config_.regionRect, region);
+    case RegionSource::Color:
+      return ColorRegion::select(FrameLuma::toBgr(frame), config_.regionColor,
+                                 config_.regionTolerance, region);
+    case RegionSource::None: break;
+  }
+  *isError = true;
+  return Status::error("no region: set one of region-mask, region-rect or region-color");
+}
+
+void EngineImpl::initialise(FrameView& frame, FrameStats& stats, const cv::Mat1b* override) {
+  const Clock::time_point start = Clock::now();
+  cv::Mat1b region;
+  if (override) {
+    region = *override;
+  } else {
+    bool isError = false;
+    Status st = selectRegion(frame, region, &stats.warning, &isError);
+    if (!st) {
+      state_ = EngineState::Idle;
+      stats.event = isError ? FrameEvent::Error : FrameEvent::EmptyRegion;
+      stats.message = st.message();
+      return;
+    }
+  }
+  const cv::Mat1b luma = FrameLuma::luma(frame, lumaScratch_);
+
+  Mesh mesh;
+  Status st = MeshBuilder({config_.meshSpacing, config_.cannyLow, config_.cannyHigh})
+                  .build(luma, region, mesh);
+  UvMap map;
+  if (st) {
+    PoissonOptions po;
+    po.k1 = config_.k1;
+    po.k2 = config_.k2;
+    po.boundary = config_.poissonBoundary;
+    po.tolerance = config_.solverTolerance;
+    po.maxIterations = config_.solverMaxIterations;
+    po.scale = config_.textureScale;
+    po.angleDeg = config_.textureAngle;
+    po.offsetX = config_.textureOffsetX;
+    po.offsetY = config_.textureOffsetY;
+    st = PoissonMapper(po).compute(luma, region, mesh, map);
+  }
+  if (!st) {
+    state_ = EngineState::Idle;
+    stats.event = FrameEvent::EmptyRegion;
+    stats.message = st.message();
+    return;
+  }
+  mesh_ = std::move(mesh);
+  keyMap_ = std::move(map);
+  positions_ = mesh_.positions;
+  rings_ = mesh_.oneRings();
+  stable_.assign(positions_.size(), 1);
+  keyArea_ = meshArea(positions_, mesh_.triangles);
+  lastBox_ = cv::boundingRect(region);
+  keyHistogram_ = chromaHistogram(frame, region);
+  tracker_.reset();
+  tracker_.pushFrame(luma);
+  stats.us.init = since(start);
+
+  render(frame, stats, keyMap_);
+  stats.nodes = static_cast<int>(positions_.size());
+  stats.trackedNodes = stats.nodes;
+  stats.event = state_ == EngineState::Lost ? FrameEvent::Reacquired : FrameEvent::Initialised;
+  state_ = EngineState::Tracking;
+}
+
+void EngineImpl::track(FrameView& frame, FrameStats& stats) {
+  Clock::time_point t = Clock::now();
+  const cv::Mat1b luma = FrameLuma::luma(frame, lumaScratch_);
+  tracker_.pushFrame(luma);
+  stats.us.pyramid = since(t);
+
+  t = Clock::now();
+  TrackResult result;
+  tracker_.track(positions_, result);
+  stats.us.track = since(t);
+  stats.nodes = static_cast<int>(positions_.size());
+  stats.trackedNodes = result.goodCount;
+  if (result.goodCount < config_.minTrackedFraction * stats.nodes || result.goodCount < 3) {
+    enterLost(stats, "too few nodes tracked");
+    return;
+  }
+
+  t = Clock::now();
+  stable_ = result.good;
+  stats.unstable = stats.nodes - result.goodCount;
+  stats.unstableMatch = stats.unstable;  // LK failure and forward-backward error count as mismatch
+  if (config_.stabilize) {
+    stats.repaired = NodeRepair::repair(positions_, result.positions, stable_, rings_);
+  } else {
+    // Without repair, a node LK lost outright stays where it was; the rest move as tracked.
+    for (size_t i = 0; i < positions_.size(); ++i)
+      if (result.fbError[i] > 1e8f) result.positions[i] = positions_[i];
+  }
+  stats.us.stabilize = since(t);
+  positions_ = result.positions;
+
+  const double area = meshArea(positions_, mesh_.triangles);
+  if (!(area > 0.2 * keyArea_ && area < 5.0 * keyArea_)) {
+    enterLost(stats, "region collapsed");
+    return;
+  }
+  lastBox_ = cv::boundingRect(positions_) & cv::Rect(cv::Point(), size_);
+
+  t = Clock::now();
+  warper_.warp(keyMap_, mesh_.positions, positions_, mesh_.triangles, size_, currentMap_);
+  stats.us.warp = since(t);
+  render(frame, stats, currentMap_);
+}
+
+void EngineImpl::render(FrameView& frame, FrameStats& stats, const UvMap& map) {
+  const Clock::time_point t = Clock::now();
+  compositor_.composite(map, texture_, config_.textureWrap, config_.shadingWeight, frame);
+  stats.us.composite = since(t);
+  stats.modified = true;
+  if (config_.debugOverlay)
+    DebugOverlay::draw(frame, positions_, mesh_.triangles, stable_, mesh_.onBoundary);
+}
+
+void EngineImpl::enterLost(FrameStats& stats, const char* why) {
+  state_ = EngineState::Lost;
+  lostAt_ = stats.frameIndex;
+  stats.event = FrameEvent::TrackingLost;
+  stats.message = why;
+}
+
+cv::Mat EngineImpl::chromaHistogram(const FrameView& frame, const cv::Mat1b& region) const {
+  cv::Mat3b ycrcb;
+  cv::cvtColor(FrameLuma::toBgr(frame), ycrcb, cv::COLOR_BGR2YCrCb);
+  const int channels[] = {1, 2};
+  const int bins[] = {32, 32};
+  const float range[] = {0, 256};
+  const float* ranges[] = {range, range};
+  cv::Mat hist;
+  cv::calcHist(&ycrcb, 1, channels, region, hist, 2, bins, ranges);
+  cv::normalize(hist, hist, 1.0, 0.0, cv::NORM_L1);
+  return hist;
+}
+
+void EngineImpl::tryReacquire(FrameView& frame, FrameStats& stats) {
+  if ((stats.frameIndex - lostAt_) % static_cast<uint64_t>(config_.reacquireInterval) != 0) return;
+  cv::Mat1b region;
+  Status st;
+  if (config_.regionSource == RegionSource::Color) {
+    st = ColorRegion::select(FrameLuma::toBgr(frame), config_.regionColor, config_.regionTolerance,
+                             region);
+  } else {
+    // Mask and rectangle sources: look again where the region was last seen.
+    const int gx = lastBox_.width / 4 + 8, gy = lastBox_.height / 4 + 8;
+    const cv::Rect r = (lastBox_ + cv::Size(2 * gx, 2 * gy) - cv::Point(gx, gy)) &
+                       cv::Rect(cv::Point(), size_);
+    st = RectRegion::select(FrameLuma::toBgr(frame), RectI{r.x, r.y, r.width, r.height}, region);
+  }
+  if (!st) return;
+  // Accept only a region that looks like the one we lost, so that GrabCut on empty background
+  // does not retexture the wrong thing.
+  const cv::Mat hist = chromaHistogram(frame, region);
+  if (!keyHistogram_.empty() &&
+      cv::compareHist(hist, keyHistogram_, cv::HISTCMP_BHATTACHARYYA) > 0.5)
+    return;
+  initialise(frame, stats, &region);
+}
+
+}  // namespace retexture

@@ -1,0 +1,69 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// EngineImpl: the per-frame orchestration and the WaitingForKeyFrame -> Tracking -> Lost machine.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "mapping/uv_map.hpp"
+#include "mesh/mesh.hpp"
+#include "render/compositor.hpp"
+#include "render/texture.hpp"
+#include "render/uv_warper.hpp"
+#include "retexture/engine.hpp"
+#include "tracking/node_tracker.hpp"
+
+namespace retexture {
+
+class EngineImpl {
+ public:
+  explicit EngineImpl(const EngineConfig& config);
+
+  Status update(const EngineConfig& config);
+  void reinit() { needInit_ = true; }
+  FrameStats process(FrameView& frame);
+
+  const EngineConfig& config() const { return config_; }
+  const Status& error() const { return error_; }
+
+ private:
+  Status loadInputs(const EngineConfig& config, bool texture, bool mask);
+  void runFrame(FrameView& frame, FrameStats& stats);
+  // Key frame: region -> mesh -> Poisson -> composite. `region` overrides the config's source.
+  void initialise(FrameView& frame, FrameStats& stats, const cv::Mat1b* region = nullptr);
+  void track(FrameView& frame, FrameStats& stats);
+  void tryReacquire(FrameView& frame, FrameStats& stats);
+  Status selectRegion(const FrameView& frame, cv::Mat1b& region, std::string* warning,
+                      bool* isError) const;
+  void render(FrameView& frame, FrameStats& stats, const UvMap& map);
+  void enterLost(FrameStats& stats, const char* why);
+  cv::Mat chromaHistogram(const FrameView& frame, const cv::Mat1b& region) const;
+
+  EngineConfig config_;
+  Status error_;
+  Texture texture_;
+  cv::Mat1b rawMask_;
+
+  EngineState state_ = EngineState::WaitingForKeyFrame;
+  uint64_t frameIndex_ = 0;
+  bool needInit_ = false;
+  PixelFormat format_ = PixelFormat::BGR;
+  cv::Size size_;
+
+  NodeTracker tracker_;
+  Mesh mesh_;                                // key-frame mesh: positions are key positions
+  std::vector<cv::Point2f> positions_;       // current node positions
+  std::vector<std::vector<int>> rings_;
+  std::vector<uint8_t> stable_;
+  UvMap keyMap_, currentMap_;
+  double keyArea_ = 0.0;
+  cv::Rect lastBox_;
+  cv::Mat keyHistogram_;
+  uint64_t lostAt_ = 0;
+
+  UvWarper warper_;
+  Compositor compositor_;
+  cv::Mat1b lumaScratch_;
+};
+
+}  // namespace retexture

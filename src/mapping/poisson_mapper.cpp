@@ -1,0 +1,108 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// PoissonMapper: solves Guo et al. eq. 8-9 by conjugate gradients, places and extrapolates the map.
+#include "mapping/poisson_mapper.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <new>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
+
+#include "mapping/poisson_system.hpp"
+
+namespace retexture {
+
+namespace {
+
+// Fills map.uv over map.box: region pixels from their displacement, outside pixels from the
+// displacement of the nearest region pixel (so the map is smooth across the outline), then placed.
+void writeMap(const PoissonSystem& system, const cv::Mat2d& displacement, const cv::Mat1b& mask,
+              const PoissonOptions& options, int margin, UvMap& map) {
+  const cv::Rect bbox = system.bbox();
+  margin = std::max(0, margin);
+  map.box = cv::Rect(bbox.x - margin, bbox.y - margin, bbox.width + 2 * margin,
+                     bbox.height + 2 * margin) &
+            cv::Rect(0, 0, mask.cols, mask.rows);
+  map.coverage = mask(map.box) != 0;
+  map.uv.create(map.box.size());
+
+  cv::Mat1i labels;
+  std::vector<cv::Vec2d> nearest;
+  if (cv::countNonZero(map.coverage) < map.box.area()) {
+    cv::Mat1f distance;
+    cv::distanceTransform(map.coverage == 0, distance, labels, cv::DIST_L2, cv::DIST_MASK_5,
+                          cv::DIST_LABEL_PIXEL);
+    nearest.assign(static_cast<size_t>(map.box.area()) + 1, cv::Vec2d(0.0, 0.0));
+    for (int i = 0; i < map.box.height; ++i) {
+      const uchar* in = map.coverage.ptr(i);
+      const int* label = labels.ptr<int>(i);
+      const cv::Vec2d* d = displacement.ptr<cv::Vec2d>(map.box.y + i - bbox.y);
+      for (int j = 0; j < map.box.width; ++j)
+        if (in[j]) nearest[label[j]] = d[map.box.x + j - bbox.x];
+    }
+  }
+
+  const double rad = options.angleDeg * CV_PI / 180.0;
+  const double sc = options.scale * std::cos(rad), ss = options.scale * std::sin(rad);
+  const double cx = (bbox.width - 1) * 0.5, cy = (bbox.height - 1) * 0.5;
+  for (int i = 0; i < map.box.height; ++i) {
+    const int bi = map.box.y + i - bbox.y;  // row in the bbox; v0 = bi
+    const uchar* in = map.coverage.ptr(i);
+    const int* label = labels.empty() ? nullptr : labels.ptr<int>(i);
+    const cv::Vec2d* drow = (bi >= 0 && bi < bbox.height) ? displacement.ptr<cv::Vec2d>(bi) : nullptr;
+    cv::Vec2f* out = map.uv.ptr<cv::Vec2f>(i);
+    for (int j = 0; j < map.box.width; ++j) {
+      const int bj = map.box.x + j - bbox.x;  // u0 = bj
+      const cv::Vec2d& d = in[j] ? drow[bj] : nearest[label[j]];
+      const double du = bj + d[0] - cx, dv = bi + d[1] - cy;
+      out[j] = cv::Vec2f(static_cast<float>(sc * du - ss * dv + cx + options.offsetX),
+                         static_cast<float>(ss * du + sc * dv + cy + options.offsetY));
+    }
+  }
+}
+
+// Bilinear lookup of the map at a frame position, clamped to the box.
+cv::Point2f sample(const UvMap& map, cv::Point2f p) {
+  const float x = std::clamp(p.x - map.box.x, 0.f, static_cast<float>(map.box.width - 1));
+  const float y = std::clamp(p.y - map.box.y, 0.f, static_cast<float>(map.box.height - 1));
+  const int x0 = std::min(static_cast<int>(x), std::max(0, map.box.width - 2));
+  const int y0 = std::min(static_cast<int>(y), std::max(0, map.box.height - 2));
+  const int x1 = std::min(x0 + 1, map.box.width - 1), y1 = std::min(y0 + 1, map.box.height - 1);
+  const float fx = x - x0, fy = y - y0;
+  const cv::Vec2f top = map.uv(y0, x0) * (1.f - fx) + map.uv(y0, x1) * fx;
+  const cv::Vec2f bottom = map.uv(y1, x0) * (1.f - fx) + map.uv(y1, x1) * fx;
+  const cv::Vec2f v = top * (1.f - fy) + bottom * fy;
+  return {v[0], v[1]};
+}
+
+}  // namespace
+
+Status PoissonMapper::compute(const cv::Mat1b& luma, const cv::Mat1b& mask, Mesh& mesh,
+                              UvMap& map, SolveReport* report, int margin) const {
+  try {
+    PoissonSystem system;
+    Status s = system.build(luma, mask, mesh, options_);
+    if (!s) return s;
+    SolveReport local;
+    local.unknowns = system.unknowns();
+    PoissonSystem::Rhs x;
+    if (local.unknowns > 0) {
+      s = system.solve(options_, x, local);
+      if (report) *report = local;
+      if (!s) return s;
+    }
+    if (report) *report = local;
+    writeMap(system, system.displacement(x), mask, options_, margin, map);
+    mesh.uvs.resize(mesh.positions.size());
+    for (size_t n = 0; n < mesh.positions.size(); ++n) mesh.uvs[n] = sample(map, mesh.positions[n]);
+    return Status::success();
+  } catch (const cv::Exception& e) {
+    return Status::error(std::string("Poisson mapping: ") + e.what());
+  } catch (const std::bad_alloc&) {
+    return Status::error("Poisson mapping: out of memory");
+  }
+}
+
+}  // namespace retexture

@@ -1,0 +1,77 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// DebugOverlay: draws the tracked mesh, flagged nodes and the region outline onto a frame.
+#include "render/debug_overlay.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+namespace retexture {
+namespace {
+
+struct Ink {
+  cv::Scalar rgb;  // R, G, B
+  double y, cb, cr;
+};
+
+const Ink kWhite{{255, 255, 255}, 235, 128, 128};
+const Ink kRed{{255, 0, 0}, 81, 90, 240};
+const Ink kGreen{{0, 255, 0}, 145, 54, 34};
+
+cv::Scalar colourFor(PixelFormat f, const Ink& ink) {
+  const bool bgr = f == PixelFormat::BGR || f == PixelFormat::BGRx || f == PixelFormat::BGRA;
+  const cv::Scalar& c = ink.rgb;
+  return bgr ? cv::Scalar(c[2], c[1], c[0], 255) : cv::Scalar(c[0], c[1], c[2], 255);
+}
+
+void line(FrameView& f, cv::Point2f a, cv::Point2f b, const Ink& ink) {
+  if (isYuv(f.format) || f.format == PixelFormat::GRAY8) {
+    if (f.format == PixelFormat::YUY2) {
+      // Packed: draw luma only, on every second byte, by drawing into a 2x-wide grey header.
+      cv::Mat packed(f.height, f.width * 2, CV_8UC1, f.data[0], f.stride[0]);
+      cv::line(packed, cv::Point2f(a.x * 2, a.y), cv::Point2f(b.x * 2, b.y), ink.y, 1);
+      return;
+    }
+    cv::Mat y(f.height, f.width, CV_8UC1, f.data[0], f.stride[0]);
+    cv::line(y, a, b, ink.y, 1, cv::LINE_8);
+    return;
+  }
+  cv::Mat img(f.height, f.width, CV_8UC(bytesPerPixel(f.format)), f.data[0], f.stride[0]);
+  cv::line(img, a, b, colourFor(f.format, ink), 1, cv::LINE_8);
+}
+
+void dot(FrameView& f, cv::Point2f p, const Ink& ink) {
+  if (f.format == PixelFormat::I420) {
+    cv::Mat y(f.height, f.width, CV_8UC1, f.data[0], f.stride[0]);
+    cv::circle(y, p, 3, ink.y, cv::FILLED);
+    const int cw = (f.width + 1) / 2, ch = (f.height + 1) / 2;
+    cv::Mat u(ch, cw, CV_8UC1, f.data[1], f.stride[1]);
+    cv::Mat v(ch, cw, CV_8UC1, f.data[2], f.stride[2]);
+    cv::circle(u, p * 0.5f, 2, ink.cb, cv::FILLED);
+    cv::circle(v, p * 0.5f, 2, ink.cr, cv::FILLED);
+    return;
+  }
+  if (isYuv(f.format) || f.format == PixelFormat::GRAY8) {
+    line(f, p - cv::Point2f(3, 0), p + cv::Point2f(3, 0), ink);
+    line(f, p - cv::Point2f(0, 3), p + cv::Point2f(0, 3), ink);
+    return;
+  }
+  cv::Mat img(f.height, f.width, CV_8UC(bytesPerPixel(f.format)), f.data[0], f.stride[0]);
+  cv::circle(img, p, 3, colourFor(f.format, ink), cv::FILLED);
+}
+
+}  // namespace
+
+void DebugOverlay::draw(FrameView& frame, const std::vector<cv::Point2f>& positions,
+                        const std::vector<cv::Vec3i>& triangles, const std::vector<uint8_t>& stable,
+                        const std::vector<uint8_t>& onBoundary) {
+  for (const cv::Vec3i& t : triangles)
+    for (int k = 0; k < 3; ++k) {
+      const int a = t[k], b = t[(k + 1) % 3];
+      const bool outline = a < (int)onBoundary.size() && b < (int)onBoundary.size() &&
+                           onBoundary[a] && onBoundary[b];
+      line(frame, positions[a], positions[b], outline ? kGreen : kWhite);
+    }
+  for (size_t i = 0; i < positions.size(); ++i)
+    if (i < stable.size() && !stable[i]) dot(frame, positions[i], kRed);
+}
+
+}  // namespace retexture

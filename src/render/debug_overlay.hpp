@@ -1,0 +1,20 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// DebugOverlay: draws the tracked mesh, flagged nodes and the region outline onto a frame.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "retexture/frame_view.hpp"
+
+namespace retexture {
+
+class DebugOverlay {
+ public:
+  // Mesh edges in white, nodes flagged 0 in `stable` as red dots, outline (boundary nodes) in green.
+  static void draw(FrameView& frame, const std::vector<cv::Point2f>& positions,
+                   const std::vector<cv::Vec3i>& triangles, const std::vector<uint8_t>& stable,
+                   const std::vector<uint8_t>& onBoundary);
+};
+
+}  // namespace retexture

@@ -1,0 +1,45 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// NodeTracker: pyramidal Lucas-Kanade on stored pyramids, with a forward-backward check.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <vector>
+
+namespace retexture {
+
+struct TrackerOptions {
+  int window = 21;
+  int levels = 3;
+  double fbThreshold = 1.0;  // px
+};
+
+struct TrackResult {
+  std::vector<cv::Point2f> positions;  // tracked positions in the current frame
+  std::vector<uint8_t> good;           // LK found it both ways and the round trip is within threshold
+  std::vector<float> fbError;          // forward-backward round-trip error, px (large if LK failed)
+  int goodCount = 0;
+};
+
+class NodeTracker {
+ public:
+  explicit NodeTracker(const TrackerOptions& options) : options_(options) {}
+
+  // Builds the pyramid of the new frame once; the previous frame's pyramid is kept for track().
+  void pushFrame(const cv::Mat1b& luma);
+  void reset();
+  bool canTrack() const { return !previous_.empty() && !current_.empty(); }
+
+  // Tracks points from the previous frame to the current one.
+  void track(const std::vector<cv::Point2f>& previous, TrackResult& result);
+
+  const std::vector<cv::Mat>& currentPyramid() const { return current_; }
+
+ private:
+  TrackerOptions options_;
+  std::vector<cv::Mat> previous_, current_;
+  std::vector<uint8_t> statusForward_, statusBackward_;
+  std::vector<float> errors_;
+  std::vector<cv::Point2f> back_;
+};
+
+}  // namespace retexture
