@@ -2,6 +2,7 @@
 // retexture-image: retextures one still image with the engine's key-frame stages.
 #include <cstdio>
 #include <cstdlib>
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <string>
 #include <vector>
@@ -58,6 +59,8 @@ bool writable(const std::string& path) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Our own messages name the problem; OpenCV's would add a second, less helpful line.
+  cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
   retexture::EngineConfig config;
   config.regionSource = retexture::RegionSource::Mask;
   std::string debugMesh;
@@ -117,7 +120,8 @@ int main(int argc, char** argv) {
 
   cv::Mat original = image.clone();
   retexture::FrameView view = viewOf(image);
-  if (retexture::Status st = retexture::retextureImage(config, view); !st) return fail(st.message());
+  if (retexture::Status st = retexture::retextureImage(config, view); !st)
+    return fail(st.message());
 
   try {
     if (!cv::imwrite(output, image)) return fail("cannot write '" + output + "'");

@@ -34,17 +34,17 @@ struct EngineConfig {
 
   // Region at the key frame: exactly one source.
   RegionSource regionSource = RegionSource::None;
-  std::string regionMaskPath;  // Mask: 8-bit image, non-zero = region
-  RectI regionRect;            // Rect: GrabCut inside it
-  ColorRgb regionColor;        // Color: largest connected region of this colour
-  int regionTolerance = 40;    // chroma distance, 0-255
+  std::string regionMaskPath;        // Mask: 8-bit image, non-zero = region
+  RectI regionRect;                  // Rect: GrabCut inside it
+  ColorRgb regionColor;              // Color: largest connected region of this colour
+  int regionTolerance = 40;          // chroma distance, 0-255
   bool scaleMismatchedMask = false;  // true: scale (nearest) with a warning; false: error
 
   uint64_t keyFrame = 0;  // frames before it pass through
 
   // Mesh (Guo et al., "Mesh Generation").
-  int meshSpacing = 16;      // px between boundary samples and fill nodes, 4-128
-  double cannyLow = 50.0;    // Canny hysteresis thresholds on 8-bit luma
+  int meshSpacing = 16;    // px between boundary samples and fill nodes, 4-128
+  double cannyLow = 50.0;  // Canny hysteresis thresholds on 8-bit luma
   double cannyHigh = 150.0;
 
   // Poisson texture coordinates (eq. 2-9).
@@ -65,16 +65,16 @@ struct EngineConfig {
   double shadingWeight = 0.6;
 
   // Tracking (pyramidal Lucas-Kanade).
-  int lkWindow = 21;              // odd, 5-101
-  int lkLevels = 3;               // 0-8
-  double fbThreshold = 1.0;       // px of forward-backward error before a node is flagged
+  int lkWindow = 21;                // odd, 5-101
+  int lkLevels = 3;                 // 0-8
+  double fbThreshold = 1.0;         // px of forward-backward error before a node is flagged
   double minTrackedFraction = 0.3;  // below this fraction of good nodes the engine is Lost
-  int reacquireInterval = 15;     // frames between region re-acquisition attempts while Lost
+  int reacquireInterval = 15;       // frames between region re-acquisition attempts while Lost
 
   // Unstable-node repair and visibility (their own stages).
   bool stabilize = true;
-  double matchThreshold = 30.0;   // mean YCbCr patch difference, 0-255
-  double motionThreshold = 4.0;   // px from the neighbours' median motion
+  double matchThreshold = 30.0;  // mean YCbCr patch difference, 0-255
+  double motionThreshold = 4.0;  // px from the neighbours' median motion
   bool visibility = true;
 
   bool debugOverlay = false;

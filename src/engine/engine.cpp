@@ -8,19 +8,35 @@ namespace retexture {
 
 Engine::Engine(const EngineConfig& config) : impl_(std::make_unique<EngineImpl>(config)) {}
 Engine::~Engine() = default;
-bool Engine::valid() const { return impl_->error().ok(); }
-const Status& Engine::error() const { return impl_->error(); }
-const EngineConfig& Engine::config() const { return impl_->config(); }
-Status Engine::update(const EngineConfig& config) { return impl_->update(config); }
-void Engine::reinit() { impl_->reinit(); }
-FrameStats Engine::process(FrameView& frame) { return impl_->process(frame); }
+bool Engine::valid() const {
+  return impl_->error().ok();
+}
+const Status& Engine::error() const {
+  return impl_->error();
+}
+const EngineConfig& Engine::config() const {
+  return impl_->config();
+}
+Status Engine::update(const EngineConfig& config) {
+  return impl_->update(config);
+}
+void Engine::reinit() {
+  impl_->reinit();
+}
+FrameStats Engine::process(FrameView& frame) {
+  return impl_->process(frame);
+}
 
 const char* toString(EngineState state) {
   switch (state) {
-    case EngineState::WaitingForKeyFrame: return "waiting-for-key-frame";
-    case EngineState::Tracking: return "tracking";
-    case EngineState::Lost: return "lost";
-    case EngineState::Idle: return "idle";
+    case EngineState::WaitingForKeyFrame:
+      return "waiting-for-key-frame";
+    case EngineState::Tracking:
+      return "tracking";
+    case EngineState::Lost:
+      return "lost";
+    case EngineState::Idle:
+      return "idle";
   }
   return "unknown";
 }

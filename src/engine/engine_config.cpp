@@ -24,19 +24,26 @@ Status range(const char* name, T value, T lo, T hi) {
 
 const char* toString(RegionSource source) {
   switch (source) {
-    case RegionSource::None: return "none";
-    case RegionSource::Mask: return "region-mask";
-    case RegionSource::Rect: return "region-rect";
-    case RegionSource::Color: return "region-color";
+    case RegionSource::None:
+      return "none";
+    case RegionSource::Mask:
+      return "region-mask";
+    case RegionSource::Rect:
+      return "region-rect";
+    case RegionSource::Color:
+      return "region-color";
   }
   return "unknown";
 }
 
 const char* toString(TextureWrap wrap) {
   switch (wrap) {
-    case TextureWrap::Repeat: return "repeat";
-    case TextureWrap::Mirror: return "mirror";
-    case TextureWrap::Clamp: return "clamp";
+    case TextureWrap::Repeat:
+      return "repeat";
+    case TextureWrap::Mirror:
+      return "mirror";
+    case TextureWrap::Clamp:
+      return "clamp";
   }
   return "unknown";
 }
@@ -53,7 +60,8 @@ Status EngineConfig::check() const {
       if (regionRect.empty() || regionRect.x < 0 || regionRect.y < 0)
         return Status::error("region-rect must be x,y,w,h with x, y >= 0 and w, h > 0");
       break;
-    case RegionSource::Color: break;
+    case RegionSource::Color:
+      break;
   }
   if (outside(regionTolerance, 0, 255)) return range("region-tolerance", regionTolerance, 0, 255);
   if (outside(meshSpacing, 4, 128)) return range("mesh-spacing", meshSpacing, 4, 128);
@@ -68,8 +76,10 @@ Status EngineConfig::check() const {
   if (outside(textureScale, 0.01, 100.0)) return range("texture-scale", textureScale, 0.01, 100.0);
   if (outside(textureAngle, -360.0, 360.0))
     return range("texture-angle", textureAngle, -360.0, 360.0);
-  if (outside(textureOffsetX, -1e6, 1e6)) return range("texture-offset-x", textureOffsetX, -1e6, 1e6);
-  if (outside(textureOffsetY, -1e6, 1e6)) return range("texture-offset-y", textureOffsetY, -1e6, 1e6);
+  if (outside(textureOffsetX, -1e6, 1e6))
+    return range("texture-offset-x", textureOffsetX, -1e6, 1e6);
+  if (outside(textureOffsetY, -1e6, 1e6))
+    return range("texture-offset-y", textureOffsetY, -1e6, 1e6);
   if (outside(shadingWeight, 0.0, 1.0)) return range("shading-weight", shadingWeight, 0.0, 1.0);
   if (outside(lkWindow, 5, 101) || lkWindow % 2 == 0)
     return Status::error("lk-window is " + std::to_string(lkWindow) +
@@ -80,7 +90,8 @@ Status EngineConfig::check() const {
     return range("min-tracked-fraction", minTrackedFraction, 0.0, 1.0);
   if (outside(reacquireInterval, 1, 10000))
     return range("reacquire-interval", reacquireInterval, 1, 10000);
-  if (outside(matchThreshold, 0.0, 255.0)) return range("match-threshold", matchThreshold, 0.0, 255.0);
+  if (outside(matchThreshold, 0.0, 255.0))
+    return range("match-threshold", matchThreshold, 0.0, 255.0);
   if (outside(motionThreshold, 0.0, 1000.0))
     return range("motion-threshold", motionThreshold, 0.0, 1000.0);
   return Status::success();

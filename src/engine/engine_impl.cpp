@@ -143,9 +143,14 @@ void EngineImpl::runFrame(FrameView& frame, FrameStats& stats) {
     case EngineState::WaitingForKeyFrame:
       if (stats.frameIndex >= config_.keyFrame) initialise(frame, stats);
       break;
-    case EngineState::Tracking: track(frame, stats); break;
-    case EngineState::Lost: tryReacquire(frame, stats); break;
-    case EngineState::Idle: break;
+    case EngineState::Tracking:
+      track(frame, stats);
+      break;
+    case EngineState::Lost:
+      tryReacquire(frame, stats);
+      break;
+    case EngineState::Idle:
+      break;
   }
 }
 
@@ -162,7 +167,8 @@ Status EngineImpl::selectRegion(const FrameView& frame, cv::Mat1b& region, std::
     case RegionSource::Color:
       return ColorRegion::select(FrameLuma::toBgr(frame), config_.regionColor,
                                  config_.regionTolerance, region);
-    case RegionSource::None: break;
+    case RegionSource::None:
+      break;
   }
   *isError = true;
   return Status::error("no region: set one of region-mask, region-rect or region-color");
@@ -310,8 +316,8 @@ void EngineImpl::tryReacquire(FrameView& frame, FrameStats& stats) {
   } else {
     // Mask and rectangle sources: look again where the region was last seen.
     const int gx = lastBox_.width / 4 + 8, gy = lastBox_.height / 4 + 8;
-    const cv::Rect r = (lastBox_ + cv::Size(2 * gx, 2 * gy) - cv::Point(gx, gy)) &
-                       cv::Rect(cv::Point(), size_);
+    const cv::Rect r =
+        (lastBox_ + cv::Size(2 * gx, 2 * gy) - cv::Point(gx, gy)) & cv::Rect(cv::Point(), size_);
     st = RectRegion::select(FrameLuma::toBgr(frame), RectI{r.x, r.y, r.width, r.height}, region);
   }
   if (!st) return;

@@ -51,8 +51,8 @@ class EngineImpl {
   cv::Size size_;
 
   NodeTracker tracker_;
-  Mesh mesh_;                                // key-frame mesh: positions are key positions
-  std::vector<cv::Point2f> positions_;       // current node positions
+  Mesh mesh_;                           // key-frame mesh: positions are key positions
+  std::vector<cv::Point2f> positions_;  // current node positions
   std::vector<std::vector<int>> rings_;
   std::vector<uint8_t> stable_;
   UvMap keyMap_, currentMap_;

@@ -6,16 +6,26 @@ namespace retexture {
 
 const char* toString(PixelFormat format) {
   switch (format) {
-    case PixelFormat::I420: return "I420";
-    case PixelFormat::NV12: return "NV12";
-    case PixelFormat::YUY2: return "YUY2";
-    case PixelFormat::BGR: return "BGR";
-    case PixelFormat::RGB: return "RGB";
-    case PixelFormat::BGRx: return "BGRx";
-    case PixelFormat::RGBx: return "RGBx";
-    case PixelFormat::BGRA: return "BGRA";
-    case PixelFormat::RGBA: return "RGBA";
-    case PixelFormat::GRAY8: return "GRAY8";
+    case PixelFormat::I420:
+      return "I420";
+    case PixelFormat::NV12:
+      return "NV12";
+    case PixelFormat::YUY2:
+      return "YUY2";
+    case PixelFormat::BGR:
+      return "BGR";
+    case PixelFormat::RGB:
+      return "RGB";
+    case PixelFormat::BGRx:
+      return "BGRx";
+    case PixelFormat::RGBx:
+      return "RGBx";
+    case PixelFormat::BGRA:
+      return "BGRA";
+    case PixelFormat::RGBA:
+      return "RGBA";
+    case PixelFormat::GRAY8:
+      return "GRAY8";
   }
   return "unknown";
 }
@@ -24,11 +34,15 @@ int bytesPerPixel(PixelFormat format) {
   switch (format) {
     case PixelFormat::I420:
     case PixelFormat::NV12:
-    case PixelFormat::GRAY8: return 1;
-    case PixelFormat::YUY2: return 2;
+    case PixelFormat::GRAY8:
+      return 1;
+    case PixelFormat::YUY2:
+      return 2;
     case PixelFormat::BGR:
-    case PixelFormat::RGB: return 3;
-    default: return 4;
+    case PixelFormat::RGB:
+      return 3;
+    default:
+      return 4;
   }
 }
 
@@ -42,9 +56,12 @@ bool FrameView::valid() const {
   switch (format) {
     case PixelFormat::I420:
       return data[1] && data[2] && stride[1] >= (width + 1) / 2 && stride[2] >= (width + 1) / 2;
-    case PixelFormat::NV12: return data[1] && stride[1] >= 2 * ((width + 1) / 2);
-    case PixelFormat::YUY2: return width % 2 == 0;
-    default: return true;
+    case PixelFormat::NV12:
+      return data[1] && stride[1] >= 2 * ((width + 1) / 2);
+    case PixelFormat::YUY2:
+      return width % 2 == 0;
+    default:
+      return true;
   }
 }
 

@@ -11,7 +11,8 @@ namespace retexture {
 
 class DebugOverlay {
  public:
-  // Mesh edges in white, nodes flagged 0 in `stable` as red dots, outline (boundary nodes) in green.
+  // Mesh edges in white, nodes flagged 0 in `stable` as red dots, outline (boundary nodes) in
+  // green.
   static void draw(FrameView& frame, const std::vector<cv::Point2f>& positions,
                    const std::vector<cv::Vec3i>& triangles, const std::vector<uint8_t>& stable,
                    const std::vector<uint8_t>& onBoundary);

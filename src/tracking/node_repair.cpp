@@ -8,9 +8,8 @@
 namespace retexture {
 
 bool NodeRepair::idwMotion(int i, const std::vector<cv::Point2f>& previous,
-                           const std::vector<cv::Point2f>& current,
-                           const std::vector<uint8_t>& use, const std::vector<int>& ring,
-                           cv::Point2f& motion) {
+                           const std::vector<cv::Point2f>& current, const std::vector<uint8_t>& use,
+                           const std::vector<int>& ring, cv::Point2f& motion) {
   double wx = 0.0, wy = 0.0, wsum = 0.0;
   for (int j : ring) {
     if (!use[j]) continue;
@@ -77,8 +76,9 @@ int NodeRepair::repair(const std::vector<cv::Point2f>& previous, std::vector<cv:
       if (!model.empty()) {
         const double* m = model.ptr<double>(0);
         const double* m2 = model.ptr<double>(1);
-        current[i] = cv::Point2f(static_cast<float>(m[0] * previous[i].x + m[1] * previous[i].y + m[2]),
-                                 static_cast<float>(m2[0] * previous[i].x + m2[1] * previous[i].y + m2[2]));
+        current[i] =
+            cv::Point2f(static_cast<float>(m[0] * previous[i].x + m[1] * previous[i].y + m[2]),
+                        static_cast<float>(m2[0] * previous[i].x + m2[1] * previous[i].y + m2[2]));
       } else {
         current[i] = previous[i];
       }

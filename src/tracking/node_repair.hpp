@@ -9,11 +9,11 @@ namespace retexture {
 
 class NodeRepair {
  public:
-  // Guo et al. eq. 13-14: an unstable node p0 takes t0 = sum(sigma_i t_i / d_i) / sum(sigma_i / d_i)
-  // over its one-ring, with sigma_i = 1 for stable neighbours and d_i = |p_i - p0| in the previous
-  // frame. Nodes are resolved in order of how many stable neighbours they have, and a repaired node
-  // counts as stable for the rest, so the repair propagates inwards. Nodes with no stable node in
-  // reach take the fallback motion model (a robust fit over all stable nodes).
+  // Guo et al. eq. 13-14: an unstable node p0 takes t0 = sum(sigma_i t_i / d_i) / sum(sigma_i /
+  // d_i) over its one-ring, with sigma_i = 1 for stable neighbours and d_i = |p_i - p0| in the
+  // previous frame. Nodes are resolved in order of how many stable neighbours they have, and a
+  // repaired node counts as stable for the rest, so the repair propagates inwards. Nodes with no
+  // stable node in reach take the fallback motion model (a robust fit over all stable nodes).
   // Returns the number of nodes repaired; `stable` is updated.
   static int repair(const std::vector<cv::Point2f>& previous, std::vector<cv::Point2f>& current,
                     std::vector<uint8_t>& stable, const std::vector<std::vector<int>>& rings);

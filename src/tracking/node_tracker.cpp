@@ -29,9 +29,8 @@ void NodeTracker::track(const std::vector<cv::Point2f>& previous, TrackResult& r
 
   const cv::Size window(options_.window, options_.window);
   const cv::TermCriteria criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 30, 0.01);
-  cv::calcOpticalFlowPyrLK(previous_, current_, previous, result.positions, statusForward_,
-                           errors_, window, options_.levels, criteria,
-                           cv::OPTFLOW_USE_INITIAL_FLOW);
+  cv::calcOpticalFlowPyrLK(previous_, current_, previous, result.positions, statusForward_, errors_,
+                           window, options_.levels, criteria, cv::OPTFLOW_USE_INITIAL_FLOW);
   back_ = previous;
   cv::calcOpticalFlowPyrLK(current_, previous_, result.positions, back_, statusBackward_, errors_,
                            window, options_.levels, criteria, cv::OPTFLOW_USE_INITIAL_FLOW);

@@ -15,8 +15,8 @@ struct TrackerOptions {
 
 struct TrackResult {
   std::vector<cv::Point2f> positions;  // tracked positions in the current frame
-  std::vector<uint8_t> good;           // LK found it both ways and the round trip is within threshold
-  std::vector<float> fbError;          // forward-backward round-trip error, px (large if LK failed)
+  std::vector<uint8_t> good;   // LK found it both ways and the round trip is within threshold
+  std::vector<float> fbError;  // forward-backward round-trip error, px (large if LK failed)
   int goodCount = 0;
 };
 

@@ -2,6 +2,7 @@
 // retexture-image: the still-image contract and every bad-input case, run as a user would.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
@@ -11,7 +12,7 @@
 
 namespace {
 
-struct Run {
+struct CliRun {
   int status = -1;
   std::string err;
 };
@@ -36,11 +37,11 @@ class CliTest : public ::testing::Test {
 
   std::string path(const std::string& name) const { return dir_ + name; }
 
-  Run run(const std::string& args) const {
+  CliRun run(const std::string& args) const {
     const std::string errFile = path("stderr.txt");
     const std::string cmd =
         std::string("'") + RETEXTURE_IMAGE_BIN + "' " + args + " 2> '" + errFile + "' > /dev/null";
-    Run r;
+    CliRun r;
     r.status = std::system(cmd.c_str());
     std::ifstream in(errFile);
     std::stringstream ss;
@@ -53,7 +54,7 @@ class CliTest : public ::testing::Test {
 
   // A failure: non-zero exit, exactly one line naming `what`, no output file.
   void expectFailure(const std::string& args, const std::string& what) {
-    const Run r = run(args);
+    const CliRun r = run(args);
     EXPECT_NE(r.status, 0) << args;
     EXPECT_NE(r.err.find(what), std::string::npos) << "stderr: " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "stderr: " << r.err;
@@ -64,13 +65,13 @@ class CliTest : public ::testing::Test {
 };
 
 TEST_F(CliTest, HelpSucceeds) {
-  const Run r = run("--help");
+  const CliRun r = run("--help");
   EXPECT_EQ(r.status, 0);
 }
 
 TEST_F(CliTest, RetexturesInsideAndKeepsOutsideBitForBit) {
-  const Run r = run("--texture " + path("tex.png") + " --mask " + path("mask.png") +
-                    " --shading-weight 1.0 " + path("in.png") + " " + path("out.png"));
+  const CliRun r = run("--texture " + path("tex.png") + " --mask " + path("mask.png") +
+                       " --shading-weight 1.0 " + path("in.png") + " " + path("out.png"));
   ASSERT_EQ(r.status, 0) << r.err;
   const cv::Mat3b in = cv::imread(path("in.png"));
   const cv::Mat3b out = cv::imread(path("out.png"));
@@ -96,8 +97,8 @@ TEST_F(CliTest, RetexturesInsideAndKeepsOutsideBitForBit) {
 }
 
 TEST_F(CliTest, ShadingWeightZeroKeepsLuma) {
-  const Run r = run("--texture " + path("tex.png") + " --mask " + path("mask.png") +
-                    " --shading-weight 0 " + path("in.png") + " " + path("out.png"));
+  const CliRun r = run("--texture " + path("tex.png") + " --mask " + path("mask.png") +
+                       " --shading-weight 0 " + path("in.png") + " " + path("out.png"));
   ASSERT_EQ(r.status, 0) << r.err;
   cv::Mat1b yin, yout;
   cv::cvtColor(cv::imread(path("in.png")), yin, cv::COLOR_BGR2GRAY);
@@ -112,9 +113,9 @@ TEST_F(CliTest, ShadingWeightZeroKeepsLuma) {
 }
 
 TEST_F(CliTest, DebugMeshWritten) {
-  const Run r = run("--texture " + path("tex.png") + " --mask " + path("mask.png") +
-                    " --debug-mesh " + path("mesh.png") + " " + path("in.png") + " " +
-                    path("out.jpg"));
+  const CliRun r =
+      run("--texture " + path("tex.png") + " --mask " + path("mask.png") + " --debug-mesh " +
+          path("mesh.png") + " " + path("in.png") + " " + path("out.jpg"));
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(exists("out.jpg"));
   EXPECT_TRUE(exists("mesh.png"));
@@ -141,8 +142,8 @@ TEST_F(CliTest, MissingMask) {
 
 TEST_F(CliTest, MaskSizeMismatchNamesBothSizes) {
   cv::imwrite(path("small.png"), cv::Mat1b(240, 320, uchar(255)));
-  const Run r = run("--texture " + path("tex.png") + " --mask " + path("small.png") + " " +
-                    path("in.png") + " " + path("out.png"));
+  const CliRun r = run("--texture " + path("tex.png") + " --mask " + path("small.png") + " " +
+                       path("in.png") + " " + path("out.png"));
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.err.find("320x240"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("640x480"), std::string::npos) << r.err;
@@ -157,8 +158,8 @@ TEST_F(CliTest, EmptyMask) {
 }
 
 TEST_F(CliTest, ValuesOutOfRange) {
-  const std::string files = " --texture " + path("tex.png") + " --mask " + path("mask.png") +
-                            " " + path("in.png") + " " + path("out.png");
+  const std::string files = " --texture " + path("tex.png") + " --mask " + path("mask.png") + " " +
+                            path("in.png") + " " + path("out.png");
   expectFailure("--shading-weight 1.5" + files, "shading-weight");
   expectFailure("--mesh-spacing 2" + files, "mesh-spacing");
   expectFailure("--texture-scale 0" + files, "texture-scale");
@@ -168,9 +169,9 @@ TEST_F(CliTest, ValuesOutOfRange) {
 
 TEST_F(CliTest, UsageErrors) {
   expectFailure(path("in.png") + " " + path("out.png"), "--texture");
-  expectFailure("--texture " + path("tex.png") + " --mask " + path("mask.png") + " " +
-                    path("in.png"),
-                "OUTPUT");
+  expectFailure(
+      "--texture " + path("tex.png") + " --mask " + path("mask.png") + " " + path("in.png"),
+      "OUTPUT");
   expectFailure("--bogus 1 " + path("in.png") + " " + path("out.png"), "--bogus");
   expectFailure("--texture " + path("tex.png") + " --mask " + path("mask.png") + " " +
                     path("in.png") + " " + path("out.xyz"),

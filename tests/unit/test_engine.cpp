@@ -1,0 +1,227 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Engine: the state machine, in-place formats, and a textured square that the texture follows.
+#include <gtest/gtest.h>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "retexture/engine.hpp"
+
+namespace retexture {
+namespace {
+
+class EngineTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = ::testing::TempDir() + "retexture_engine_" +
+           ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_";
+    cv::Mat3b tex(64, 64, cv::Vec3b(40, 200, 90));
+    cv::imwrite(dir_ + "tex.png", tex);
+    cv::RNG rng(7);
+    background_.create(240, 320);
+    rng.fill(background_, cv::RNG::UNIFORM, 0, 255);
+    cv::GaussianBlur(background_, background_, cv::Size(0, 0), 1.5);
+    background_ = background_ * 0.3 + cv::Scalar(120, 60, 20);  // dark, bluish
+    square_.create(80, 80);
+    rng.fill(square_, cv::RNG::UNIFORM, 0, 255);
+    cv::GaussianBlur(square_, square_, cv::Size(0, 0), 1.5);
+    square_ = square_ * 0.5 + cv::Scalar(60, 110, 160);
+    cv::Mat1b mask(240, 320, uchar(0));
+    mask(cv::Rect(squareAt(0), square_.size())).setTo(255);
+    cv::imwrite(dir_ + "mask.png", mask);
+    config_.texturePath = dir_ + "tex.png";
+    config_.regionSource = RegionSource::Mask;
+    config_.regionMaskPath = dir_ + "mask.png";
+    config_.shadingWeight = 1.0;
+  }
+
+  static cv::Point squareAt(int frame) { return {60 + 2 * frame, 70 + frame}; }
+
+  cv::Mat3b frame(int index) const {
+    cv::Mat3b f = background_.clone();
+    square_.copyTo(f(cv::Rect(squareAt(index), square_.size())));
+    return f;
+  }
+
+  static FrameView view(cv::Mat3b& bgr) {
+    FrameView v;
+    v.format = PixelFormat::BGR;
+    v.width = bgr.cols;
+    v.height = bgr.rows;
+    v.data[0] = bgr.data;
+    v.stride[0] = static_cast<int>(bgr.step[0]);
+    return v;
+  }
+
+  // Pixels that now show the texture's colour.
+  static cv::Mat1b textured(const cv::Mat3b& img) {
+    cv::Mat1b m;
+    cv::inRange(img, cv::Scalar(38, 198, 88), cv::Scalar(42, 202, 92), m);
+    return m;
+  }
+
+  std::string dir_;
+  cv::Mat3b background_, square_;
+  EngineConfig config_;
+};
+
+TEST_F(EngineTest, InvalidConfigSaysWhy) {
+  EngineConfig c = config_;
+  c.texturePath = dir_ + "missing.png";
+  Engine e(c);
+  EXPECT_FALSE(e.valid());
+  EXPECT_NE(e.error().message().find("missing.png"), std::string::npos);
+  cv::Mat3b f = frame(0), before = f.clone();
+  FrameView v = view(f);
+  EXPECT_EQ(e.process(v).event, FrameEvent::Error);
+  EXPECT_EQ(cv::norm(f, before, cv::NORM_INF), 0.0);
+
+  c = config_;
+  c.regionSource = RegionSource::None;
+  Engine none(c);
+  EXPECT_FALSE(none.valid());
+  EXPECT_NE(none.error().message().find("region-rect"), std::string::npos);
+}
+
+TEST_F(EngineTest, FramesBeforeTheKeyFramePassThrough) {
+  config_.keyFrame = 3;
+  Engine e(config_);
+  ASSERT_TRUE(e.valid()) << e.error().message();
+  for (int i = 0; i < 3; ++i) {
+    cv::Mat3b f = frame(0), before = f.clone();
+    FrameView v = view(f);
+    const FrameStats s = e.process(v);
+    EXPECT_EQ(s.state, EngineState::WaitingForKeyFrame);
+    EXPECT_FALSE(s.modified);
+    EXPECT_EQ(cv::norm(f, before, cv::NORM_INF), 0.0);
+  }
+  cv::Mat3b f = frame(0);
+  FrameView v = view(f);
+  const FrameStats s = e.process(v);
+  EXPECT_EQ(s.event, FrameEvent::Initialised);
+  EXPECT_EQ(s.state, EngineState::Tracking);
+  EXPECT_GT(s.nodes, 10);
+}
+
+TEST_F(EngineTest, TextureFollowsAMovingSquare) {
+  Engine e(config_);
+  ASSERT_TRUE(e.valid()) << e.error().message();
+  for (int i = 0; i < 30; ++i) {
+    cv::Mat3b f = frame(i), before = f.clone();
+    FrameView v = view(f);
+    const FrameStats s = e.process(v);
+    ASSERT_EQ(s.state, EngineState::Tracking) << "frame " << i << ": " << s.message;
+    const cv::Rect sq(squareAt(i), square_.size());
+    const cv::Mat1b tex = textured(f);
+    // Inside the square (2 px margin) it is all texture; 3 px outside it is untouched.
+    const cv::Rect inner(sq.x + 2, sq.y + 2, sq.width - 4, sq.height - 4);
+    EXPECT_GE(cv::countNonZero(tex(inner)), inner.area() * 99 / 100) << "frame " << i;
+    cv::Mat1b outside(f.size(), uchar(255));
+    outside(cv::Rect(sq.x - 3, sq.y - 3, sq.width + 6, sq.height + 6)).setTo(0);
+    cv::Mat diff;
+    cv::absdiff(f, before, diff);
+    cv::Mat1b changed;
+    cv::cvtColor(diff, changed, cv::COLOR_BGR2GRAY);
+    EXPECT_EQ(cv::countNonZero(changed & outside), 0) << "frame " << i;
+  }
+}
+
+TEST_F(EngineTest, LostWhenTheSurfaceVanishesThenReinit) {
+  Engine e(config_);
+  cv::Mat3b f = frame(0);
+  FrameView v = view(f);
+  ASSERT_EQ(e.process(v).event, FrameEvent::Initialised);
+  cv::Mat3b blank(240, 320, cv::Vec3b(128, 128, 128));
+  FrameView b = view(blank);
+  const FrameStats lost = e.process(b);
+  EXPECT_EQ(lost.state, EngineState::Lost);
+  EXPECT_EQ(lost.event, FrameEvent::TrackingLost);
+  cv::Mat3b blank2(240, 320, cv::Vec3b(128, 128, 128)), copy = blank2.clone();
+  FrameView b2 = view(blank2);
+  EXPECT_FALSE(e.process(b2).modified);
+  EXPECT_EQ(cv::norm(blank2, copy, cv::NORM_INF), 0.0);
+  e.reinit();
+  cv::Mat3b again = frame(0);
+  FrameView a = view(again);
+  const FrameStats s = e.process(a);
+  EXPECT_EQ(s.state, EngineState::Tracking);
+  EXPECT_GT(cv::countNonZero(textured(again)), 5000);
+}
+
+TEST_F(EngineTest, EmptyMaskIsAWarningAndIdleUntilReinit) {
+  cv::imwrite(dir_ + "empty.png", cv::Mat1b(240, 320, uchar(0)));
+  config_.regionMaskPath = dir_ + "empty.png";
+  Engine e(config_);
+  ASSERT_TRUE(e.valid());
+  cv::Mat3b f = frame(0);
+  FrameView v = view(f);
+  const FrameStats s = e.process(v);
+  EXPECT_EQ(s.event, FrameEvent::EmptyRegion);
+  EXPECT_EQ(s.state, EngineState::Idle);
+  EXPECT_NE(s.message.find("empty"), std::string::npos);
+}
+
+TEST_F(EngineTest, FrameSizeChangeReinitialises) {
+  config_.scaleMismatchedMask = true;
+  Engine e(config_);
+  cv::Mat3b f = frame(0);
+  FrameView v = view(f);
+  ASSERT_EQ(e.process(v).event, FrameEvent::Initialised);
+  cv::Mat3b big;
+  cv::resize(frame(0), big, cv::Size(640, 480));
+  FrameView bv = view(big);
+  const FrameStats s = e.process(bv);
+  EXPECT_EQ(s.event, FrameEvent::Initialised);
+  EXPECT_FALSE(s.warning.empty());  // the mask was scaled to the new size
+  EXPECT_GT(cv::countNonZero(textured(big)), 4 * 5000);
+}
+
+TEST_F(EngineTest, LookChangesKeepTrackingStructuralOnesReinit) {
+  Engine e(config_);
+  cv::Mat3b f = frame(0);
+  FrameView v = view(f);
+  ASSERT_EQ(e.process(v).event, FrameEvent::Initialised);
+  EngineConfig c = config_;
+  c.shadingWeight = 0.3;
+  ASSERT_TRUE(e.update(c).ok());
+  cv::Mat3b f1 = frame(1);
+  FrameView v1 = view(f1);
+  EXPECT_EQ(e.process(v1).event, FrameEvent::None);
+  c.meshSpacing = 24;
+  ASSERT_TRUE(e.update(c).ok());
+  cv::Mat3b f2 = frame(2);
+  FrameView v2 = view(f2);
+  EXPECT_EQ(e.process(v2).event, FrameEvent::Initialised);
+  c.shadingWeight = 2.0;
+  EXPECT_FALSE(e.update(c).ok());
+}
+
+TEST_F(EngineTest, I420IsCompositedInPlaceInsideTheBoxOnly) {
+  Engine e(config_);
+  const cv::Mat3b bgr = frame(0);
+  cv::Mat yuv;
+  cv::cvtColor(bgr, yuv, cv::COLOR_BGR2YUV_I420);
+  const cv::Mat before = yuv.clone();
+  FrameView v;
+  v.format = PixelFormat::I420;
+  v.width = 320;
+  v.height = 240;
+  v.data[0] = yuv.data;
+  v.data[1] = yuv.data + 320 * 240;
+  v.data[2] = v.data[1] + 160 * 120;
+  v.stride[0] = 320;
+  v.stride[1] = v.stride[2] = 160;
+  const FrameStats s = e.process(v);
+  ASSERT_EQ(s.event, FrameEvent::Initialised) << s.message;
+  const cv::Rect sq(squareAt(0), square_.size());
+  cv::Mat diff;
+  cv::absdiff(yuv, before, diff);
+  const cv::Mat1b y = diff(cv::Rect(0, 0, 320, 240));
+  EXPECT_GT(cv::countNonZero(y(sq)), sq.area() / 2);
+  cv::Mat1b outside = y.clone();
+  outside(cv::Rect(sq.x - 1, sq.y - 1, sq.width + 2, sq.height + 2)).setTo(0);
+  EXPECT_EQ(cv::countNonZero(outside), 0);
+}
+
+}  // namespace
+}  // namespace retexture
