@@ -8,16 +8,35 @@ namespace {
 bool toPixelFormat(GstVideoFormat format, retexture::PixelFormat* out) {
   using retexture::PixelFormat;
   switch (format) {
-    case GST_VIDEO_FORMAT_I420: *out = PixelFormat::I420; return true;
-    case GST_VIDEO_FORMAT_NV12: *out = PixelFormat::NV12; return true;
-    case GST_VIDEO_FORMAT_YUY2: *out = PixelFormat::YUY2; return true;
-    case GST_VIDEO_FORMAT_BGR: *out = PixelFormat::BGR; return true;
-    case GST_VIDEO_FORMAT_RGB: *out = PixelFormat::RGB; return true;
-    case GST_VIDEO_FORMAT_BGRx: *out = PixelFormat::BGRx; return true;
-    case GST_VIDEO_FORMAT_RGBx: *out = PixelFormat::RGBx; return true;
-    case GST_VIDEO_FORMAT_BGRA: *out = PixelFormat::BGRA; return true;
-    case GST_VIDEO_FORMAT_RGBA: *out = PixelFormat::RGBA; return true;
-    default: return false;
+    case GST_VIDEO_FORMAT_I420:
+      *out = PixelFormat::I420;
+      return true;
+    case GST_VIDEO_FORMAT_NV12:
+      *out = PixelFormat::NV12;
+      return true;
+    case GST_VIDEO_FORMAT_YUY2:
+      *out = PixelFormat::YUY2;
+      return true;
+    case GST_VIDEO_FORMAT_BGR:
+      *out = PixelFormat::BGR;
+      return true;
+    case GST_VIDEO_FORMAT_RGB:
+      *out = PixelFormat::RGB;
+      return true;
+    case GST_VIDEO_FORMAT_BGRx:
+      *out = PixelFormat::BGRx;
+      return true;
+    case GST_VIDEO_FORMAT_RGBx:
+      *out = PixelFormat::RGBx;
+      return true;
+    case GST_VIDEO_FORMAT_BGRA:
+      *out = PixelFormat::BGRA;
+      return true;
+    case GST_VIDEO_FORMAT_RGBA:
+      *out = PixelFormat::RGBA;
+      return true;
+    default:
+      return false;
   }
 }
 
@@ -26,10 +45,11 @@ bool toPixelFormat(GstVideoFormat format, retexture::PixelFormat* out) {
 bool toFrameView(GstVideoFrame* frame, retexture::FrameView* view) {
   if (!toPixelFormat(GST_VIDEO_FRAME_FORMAT(frame), &view->format)) return false;
   const GstVideoColorimetry& color = frame->info.colorimetry;
-  // The engine knows BT.601 and BT.709; BT.2020 and the rest are closest to BT.709 in HD use,
-  // but unknown matrices (SD sources) are BT.601, which is what GStreamer assumes for SD too.
+  // The engine knows BT.601 and BT.709: BT.2020 and SMPTE 240M are nearer BT.709, the rest
+  // (BT.601, FCC, unknown) are BT.601. RGB formats ignore it.
   view->matrix = color.matrix == GST_VIDEO_COLOR_MATRIX_BT709 ||
-                         color.matrix == GST_VIDEO_COLOR_MATRIX_BT2020
+                         color.matrix == GST_VIDEO_COLOR_MATRIX_BT2020 ||
+                         color.matrix == GST_VIDEO_COLOR_MATRIX_SMPTE240M
                      ? retexture::YuvMatrix::Bt709
                      : retexture::YuvMatrix::Bt601;
   view->limitedRange = color.range != GST_VIDEO_COLOR_RANGE_0_255;
@@ -37,7 +57,8 @@ bool toFrameView(GstVideoFrame* frame, retexture::FrameView* view) {
   view->height = GST_VIDEO_FRAME_HEIGHT(frame);
   const guint planes = GST_VIDEO_FRAME_N_PLANES(frame);
   for (guint i = 0; i < 3; ++i) {
-    view->data[i] = i < planes ? static_cast<uint8_t*>(GST_VIDEO_FRAME_PLANE_DATA(frame, i)) : nullptr;
+    view->data[i] =
+        i < planes ? static_cast<uint8_t*>(GST_VIDEO_FRAME_PLANE_DATA(frame, i)) : nullptr;
     view->stride[i] = i < planes ? GST_VIDEO_FRAME_PLANE_STRIDE(frame, i) : 0;
   }
   return true;
@@ -46,12 +67,18 @@ bool toFrameView(GstVideoFrame* frame, retexture::FrameView* view) {
 const char* toString(retexture::FrameEvent event) {
   using retexture::FrameEvent;
   switch (event) {
-    case FrameEvent::None: return "none";
-    case FrameEvent::Initialised: return "initialised";
-    case FrameEvent::EmptyRegion: return "empty-region";
-    case FrameEvent::TrackingLost: return "tracking-lost";
-    case FrameEvent::Reacquired: return "reacquired";
-    case FrameEvent::Error: return "error";
+    case FrameEvent::None:
+      return "none";
+    case FrameEvent::Initialised:
+      return "initialised";
+    case FrameEvent::EmptyRegion:
+      return "empty-region";
+    case FrameEvent::TrackingLost:
+      return "tracking-lost";
+    case FrameEvent::Reacquired:
+      return "reacquired";
+    case FrameEvent::Error:
+      return "error";
   }
   return "unknown";
 }
@@ -70,9 +97,8 @@ GstStructure* statsStructure(const retexture::FrameStats& s) {
       "us-pyramid", G_TYPE_INT64, static_cast<gint64>(s.us.pyramid), "us-track", G_TYPE_INT64,
       static_cast<gint64>(s.us.track), "us-stabilize", G_TYPE_INT64,
       static_cast<gint64>(s.us.stabilize), "us-visibility", G_TYPE_INT64,
-      static_cast<gint64>(s.us.visibility), "us-warp", G_TYPE_INT64,
-      static_cast<gint64>(s.us.warp), "us-composite", G_TYPE_INT64,
-      static_cast<gint64>(s.us.composite), "us-total", G_TYPE_INT64,
+      static_cast<gint64>(s.us.visibility), "us-warp", G_TYPE_INT64, static_cast<gint64>(s.us.warp),
+      "us-composite", G_TYPE_INT64, static_cast<gint64>(s.us.composite), "us-total", G_TYPE_INT64,
       static_cast<gint64>(s.us.total), "message", G_TYPE_STRING, s.message.c_str(), "warning",
       G_TYPE_STRING, s.warning.c_str(), nullptr);
 }
