@@ -1,0 +1,23 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// CylinderSurface: a smooth cylinder turning about its axis, so surface rotates in and out of view.
+#pragma once
+
+#include "generator/surface_model.hpp"
+
+namespace retexture::synth {
+
+class CylinderSurface : public SurfaceModel {
+ public:
+  explicit CylinderSurface(double scale);
+  void build(double time, std::vector<SurfaceGrid>& grids) const override;
+  // s = arc length (texture px) from the back seam, t = height from the bottom.
+  cv::Size2d extent() const override;
+  // Turn angle about the axis at `time` (degrees); bounded by 75 so the back seam stays hidden.
+  static double turn(double time);
+
+ private:
+  double scale_;
+  double radius_ = 110, length_ = 280;
+};
+
+}  // namespace retexture::synth

@@ -1,0 +1,79 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// SceneCatalog: per-scene albedo recipes (warm objects, low or weave texture) and geometry.
+#include "generator/scene_catalog.hpp"
+
+#include <cmath>
+
+#include "generator/albedo_painter.hpp"
+#include "generator/arm_surface.hpp"
+#include "generator/cloth_surface.hpp"
+#include "generator/cylinder_surface.hpp"
+#include "generator/panel_surface.hpp"
+
+namespace retexture::synth {
+
+SceneAssets SceneCatalog::make(const SceneConfig& config) {
+  const double k = config.scale();
+  cv::RNG rng(config.seed * 0x9E3779B97F4A7C15ull + static_cast<uint64_t>(config.kind) + 1);
+  AlbedoPainter paint(rng);
+  SceneAssets a;
+  a.occluders.assign(1, cv::Vec3f());
+  switch (config.kind) {
+    case SceneKind::Panel:
+    case SceneKind::Fast:
+      a.model = std::make_unique<PanelSurface>(k, config.kind == SceneKind::Fast);
+      break;
+    case SceneKind::ClothFabric:
+    case SceneKind::ClothPlain: {
+      // Both cloth variants share their folds and motion, so only the albedo differs.
+      cv::RNG geometry(config.seed * 0x9E3779B97F4A7C15ull + 101);
+      a.model = std::make_unique<ClothSurface>(k, geometry);
+      break;
+    }
+    case SceneKind::Cylinder:
+      a.model = std::make_unique<CylinderSurface>(k);
+      break;
+    case SceneKind::Arm:
+      a.model = std::make_unique<ArmSurface>(k);
+      a.occluders.push_back({0.30f, 0.25f, 0.24f});  // shoulder: dark grey
+      a.occluders.push_back({0.78f, 0.80f, 0.82f});  // hand: light grey glove
+      break;
+  }
+  const cv::Size2d ext = a.model->extent();
+  const cv::Size size(static_cast<int>(std::ceil(ext.width)) + 2,
+                      static_cast<int>(std::ceil(ext.height)) + 2);
+  cv::Mat1f mod;
+  switch (config.kind) {
+    case SceneKind::Panel:  // low texture: soft blotches and a faint grain
+      mod = 0.10f * paint.noise(size, 40 * k) + 0.05f * paint.noise(size, 12 * k) +
+            0.015f * paint.noise(size, 3 * k);
+      a.albedo = AlbedoPainter::tint({0.52f, 0.66f, 0.80f}, mod);
+      break;
+    case SceneKind::Fast:
+      mod = 0.15f * paint.noise(size, 30 * k) + 0.10f * paint.noise(size, 10 * k) +
+            0.04f * paint.noise(size, 3 * k);
+      a.albedo = AlbedoPainter::tint({0.40f, 0.58f, 0.78f}, mod);
+      break;
+    case SceneKind::ClothFabric:  // weave of 8% contrast (peak to peak) over a faint mottle
+      mod = 0.04f * paint.weave(size, 4 * k) + 0.03f * paint.noise(size, 50 * k);
+      a.albedo = AlbedoPainter::tint({0.32f, 0.40f, 0.82f}, mod);
+      break;
+    case SceneKind::ClothPlain:  // nearly textureless: 2% weave and a few sparse marks
+      mod = 0.01f * paint.weave(size, 4 * k) + 0.01f * paint.noise(size, 60 * k);
+      paint.marks(mod, 6, 3 * k, 0.15);
+      a.albedo = AlbedoPainter::tint({0.45f, 0.60f, 0.85f}, mod);
+      break;
+    case SceneKind::Cylinder:  // smooth, nearly textureless
+      mod = 0.03f * paint.noise(size, 80 * k) + 0.008f * paint.noise(size, 15 * k);
+      a.albedo = AlbedoPainter::tint({0.50f, 0.62f, 0.80f}, mod);
+      break;
+    case SceneKind::Arm:
+      mod = 0.03f * paint.weave(size, 4 * k) + 0.05f * paint.noise(size, 30 * k);
+      a.albedo = AlbedoPainter::tint({0.25f, 0.62f, 0.82f}, mod);
+      break;
+  }
+  a.background = paint.background(cv::Size(config.width, config.height), k);
+  return a;
+}
+
+}  // namespace retexture::synth

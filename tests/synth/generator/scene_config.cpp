@@ -1,0 +1,66 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// SceneConfig: scene names, defaults and the layout scale.
+#include "generator/scene_config.hpp"
+
+#include <algorithm>
+
+namespace retexture::synth {
+
+namespace {
+struct SceneInfo {
+  SceneKind kind;
+  const char* name;
+  double noise;
+  int blur;
+};
+// Noise defaults: the nearly textureless cloth has sigma 2 as specified; the rest a mild sensor.
+constexpr SceneInfo kScenes[] = {
+    {SceneKind::Panel, "panel", 1.0, 1},
+    {SceneKind::ClothFabric, "cloth-fabric", 1.0, 1},
+    {SceneKind::ClothPlain, "cloth-plain", 2.0, 1},
+    {SceneKind::Cylinder, "cylinder", 1.5, 1},
+    {SceneKind::Arm, "arm", 1.0, 1},
+    {SceneKind::Fast, "fast", 1.0, 7},
+};
+const SceneInfo& info(SceneKind kind) {
+  for (const auto& s : kScenes)
+    if (s.kind == kind) return s;
+  return kScenes[0];
+}
+}  // namespace
+
+double SceneConfig::scale() const {
+  return std::min(width / 640.0, height / 480.0);
+}
+double SceneConfig::effectiveNoise() const {
+  return noiseSigma >= 0 ? noiseSigma : info(kind).noise;
+}
+int SceneConfig::effectiveBlurSamples() const {
+  return blurSamples > 0 ? blurSamples : info(kind).blur;
+}
+
+const char* sceneName(SceneKind kind) {
+  return info(kind).name;
+}
+
+bool parseScene(const std::string& name, SceneKind& kind) {
+  for (const auto& s : kScenes) {
+    if (name == s.name) {
+      kind = s.kind;
+      return true;
+    }
+  }
+  return false;
+}
+
+std::vector<SceneKind> allScenes() {
+  std::vector<SceneKind> out;
+  for (const auto& s : kScenes) out.push_back(s.kind);
+  return out;
+}
+
+bool sceneMoves(SceneKind) {
+  return true;
+}
+
+}  // namespace retexture::synth

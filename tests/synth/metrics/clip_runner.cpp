@@ -1,0 +1,145 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// ClipRunner: temp files for the textures and key mask, the frame loop and per-method statistics.
+#include "metrics/clip_runner.hpp"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+
+#include "generator/scene_renderer.hpp"
+#include "metrics/code_decoder.hpp"
+#include "metrics/drift_meter.hpp"
+
+namespace retexture::metrics {
+
+namespace fs = std::filesystem;
+
+namespace {
+// Removes the run's temp directory whatever happens.
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    static std::atomic<int> counter{0};
+    path = fs::temp_directory_path() /
+           ("retexture-bench-" + std::to_string(getpid()) + "-" + std::to_string(counter++));
+    fs::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
+
+void accumulate(StageTimes& sum, const StageTimes& t) {
+  sum.pyramid += t.pyramid;
+  sum.track += t.track;
+  sum.stabilize += t.stabilize;
+  sum.visibility += t.visibility;
+  sum.warp += t.warp;
+  sum.composite += t.composite;
+  sum.total += t.total;
+}
+
+StageTimes divide(const StageTimes& s, int n) {
+  StageTimes t;
+  if (n <= 0) return t;
+  t.pyramid = s.pyramid / n;
+  t.track = s.track / n;
+  t.stabilize = s.stabilize / n;
+  t.visibility = s.visibility / n;
+  t.warp = s.warp / n;
+  t.composite = s.composite / n;
+  t.total = s.total / n;
+  return t;
+}
+}  // namespace
+
+ClipRunner::ClipRunner(const synth::SceneConfig& config, bool measure)
+    : config_(config), measure_(measure) {}
+
+void ClipRunner::add(std::unique_ptr<RetextureMethod> method) {
+  methods_.push_back(std::move(method));
+}
+
+Status ClipRunner::run() {
+  results_.assign(methods_.size(), MethodResult());
+  synth::SceneRenderer renderer(config_);
+  const cv::Size size(config_.width, config_.height);
+  CoordinateTexture texture(CoordinateTexture::sizeFor(size));
+  const CodeDecoder decoder(texture.size());
+  TempDir tmp;
+  MethodContext ctx;
+  ctx.texture = &texture;
+  ctx.coarsePath = (tmp.path / "coarse.png").string();
+  ctx.finePath = (tmp.path / "fine.png").string();
+  ctx.maskPath = (tmp.path / "key_mask.png").string();
+  ctx.size = size;
+  ctx.measure = measure_;
+  if (Status st = texture.write(ctx.coarsePath, ctx.finePath); !st) return st;
+
+  std::vector<DriftMeter> meters(methods_.size());
+  std::vector<StageTimes> sums(methods_.size());
+  std::vector<double> nodeSums(methods_.size() * 6, 0.0);
+  double renderUs = 0;
+  cv::Mat3b coarse, fine;
+  for (int i = 0; i < config_.frames; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const synth::ClipFrame frame = renderer.render(i);
+    renderUs +=
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+    if (i == 0) {
+      if (!cv::imwrite(ctx.maskPath, frame.mask))
+        return Status::error("cannot write " + ctx.maskPath);
+      for (size_t m = 0; m < methods_.size(); ++m) {
+        results_[m].name = methods_[m]->name();
+        if (Status st = methods_[m]->start(ctx); !st) results_[m].error = st.message();
+      }
+    }
+    for (size_t m = 0; m < methods_.size(); ++m) {
+      MethodResult& r = results_[m];
+      if (!r.error.empty()) continue;
+      FrameStats stats;
+      if (Status st = methods_[m]->process(frame, coarse, fine, stats); !st) {
+        r.error = st.message();
+        continue;
+      }
+      if (stats.state != EngineState::Tracking) ++r.untrackedFrames;
+      if (i == 0) {
+        r.initUs = stats.us.init;
+      } else {
+        accumulate(sums[m], stats.us);
+        double* n = &nodeSums[m * 6];
+        n[0] += stats.nodes;
+        n[1] += stats.trackedNodes;
+        n[2] += stats.unstable;
+        n[3] += stats.repaired;
+        n[4] += stats.bandPixels;
+        n[5] += static_cast<double>(stats.cutUs);
+        r.nodesAdded += stats.nodesAdded;
+        r.nodesRemoved += stats.nodesRemoved;
+      }
+      if (measure_) meters[m].add(frame, decoder.decode(coarse, fine));
+    }
+  }
+  const int n = std::max(1, config_.frames - 1);
+  for (size_t m = 0; m < methods_.size(); ++m) {
+    MethodResult& r = results_[m];
+    r.meanUs = divide(sums[m], n);
+    r.meanUs.init = r.initUs;
+    const double* s = &nodeSums[m * 6];
+    r.nodes = s[0] / n;
+    r.trackedNodes = s[1] / n;
+    r.unstable = s[2] / n;
+    r.repaired = s[3] / n;
+    r.bandPixels = s[4] / n;
+    r.cutUs = s[5] / n;
+    if (measure_) r.metrics = meters[m].summary();
+  }
+  renderMs_ = renderUs / 1000.0 / std::max(1, config_.frames);
+  return Status::success();
+}
+
+}  // namespace retexture::metrics

@@ -1,0 +1,31 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// DriftMeter: accumulates drift, coverage and jitter over a clip, frame by frame.
+#pragma once
+
+#include <vector>
+
+#include "generator/clip_frame.hpp"
+#include "metrics/clip_metrics.hpp"
+#include "metrics/decoded_frame.hpp"
+#include "metrics/surface_lookup.hpp"
+
+namespace retexture::metrics {
+
+// Drift at frame t: for each pixel p of the true region with a valid code c_t(p), the surface
+// point gt_t(p) showed c_0 at the key frame (looked up through the key frame's inverted ground
+// truth); drift = |c_t(p) - c_0(gt_t(p))|. Only points visible and decoded at both frames count.
+// Jitter is the same against frame t - 1.
+class DriftMeter {
+ public:
+  // The first frame added is the key frame.
+  FrameMetrics add(const synth::ClipFrame& truth, const DecodedFrame& decoded);
+  ClipMetrics summary() const;
+  const std::vector<FrameMetrics>& frames() const { return frames_; }
+
+ private:
+  SurfaceLookup key_, previous_;
+  std::vector<FrameMetrics> frames_;
+  std::vector<float> drift_, jitter_;
+};
+
+}  // namespace retexture::metrics
