@@ -75,6 +75,9 @@ struct EngineConfig {
   bool stabilize = true;
   double matchThreshold = 30.0;  // mean YCbCr patch difference, 0-255
   double motionThreshold = 4.0;  // px from the neighbours' median motion
+  bool anchorToKey = true;       // re-align nodes to the key frame's appearance every frame
+  int anchorLevel = 1;           // pyramid level of that alignment, 0-3
+  double maxNodeMotion = 80.0;   // px a node may move in one frame
   bool visibility = true;
 
   bool debugOverlay = false;

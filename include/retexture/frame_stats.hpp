@@ -30,6 +30,7 @@ struct StageTimes {
   int64_t pyramid = 0;     // luma + pyramid
   int64_t track = 0;       // LK + forward-backward
   int64_t stabilize = 0;   // unstable-node detection and repair
+  int64_t anchor = 0;      // re-alignment of the nodes to the key frame's appearance
   int64_t visibility = 0;  // trimap + graph cut + mesh update
   int64_t warp = 0;        // UV transfer from the key frame
   int64_t composite = 0;   // texture sampling + YCbCr compositing

@@ -28,6 +28,20 @@ TrackerOptions trackerOptions(const EngineConfig& c) {
   return TrackerOptions{c.lkWindow, c.lkLevels, c.fbThreshold};
 }
 
+DetectorOptions detectorOptions(const EngineConfig& c) {
+  DetectorOptions o;
+  o.matchThreshold = c.matchThreshold;
+  o.motionThreshold = c.motionThreshold;
+  o.maxMotion = c.maxNodeMotion;
+  return o;
+}
+
+AnchorOptions anchorOptions(const EngineConfig& c) {
+  AnchorOptions o;
+  o.level = c.anchorLevel;
+  return o;
+}
+
 double meshArea(const std::vector<cv::Point2f>& positions, const std::vector<cv::Vec3i>& tris) {
   double area = 0.0;
   for (const cv::Vec3i& t : tris) area += Mesh::signedArea(positions, t);
@@ -52,7 +66,10 @@ bool structural(const EngineConfig& a, const EngineConfig& b) {
 }  // namespace
 
 EngineImpl::EngineImpl(const EngineConfig& config)
-    : config_(config), tracker_(trackerOptions(config)) {
+    : config_(config),
+      tracker_(trackerOptions(config)),
+      stabilizer_(detectorOptions(config)),
+      anchor_(anchorOptions(config)) {
   error_ = config_.check();
   if (error_.ok()) error_ = loadInputs(config_, true, true);
 }
@@ -89,8 +106,14 @@ Status EngineImpl::update(const EngineConfig& config) {
   if (config.lkWindow != config_.lkWindow || config.lkLevels != config_.lkLevels ||
       config.fbThreshold != config_.fbThreshold)
     tracker_ = NodeTracker(trackerOptions(config));
+  stabilizer_.setOptions(detectorOptions(config));
+  const bool reanchor = config.anchorLevel != config_.anchorLevel;
   config_ = config;
   error_ = Status::success();
+  if (reanchor) {
+    anchor_ = KeyAnchor(anchorOptions(config));
+    if (state_ == EngineState::Tracking) needInit_ = true;
+  }
   if (reinitNeeded && state_ != EngineState::WaitingForKeyFrame) needInit_ = true;
   return Status::success();
 }
@@ -220,6 +243,12 @@ void EngineImpl::initialise(FrameView& frame, FrameStats& stats, const cv::Mat1b
   rings_ = mesh_.oneRings();
   stable_.assign(positions_.size(), 1);
   keyArea_ = meshArea(positions_, mesh_.triangles);
+  keyAreas_.resize(mesh_.triangles.size());
+  for (size_t t = 0; t < mesh_.triangles.size(); ++t)
+    keyAreas_[t] = Mesh::signedArea(positions_, mesh_.triangles[t]);
+  stabilizer_.setMesh(mesh_.triangles, rings_, keyAreas_);
+  anchor_.setKey(luma, region, mesh_.positions);
+  PatchSampler::sampleAll(frame, positions_, patches_);
   lastBox_ = cv::boundingRect(region);
   keyHistogram_ = chromaHistogram(frame, region);
   tracker_.reset();
@@ -251,17 +280,32 @@ void EngineImpl::track(FrameView& frame, FrameStats& stats) {
   }
 
   t = Clock::now();
-  stable_ = result.good;
-  stats.unstable = stats.nodes - result.goodCount;
-  stats.unstableMatch = stats.unstable;  // LK failure and forward-backward error count as mismatch
   if (config_.stabilize) {
-    stats.repaired = NodeRepair::repair(positions_, result.positions, stable_, rings_);
+    const StabilizeReport report = stabilizer_.run(frame, positions_, patches_, result, flags_);
+    stats.unstable = report.unstable;
+    stats.unstableMatch = report.mismatch;
+    stats.unstableOrientation = report.flipped;
+    stats.unstableMotion = report.oddMotion;
+    stats.repaired = report.repaired;
   } else {
-    // Without repair, a node LK lost outright stays where it was; the rest move as tracked.
+    // Plain LK: a node LK lost outright stays where it was; the rest move as tracked.
+    flags_.assign(positions_.size(), kStable);
     for (size_t i = 0; i < positions_.size(); ++i)
-      if (result.fbError[i] > 1e8f) result.positions[i] = positions_[i];
+      if (!result.good[i]) {
+        flags_[i] = kMismatch;
+        ++stats.unstable;
+        if (result.fbError[i] > 1e8f) result.positions[i] = positions_[i];
+      }
+    stats.unstableMatch = stats.unstable;
   }
+  stable_.resize(flags_.size());
+  for (size_t i = 0; i < flags_.size(); ++i) stable_[i] = flags_[i] == kStable;
   stats.us.stabilize = since(t);
+  if (config_.stabilize && config_.anchorToKey) {
+    t = Clock::now();
+    anchorNodes(luma, result.positions);
+    stats.us.anchor = since(t);
+  }
   positions_ = result.positions;
 
   const double area = meshArea(positions_, mesh_.triangles);
@@ -270,11 +314,24 @@ void EngineImpl::track(FrameView& frame, FrameStats& stats) {
     return;
   }
   lastBox_ = cv::boundingRect(positions_) & cv::Rect(cv::Point(), size_);
+  if (config_.stabilize)
+    PatchSampler::sampleAll(frame, positions_, patches_);  // before compositing
 
   t = Clock::now();
   warper_.warp(keyMap_, mesh_.positions, positions_, mesh_.triangles, size_, currentMap_);
   stats.us.warp = since(t);
   render(frame, stats, currentMap_);
+}
+
+void EngineImpl::anchorNodes(const cv::Mat1b& luma, std::vector<cv::Point2f>& positions) {
+  const std::vector<cv::Point2f> before = positions;
+  anchor_.refine(luma, mesh_.triangles, positions);
+  // A correction that folds a triangle is not trusted: its nodes keep the repaired position.
+  for (size_t t = 0; t < mesh_.triangles.size(); ++t) {
+    const cv::Vec3i& tri = mesh_.triangles[t];
+    if (Mesh::signedArea(positions, tri) > 0.1 * keyAreas_[t]) continue;
+    for (int k = 0; k < 3; ++k) positions[tri[k]] = before[tri[k]];
+  }
 }
 
 void EngineImpl::render(FrameView& frame, FrameStats& stats, const UvMap& map) {

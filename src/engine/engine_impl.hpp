@@ -11,7 +11,10 @@
 #include "render/texture.hpp"
 #include "render/uv_warper.hpp"
 #include "retexture/engine.hpp"
+#include "tracking/key_anchor.hpp"
+#include "tracking/mesh_stabilizer.hpp"
 #include "tracking/node_tracker.hpp"
+#include "tracking/patch_sampler.hpp"
 
 namespace retexture {
 
@@ -35,6 +38,7 @@ class EngineImpl {
   void tryReacquire(FrameView& frame, FrameStats& stats);
   Status selectRegion(const FrameView& frame, cv::Mat1b& region, std::string* warning,
                       bool* isError) const;
+  void anchorNodes(const cv::Mat1b& luma, std::vector<cv::Point2f>& positions);
   void render(FrameView& frame, FrameStats& stats, const UvMap& map);
   void enterLost(FrameStats& stats, const char* why);
   cv::Mat chromaHistogram(const FrameView& frame, const cv::Mat1b& region) const;
@@ -54,7 +58,12 @@ class EngineImpl {
   Mesh mesh_;                           // key-frame mesh: positions are key positions
   std::vector<cv::Point2f> positions_;  // current node positions
   std::vector<std::vector<int>> rings_;
-  std::vector<uint8_t> stable_;
+  std::vector<uint8_t> stable_;               // per node, for the overlay
+  std::vector<uint8_t> flags_;                // UnstableReason bits of the last frame
+  std::vector<double> keyAreas_;              // per triangle
+  std::vector<PatchSampler::Patch> patches_;  // at the last frame's final positions
+  MeshStabilizer stabilizer_;
+  KeyAnchor anchor_;
   UvMap keyMap_, currentMap_;
   double keyArea_ = 0.0;
   cv::Rect lastBox_;

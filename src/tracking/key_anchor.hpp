@@ -1,0 +1,55 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// KeyAnchor: pulls tracked nodes onto the key frame's appearance, so that drift cannot accumulate.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "mapping/uv_map.hpp"
+#include "render/uv_warper.hpp"
+
+namespace retexture {
+
+struct AnchorOptions {
+  int level = 1;               // pyramid level the alignment runs at (0 = full resolution)
+  int window = 15;             // LK window at that level
+  double maxCorrection = 2.0;  // full-resolution px; larger corrections are not trusted
+  double highPassSigma = 4.0;  // px at that level; removes slowly varying shading
+  double minEigen = 2e-4;      // LK's minimum eigenvalue: textureless nodes are not anchored
+};
+
+// Frame-to-frame tracking is a random walk. Each frame, the key frame is warped through the
+// current mesh onto the current frame (the same piecewise-affine warp as the texture), and LK
+// measures what misalignment is left between the two. That residual is referenced to the key
+// frame, so correcting it keeps the error bounded instead of accumulating. Both images are
+// high-passed first, because moving shading would otherwise bias the alignment.
+class KeyAnchor {
+ public:
+  explicit KeyAnchor(const AnchorOptions& options = {}) : options_(options) {}
+
+  // keyLuma: full-resolution key frame; region: its 0/255 region mask.
+  void setKey(const cv::Mat1b& keyLuma, const cv::Mat1b& region,
+              const std::vector<cv::Point2f>& keyPositions);
+  void reset() { keyHighPass_.release(); }
+  bool ready() const { return !keyHighPass_.empty(); }
+
+  // Refines positions in place; returns how many nodes were corrected.
+  int refine(const cv::Mat1b& currentLuma, const std::vector<cv::Vec3i>& triangles,
+             std::vector<cv::Point2f>& positions, std::vector<uint8_t>* corrected = nullptr);
+
+ private:
+  cv::Mat1b highPass(const cv::Mat1b& luma) const;
+
+  AnchorOptions options_;
+  cv::Mat1b keyHighPass_;                  // at options_.level
+  UvMap keyIdentity_;                      // uv = key position at that level, coverage = key region
+  std::vector<cv::Point2f> keyPositions_;  // at that level
+  UvWarper warper_;
+  UvMap warped_;
+  cv::Mat1b current_, currentHighPass_, predicted_;
+  std::vector<cv::Point2f> scaled_, found_;
+  std::vector<uint8_t> status_;
+  std::vector<float> error_;
+};
+
+}  // namespace retexture

@@ -1,0 +1,67 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// MeshStabilizer: flags unstable nodes and repairs them until no triangle is flipped.
+#include "tracking/mesh_stabilizer.hpp"
+
+#include "tracking/node_repair.hpp"
+
+namespace retexture {
+
+void MeshStabilizer::setMesh(const std::vector<cv::Vec3i>& triangles,
+                             const std::vector<std::vector<int>>& rings,
+                             const std::vector<double>& keyAreas) {
+  triangles_ = triangles;
+  rings_ = rings;
+  keyAreas_ = keyAreas;
+}
+
+StabilizeReport MeshStabilizer::run(const FrameView& frame,
+                                    const std::vector<cv::Point2f>& previous,
+                                    const std::vector<PatchSampler::Patch>& previousPatches,
+                                    TrackResult& track, std::vector<uint8_t>& flags) {
+  StabilizeReport report;
+  const size_t n = previous.size();
+  flags.assign(n, kStable);
+
+  PatchSampler::sampleAll(frame, track.positions, patches_);
+  differences_.resize(n);
+  for (size_t i = 0; i < n; ++i)
+    differences_[i] = i < previousPatches.size()
+                          ? PatchSampler::difference(previousPatches[i], patches_[i])
+                          : 0.f;
+  detector_.matching(differences_, track.good, flags);
+  detector_.relativeMotion(previous, track.positions, rings_, flags);
+  detector_.orientation(track.positions, triangles_, keyAreas_, flags);
+
+  for (uint8_t f : flags) {
+    report.unstable += f != kStable;
+    report.mismatch += (f & kMismatch) != 0;
+    report.flipped += (f & kFlipped) != 0;
+    report.oddMotion += (f & kOddMotion) != 0;
+  }
+
+  std::vector<uint8_t> stable(n);
+  for (size_t i = 0; i < n; ++i) stable[i] = flags[i] == kStable;
+  report.repaired = NodeRepair::repair(previous, track.positions, stable, rings_);
+
+  // Repairs can themselves fold the mesh: flag the nodes of bad triangles and repair again.
+  std::vector<uint8_t> again(n);
+  for (int it = 0; it < maxIterations_; ++it) {
+    std::fill(again.begin(), again.end(), kStable);
+    if (detector_.orientation(track.positions, triangles_, keyAreas_, again) == 0) break;
+    ++report.iterations;
+    for (size_t i = 0; i < n; ++i) {
+      stable[i] = again[i] == kStable;
+      if (!stable[i]) flags[i] |= kFlipped;
+    }
+    if (it + 1 == maxIterations_) {
+      // Out of rounds: the nodes of folded triangles stay where they were.
+      for (size_t i = 0; i < n; ++i)
+        if (!stable[i]) track.positions[i] = previous[i];
+      break;
+    }
+    report.repaired += NodeRepair::repair(previous, track.positions, stable, rings_);
+  }
+  return report;
+}
+
+}  // namespace retexture

@@ -1,0 +1,86 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// PatchSampler: small Y'CbCr patches around node positions, read from any frame layout.
+#include "tracking/patch_sampler.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace retexture {
+namespace {
+
+struct Ycc {
+  int y, cb, cr;
+};
+
+// BT.601 full range, integer; chroma quality is enough for a consistency check.
+Ycc fromRgb(int r, int g, int b) {
+  const int y = (77 * r + 150 * g + 29 * b + 128) >> 8;
+  return {y, 128 + (((b - y) * 144 + 128) >> 8), 128 + (((r - y) * 183 + 128) >> 8)};
+}
+
+Ycc at(const FrameView& f, int x, int y) {
+  const uint8_t* row = f.data[0] + static_cast<size_t>(y) * f.stride[0];
+  switch (f.format) {
+    case PixelFormat::I420:
+      return {row[x], f.data[1][(y / 2) * f.stride[1] + x / 2],
+              f.data[2][(y / 2) * f.stride[2] + x / 2]};
+    case PixelFormat::NV12: {
+      const uint8_t* uv = f.data[1] + (y / 2) * f.stride[1] + (x / 2) * 2;
+      return {row[x], uv[0], uv[1]};
+    }
+    case PixelFormat::YUY2: {
+      const uint8_t* px = row + (x / 2) * 4;
+      return {px[(x & 1) * 2], px[1], px[3]};
+    }
+    case PixelFormat::GRAY8:
+      return {row[x], 128, 128};
+    case PixelFormat::BGR:
+      return fromRgb(row[3 * x + 2], row[3 * x + 1], row[3 * x]);
+    case PixelFormat::RGB:
+      return fromRgb(row[3 * x], row[3 * x + 1], row[3 * x + 2]);
+    case PixelFormat::BGRx:
+    case PixelFormat::BGRA:
+      return fromRgb(row[4 * x + 2], row[4 * x + 1], row[4 * x]);
+    case PixelFormat::RGBx:
+    case PixelFormat::RGBA:
+      return fromRgb(row[4 * x], row[4 * x + 1], row[4 * x + 2]);
+  }
+  return {0, 128, 128};
+}
+
+}  // namespace
+
+PatchSampler::Patch PatchSampler::sample(const FrameView& frame, cv::Point2f p) {
+  Patch patch;
+  if (!std::isfinite(p.x) || !std::isfinite(p.y)) return patch;
+  const int cx = cvRound(p.x), cy = cvRound(p.y);
+  if (cx < kRadius || cy < kRadius || cx >= frame.width - kRadius || cy >= frame.height - kRadius)
+    return patch;
+  int k = 0, cb = 0, cr = 0;
+  for (int dy = -kRadius; dy <= kRadius; ++dy)
+    for (int dx = -kRadius; dx <= kRadius; ++dx, ++k) {
+      const Ycc c = at(frame, cx + dx, cy + dy);
+      patch.y[k] = static_cast<uint8_t>(c.y);
+      cb += c.cb;
+      cr += c.cr;
+    }
+  patch.cb = static_cast<float>(cb) / kSamples;
+  patch.cr = static_cast<float>(cr) / kSamples;
+  patch.valid = true;
+  return patch;
+}
+
+void PatchSampler::sampleAll(const FrameView& frame, const std::vector<cv::Point2f>& points,
+                             std::vector<Patch>& patches) {
+  patches.resize(points.size());
+  for (size_t i = 0; i < points.size(); ++i) patches[i] = sample(frame, points[i]);
+}
+
+float PatchSampler::difference(const Patch& a, const Patch& b) {
+  if (!a.valid || !b.valid) return std::numeric_limits<float>::infinity();
+  int sum = 0;
+  for (int k = 0; k < kSamples; ++k) sum += std::abs(a.y[k] - b.y[k]);
+  return static_cast<float>(sum) / kSamples + std::fabs(a.cb - b.cb) + std::fabs(a.cr - b.cr);
+}
+
+}  // namespace retexture
