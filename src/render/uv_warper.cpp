@@ -4,16 +4,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/core/utility.hpp>
-#include <opencv2/imgproc.hpp>
 
 namespace retexture {
 
 namespace {
 
-constexpr int kSubpixelBits = 8;     // fillConvexPoly vertex precision
-constexpr float kFarCoord = 1.0e6f;  // keeps far-off nodes inside fixed-point range
+constexpr float kFarCoord = 1.0e6f;  // keeps far-off nodes inside int range
 constexpr double kMinArea = 0.5;     // px^2; smaller or flipped current triangles are skipped
+constexpr int kBandRows = 16;        // rows rasterized and warped together
 
 struct Affine {
   float a, b, c, d, e, f;  // key = (a x + b y + c, d x + e y + f)
@@ -23,15 +24,14 @@ bool finite(const cv::Point2f& p) {
   return std::isfinite(p.x) && std::isfinite(p.y);
 }
 
-// The affine map taking current triangle (p0, p1, p2) onto key triangle (q0, q1, q2).
+// The affine map taking current triangle p onto key triangle q, in double then rounded.
 Affine affineBetween(const cv::Point2f* p, const cv::Point2f* q) {
-  const double ux = p[1].x - p[0].x, uy = p[1].y - p[0].y, vx = p[2].x - p[0].x,
-               vy = p[2].y - p[0].y;
+  const double ux = p[1].x - p[0].x, uy = p[1].y - p[0].y;
+  const double vx = p[2].x - p[0].x, vy = p[2].y - p[0].y;
   const double det = ux * vy - uy * vx;
-  // Inverse of [u v] times [q1-q0 q2-q0].
-  const double i00 = vy / det, i01 = -vx / det, i10 = -uy / det, i11 = ux / det;
-  const double sx = q[1].x - q[0].x, sy = q[1].y - q[0].y, tx = q[2].x - q[0].x,
-               ty = q[2].y - q[0].y;
+  const double i00 = vy / det, i01 = -vx / det, i10 = -uy / det, i11 = ux / det;  // [u v]^-1
+  const double sx = q[1].x - q[0].x, sy = q[1].y - q[0].y;
+  const double tx = q[2].x - q[0].x, ty = q[2].y - q[0].y;
   const double a = sx * i00 + tx * i10, b = sx * i01 + tx * i11;
   const double d = sy * i00 + ty * i10, e = sy * i01 + ty * i11;
   return {static_cast<float>(a),
@@ -42,12 +42,55 @@ Affine affineBetween(const cv::Point2f* p, const cv::Point2f* q) {
           static_cast<float>(q[0].y - d * p[0].x - e * p[0].y)};
 }
 
-cv::Point toFixed(const cv::Point2f& p, cv::Point origin) {
-  const float s = 1 << kSubpixelBits;
-  auto fix = [&](float v, int o) {
-    return static_cast<int>(std::lround(std::min(std::max(v - o, -kFarCoord), kFarCoord) * s));
-  };
-  return {fix(p.x, origin.x), fix(p.y, origin.y)};
+// Writes `value` into every pixel of `idx` whose square touches triangle p (box coordinates,
+// pixel centres at integers): like fillConvexPoly, edge pixels are covered, so pixels whose
+// centre lies just outside the mesh still get a triangle.
+struct Triangle {
+  cv::Point2f p[3];  // current position, box coordinates
+  float ymin, ymax;
+};
+
+// Rows [rowBegin, rowEnd) only, so that bands of rows can be filled in parallel.
+void fillTriangle(cv::Mat1i& idx, const Triangle& tri, int value, int rowBegin, int rowEnd) {
+  const cv::Point2f* p = tri.p;
+  const float ymin = tri.ymin, ymax = tri.ymax;
+  const int r0 = std::max(rowBegin, static_cast<int>(std::ceil(ymin - 0.5f)));
+  const int r1 = std::min(rowEnd - 1, static_cast<int>(std::floor(ymax + 0.5f)));
+  for (int r = r0; r <= r1; ++r) {
+    // x extent of the triangle over the row's band [r - 0.5, r + 0.5].
+    const float ya = std::max(r - 0.5f, ymin), yb = std::min(r + 0.5f, ymax);
+    float xmin = kFarCoord, xmax = -kFarCoord;
+    for (int i = 0; i < 3; ++i) {
+      const cv::Point2f& s = p[i];
+      const cv::Point2f& t = p[(i + 1) % 3];
+      if (s.y >= ya && s.y <= yb) xmin = std::min(xmin, s.x), xmax = std::max(xmax, s.x);
+      if (s.y == t.y) continue;
+      for (const float y : {ya, yb}) {
+        if ((y - s.y) * (y - t.y) > 0.f) continue;  // the edge does not reach this y
+        const float x = s.x + (t.x - s.x) * (y - s.y) / (t.y - s.y);
+        xmin = std::min(xmin, x), xmax = std::max(xmax, x);
+      }
+    }
+    const int c0 = std::max(0, static_cast<int>(std::ceil(xmin - 0.5f)));
+    const int c1 = std::min(idx.cols - 1, static_cast<int>(std::floor(xmax + 0.5f)));
+    if (c0 <= c1) std::fill(idx[r] + c0, idx[r] + c1 + 1, value);
+  }
+}
+
+// Makes `m` a `size` view of an allocation kept across frames: the box changes size nearly every
+// frame, and a fresh multi-megabyte buffer each time costs page faults. Grows with some slack, up
+// to `cap`; a buffer shared with someone else is never reused.
+void reuseAs(cv::Mat& m, cv::Size size, cv::Size cap, int type) {
+  cv::Size whole(0, 0);
+  cv::Point ofs(0, 0);
+  if (!m.empty() && m.type() == type && m.u && m.u->refcount == 1) m.locateROI(whole, ofs);
+  if (whole.width < size.width || whole.height < size.height) {
+    m.release();
+    m.create(std::min(cap.height, size.height + size.height / 4 + 16),
+             std::min(cap.width, size.width + size.width / 4 + 16), type);
+    ofs = cv::Point(0, 0);
+  }
+  m.adjustROI(ofs.y, size.height - ofs.y - m.rows, ofs.x, size.width - ofs.x - m.cols);
 }
 
 // Output box: bounding box of the finite current positions, grown 1 px, clipped to the frame.
@@ -63,6 +106,132 @@ cv::Rect outputBox(const std::vector<cv::Point2f>& positions, cv::Size frameSize
   return cv::Rect(tl, br) & cv::Rect(cv::Point(0, 0), frameSize);
 }
 
+// Bilinear lookups in the key map: uv with replicated borders, coverage with a zero border, i.e.
+// cv::remap's INTER_LINEAR with BORDER_REPLICATE / BORDER_CONSTANT, but in float and fused: remap
+// has no SIMD path for 2-channel float maps, quantizes positions to 1/32 px, and would need a
+// position map plus a second pass for the coverage.
+struct KeySampler {
+  const uint8_t* uv;
+  const uint8_t* cov;
+  size_t uvStep, covStep;
+  int w, h;  // at least 2 x 2
+
+  // (x, y) in key-map coordinates.
+  void sample(float x, float y, float* outUv, uint8_t* outCov) const {
+    const float cx = std::min(std::max(x, 0.f), static_cast<float>(w - 1));
+    const float cy = std::min(std::max(y, 0.f), static_cast<float>(h - 1));
+    const int ix = std::min(static_cast<int>(cx), w - 2),
+              iy = std::min(static_cast<int>(cy), h - 2);
+    const float fx = cx - static_cast<float>(ix), fy = cy - static_cast<float>(iy);
+    const float w00 = (1.f - fx) * (1.f - fy), w01 = fx * (1.f - fy);
+    const float w10 = (1.f - fx) * fy, w11 = fx * fy;
+    const float* u0 = reinterpret_cast<const float*>(uv + iy * uvStep) + 2 * ix;
+    const float* u1 = reinterpret_cast<const float*>(uv + (iy + 1) * uvStep) + 2 * ix;
+    outUv[0] = u0[0] * w00 + u0[2] * w01 + u1[0] * w10 + u1[2] * w11;
+    outUv[1] = u0[1] * w00 + u0[3] * w01 + u1[1] * w10 + u1[3] * w11;
+    if (cx == x && cy == y) {  // all four texels inside: the same weights
+      const uint8_t* c0 = cov + iy * covStep + ix;
+      const uint8_t* c1 = c0 + covStep;
+      *outCov =
+          static_cast<uint8_t>(cvRound(c0[0] * w00 + c0[1] * w01 + c1[0] * w10 + c1[1] * w11));
+    } else {
+      *outCov = borderCoverage(x, y);
+    }
+  }
+
+  // Bilinear coverage where some of the four texels lie outside the map (and count as 0).
+  uint8_t borderCoverage(float x, float y) const {
+    if (!(x > -1.f && y > -1.f && x < static_cast<float>(w) && y < static_cast<float>(h))) return 0;
+    const int ix = cvFloor(x), iy = cvFloor(y);
+    const float fx = x - static_cast<float>(ix), fy = y - static_cast<float>(iy);
+    auto at = [&](int xx, int yy) {
+      return xx >= 0 && yy >= 0 && xx < w && yy < h ? static_cast<float>(cov[yy * covStep + xx])
+                                                    : 0.f;
+    };
+    const float v = (at(ix, iy) * (1.f - fx) + at(ix + 1, iy) * fx) * (1.f - fy) +
+                    (at(ix, iy + 1) * (1.f - fx) + at(ix + 1, iy + 1) * fx) * fy;
+    return static_cast<uint8_t>(cvRound(v));
+  }
+};
+
+#if CV_SIMD128
+// Four consecutive pixels of one run, all of whose lookups fall inside the key map: the scalar
+// sample() arithmetic, four lanes at a time.
+inline bool sample4(const KeySampler& s, const cv::v_float32x4& x, const cv::v_float32x4& y,
+                    float* outUv, uint8_t* outCov) {
+  using cv::v_float32x4;
+  const v_float32x4 zero = cv::v_setzero_f32(), one = cv::v_setall_f32(1.f);
+  const v_float32x4 wm = cv::v_setall_f32(static_cast<float>(s.w - 1));
+  const v_float32x4 hm = cv::v_setall_f32(static_cast<float>(s.h - 1));
+  if (!cv::v_check_all((x >= zero) & (x <= wm) & (y >= zero) & (y <= hm))) return false;
+  const cv::v_int32x4 ix = cv::v_min(cv::v_trunc(x), cv::v_setall_s32(s.w - 2));
+  const cv::v_int32x4 iy = cv::v_min(cv::v_trunc(y), cv::v_setall_s32(s.h - 2));
+  const v_float32x4 fx = x - cv::v_cvt_f32(ix), fy = y - cv::v_cvt_f32(iy);
+  const v_float32x4 w00 = (one - fx) * (one - fy), w01 = fx * (one - fy);
+  const v_float32x4 w10 = (one - fx) * fy, w11 = fx * fy;
+  int ixs[4], iys[4];
+  cv::v_store(ixs, ix);
+  cv::v_store(iys, iy);
+  v_float32x4 top[4], bottom[4];
+  int ct[4], cb[4];  // the two coverage texels of each row, as lo | hi << 8
+  for (int i = 0; i < 4; ++i) {
+    const uint8_t* u0 = s.uv + iys[i] * s.uvStep + 8 * ixs[i];
+    top[i] = cv::v_load(reinterpret_cast<const float*>(u0));
+    bottom[i] = cv::v_load(reinterpret_cast<const float*>(u0 + s.uvStep));
+    const uint8_t* c0 = s.cov + iys[i] * s.covStep + ixs[i];
+    uint16_t pair[2];
+    std::memcpy(&pair[0], c0, 2);
+    std::memcpy(&pair[1], c0 + s.covStep, 2);
+    ct[i] = pair[0], cb[i] = pair[1];
+  }
+  v_float32x4 u00, v00, u01, v01, u10, v10, u11, v11;
+  cv::v_transpose4x4(top[0], top[1], top[2], top[3], u00, v00, u01, v01);
+  cv::v_transpose4x4(bottom[0], bottom[1], bottom[2], bottom[3], u10, v10, u11, v11);
+  const v_float32x4 u = u00 * w00 + u01 * w01 + u10 * w10 + u11 * w11;
+  const v_float32x4 v = v00 * w00 + v01 * w01 + v10 * w10 + v11 * w11;
+  cv::v_store_interleave(outUv, u, v);
+  const cv::v_int32x4 lo = cv::v_setall_s32(0xff);
+  const cv::v_int32x4 t(ct[0], ct[1], ct[2], ct[3]), b(cb[0], cb[1], cb[2], cb[3]);
+  const v_float32x4 c = cv::v_cvt_f32(t & lo) * w00 + cv::v_cvt_f32(t >> 8) * w01 +
+                        cv::v_cvt_f32(b & lo) * w10 + cv::v_cvt_f32(b >> 8) * w11;
+  const cv::v_int16x8 c16 = cv::v_pack(cv::v_round(c), cv::v_round(c));
+  const unsigned bytes = cv::v_reinterpret_as_u32(cv::v_pack_u(c16, c16)).get0();
+  std::memcpy(outCov, &bytes, 4);
+  return true;
+}
+#endif
+
+// One output row. idx: triangle index + 1 per pixel, 0 = none; a pixel without one borrows the
+// triangle to its left (or `first`, the row's first one) for an extrapolated uv, with coverage
+// 0, as does every pixel when `borrowed` (a row without triangles using another row's idx).
+void warpRow(const KeySampler sampler, const std::vector<Affine>& affines, const int* idx,
+             int first, bool borrowed, cv::Point origin, int width, float* uv, uint8_t* cov) {
+  const float y = static_cast<float>(origin.y);
+  int last = first;
+  for (int x = 0; x < width;) {
+    const int id = idx[x], start = x;
+    int end = x + 1;
+    while (end < width && idx[end] == id) ++end;
+    if (id) last = id;
+    const Affine A = affines[last - 1];  // constant along the run
+    const float ux = A.b * y + A.c, vy = A.e * y + A.f;
+#if CV_SIMD128
+    const cv::v_float32x4 ramp(0.f, 1.f, 2.f, 3.f);
+    for (; x + 4 <= end; x += 4) {
+      const cv::v_float32x4 fx = cv::v_setall_f32(static_cast<float>(origin.x + x)) + ramp;
+      const cv::v_float32x4 kx = fx * cv::v_setall_f32(A.a) + cv::v_setall_f32(ux);
+      const cv::v_float32x4 ky = fx * cv::v_setall_f32(A.d) + cv::v_setall_f32(vy);
+      if (!sample4(sampler, kx, ky, uv + 2 * x, cov + x)) break;
+    }
+#endif
+    for (; x < end; ++x) {
+      const float fx = static_cast<float>(origin.x + x);
+      sampler.sample(A.a * fx + ux, A.d * fx + vy, uv + 2 * x, cov + x);
+    }
+    if (!id || borrowed) std::fill(cov + start, cov + end, uint8_t{0});
+  }
+}
+
 }  // namespace
 
 void UvWarper::warp(const UvMap& keyMapIn, const std::vector<cv::Point2f>& keyPositions,
@@ -73,92 +242,80 @@ void UvWarper::warp(const UvMap& keyMapIn, const std::vector<cv::Point2f>& keyPo
   const cv::Rect box = keyMap.empty() ? cv::Rect() : outputBox(currentPositions, frameSize);
   out.box = cv::Rect();
   if (box.empty() || keyMap.uv.size() != keyMap.box.size() ||
-      keyMap.coverage.size() != keyMap.box.size())
+      keyMap.coverage.size() != keyMap.box.size() || keyMap.box.width < 2 || keyMap.box.height < 2)
     return;
 
   try {
-    // Rasterize the usable current triangles; index + 1 per pixel, later triangles win ties.
+    // The usable current triangles, with their affine maps folded with the key map's origin
+    // so that they give key-map coordinates directly.
     const int n = static_cast<int>(std::min(keyPositions.size(), currentPositions.size()));
+    const cv::Point2f keyOrigin(static_cast<float>(keyMap.box.x), static_cast<float>(keyMap.box.y));
+    const cv::Point2f boxOrigin(static_cast<float>(box.x), static_cast<float>(box.y));
     std::vector<Affine> affines;
+    std::vector<Triangle> tris;
     affines.reserve(triangles.size());
-    triIndex_.create(box.size());
-    triIndex_.setTo(0);
+    tris.reserve(triangles.size());
     for (const cv::Vec3i& t : triangles) {
       if (t[0] < 0 || t[1] < 0 || t[2] < 0 || t[0] >= n || t[1] >= n || t[2] >= n) continue;
-      const cv::Point2f cur[3] = {currentPositions[t[0]], currentPositions[t[1]],
-                                  currentPositions[t[2]]};
-      const cv::Point2f key[3] = {keyPositions[t[0]], keyPositions[t[1]], keyPositions[t[2]]};
-      if (!finite(cur[0]) || !finite(cur[1]) || !finite(cur[2])) continue;
-      if (!finite(key[0]) || !finite(key[1]) || !finite(key[2])) continue;
+      cv::Point2f cur[3], key[3];
+      Triangle tri;
+      bool ok = true;
+      for (int i = 0; i < 3; ++i) {
+        cur[i] = currentPositions[t[i]], key[i] = keyPositions[t[i]] - keyOrigin;
+        ok = ok && finite(cur[i]) && finite(key[i]);
+        tri.p[i].x = std::min(std::max(cur[i].x - boxOrigin.x, -kFarCoord), kFarCoord);
+        tri.p[i].y = std::min(std::max(cur[i].y - boxOrigin.y, -kFarCoord), kFarCoord);
+      }
       const double area = 0.5 * ((cur[1].x - cur[0].x) * static_cast<double>(cur[2].y - cur[0].y) -
                                  (cur[1].y - cur[0].y) * static_cast<double>(cur[2].x - cur[0].x));
-      if (!(area > kMinArea)) continue;
+      if (!ok || !(area > kMinArea)) continue;
+      tri.ymin = std::min({tri.p[0].y, tri.p[1].y, tri.p[2].y});
+      tri.ymax = std::max({tri.p[0].y, tri.p[1].y, tri.p[2].y});
       affines.push_back(affineBetween(cur, key));
-      const cv::Point poly[3] = {toFixed(cur[0], box.tl()), toFixed(cur[1], box.tl()),
-                                 toFixed(cur[2], box.tl())};
-      cv::fillConvexPoly(triIndex_, poly, 3, cv::Scalar(static_cast<double>(affines.size())),
-                         cv::LINE_8, kSubpixelBits);
+      tris.push_back(tri);
     }
     if (affines.empty()) return;
 
-    // Key-frame position of every box pixel. Pixels outside every triangle borrow the nearest
-    // triangle of their row (or of the nearest row that has one) so that uv stays extrapolated;
-    // they are marked negative and get coverage 0.
-    keyPos_.create(box.size());
-    std::vector<uint8_t> rowHas(box.height, 0);
-    const float ox = static_cast<float>(keyMap.box.x), oy = static_cast<float>(keyMap.box.y);
-    auto fillRow = [&](int r) {
-      const int* idx = triIndex_[r];
-      cv::Vec2f* kp = keyPos_[r];
-      const float y = static_cast<float>(box.y + r);
-      for (int x = 0; x < box.width; ++x) {
-        const Affine& A = affines[std::abs(idx[x]) - 1];
-        const float fx = static_cast<float>(box.x + x);
-        kp[x] = cv::Vec2f(A.a * fx + A.b * y + A.c - ox, A.d * fx + A.e * y + A.f - oy);
-      }
-    };
-    cv::parallel_for_(cv::Range(0, box.height), [&](const cv::Range& range) {
-      for (int r = range.start; r < range.end; ++r) {
-        int* idx = triIndex_[r];
-        int first = 0;
-        for (int x = 0; x < box.width && !first; ++x) first = idx[x];
-        if (!first) continue;
-        rowHas[r] = 1;
-        for (int x = 0, last = -first; x < box.width; ++x) {
-          if (idx[x] > 0)
-            last = -idx[x];
-          else
-            idx[x] = last;
+    // Bands of rows, each rasterized (index + 1 per pixel, later triangles win ties) and then
+    // warped while its part of triIndex_ is still in cache.
+    reuseAs(triIndex_, box.size(), frameSize, CV_32SC1);
+    reuseAs(out.uv, box.size(), frameSize, CV_32FC2);
+    reuseAs(out.coverage, box.size(), frameSize, CV_8UC1);
+    const KeySampler sampler{keyMap.uv.data,          keyMap.coverage.data, keyMap.uv.step[0],
+                             keyMap.coverage.step[0], keyMap.uv.cols,       keyMap.uv.rows};
+    std::vector<int> firstId(box.height, 0);
+    const int bands = (box.height + kBandRows - 1) / kBandRows;
+    cv::parallel_for_(cv::Range(0, bands), [&](const cv::Range& range) {
+      for (int band = range.start; band < range.end; ++band) {
+        const int b0 = band * kBandRows, b1 = std::min(b0 + kBandRows, box.height);
+        triIndex_.rowRange(b0, b1).setTo(0);
+        for (size_t t = 0; t < tris.size(); ++t)
+          if (tris[t].ymax + 0.5f >= b0 && tris[t].ymin - 0.5f <= b1 - 1)
+            fillTriangle(triIndex_, tris[t], static_cast<int>(t + 1), b0, b1);
+        for (int r = b0; r < b1; ++r) {
+          const int* idx = triIndex_[r];
+          int first = 0;
+          for (int x = 0; x < box.width && !first; ++x) first = idx[x];
+          firstId[r] = first;
+          if (first)
+            warpRow(sampler, affines, idx, first, false, box.tl() + cv::Point(0, r), box.width,
+                    out.uv[r][0].val, out.coverage[r]);
         }
-        fillRow(r);
       }
     });
+    // Rows crossing no triangle (the grown margin) extrapolate with the nearest row's triangles.
     for (int r = 0; r < box.height; ++r) {
-      if (rowHas[r]) continue;
+      if (firstId[r]) continue;
       int src = -1;
       for (int d = 1; src < 0 && d < box.height; ++d) {
-        if (r - d >= 0 && rowHas[r - d])
+        if (r - d >= 0 && firstId[r - d])
           src = r - d;
-        else if (r + d < box.height && rowHas[r + d])
+        else if (r + d < box.height && firstId[r + d])
           src = r + d;
       }
-      const int* from = triIndex_[src];
-      int* to = triIndex_[r];
-      for (int x = 0; x < box.width; ++x) to[x] = -std::abs(from[x]);
-      fillRow(r);
+      warpRow(sampler, affines, triIndex_[src], firstId[src], true, box.tl() + cv::Point(0, r),
+              box.width, out.uv[r][0].val, out.coverage[r]);
     }
-
-    cv::remap(keyMap.uv, out.uv, keyPos_, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-    cv::remap(keyMap.coverage, out.coverage, keyPos_, cv::noArray(), cv::INTER_LINEAR,
-              cv::BORDER_CONSTANT, cv::Scalar(0));
-    cv::parallel_for_(cv::Range(0, box.height), [&](const cv::Range& range) {
-      for (int r = range.start; r < range.end; ++r) {
-        const int* idx = triIndex_[r];
-        uint8_t* cov = out.coverage[r];
-        for (int x = 0; x < box.width; ++x)
-          if (idx[x] <= 0) cov[x] = 0;
-      }
-    });
     out.box = box;
   } catch (const cv::Exception&) {
     out.box = cv::Rect();  // the frame path must not throw; an empty map draws nothing
