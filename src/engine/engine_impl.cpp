@@ -111,7 +111,7 @@ Status EngineImpl::update(const EngineConfig& config) {
   config_ = config;
   error_ = Status::success();
   if (reanchor) {
-    anchor_ = KeyAnchor(anchorOptions(config));
+    anchor_.setOptions(anchorOptions(config));
     if (state_ == EngineState::Tracking) needInit_ = true;
   }
   if (reinitNeeded && state_ != EngineState::WaitingForKeyFrame) needInit_ = true;
@@ -247,7 +247,7 @@ void EngineImpl::initialise(FrameView& frame, FrameStats& stats, const cv::Mat1b
   for (size_t t = 0; t < mesh_.triangles.size(); ++t)
     keyAreas_[t] = Mesh::signedArea(positions_, mesh_.triangles[t]);
   stabilizer_.setMesh(mesh_.triangles, rings_, keyAreas_);
-  anchor_.setKey(luma, region, mesh_.positions);
+  anchor_.setKey(luma, region, mesh_.positions, mesh_.onBoundary, mesh_.triangles);
   PatchSampler::sampleAll(frame, positions_, patches_);
   lastBox_ = cv::boundingRect(region);
   keyHistogram_ = chromaHistogram(frame, region);
@@ -325,7 +325,7 @@ void EngineImpl::track(FrameView& frame, FrameStats& stats) {
 
 void EngineImpl::anchorNodes(const cv::Mat1b& luma, std::vector<cv::Point2f>& positions) {
   const std::vector<cv::Point2f> before = positions;
-  anchor_.refine(luma, mesh_.triangles, positions);
+  anchor_.refine(luma, positions);
   // A correction that folds a triangle is not trusted: its nodes keep the repaired position.
   for (size_t t = 0; t < mesh_.triangles.size(); ++t) {
     const cv::Vec3i& tri = mesh_.triangles[t];

@@ -29,7 +29,13 @@ cv::Mat1b KeyAnchor::highPass(const cv::Mat1b& luma) const {
 }
 
 void KeyAnchor::setKey(const cv::Mat1b& keyLuma, const cv::Mat1b& region,
-                       const std::vector<cv::Point2f>& keyPositions) {
+                       const std::vector<cv::Point2f>& keyPositions,
+                       const std::vector<uint8_t>& onBoundary,
+                       const std::vector<cv::Vec3i>& triangles) {
+  triangles_ = triangles;
+  nodeProbes_.clear();
+  for (size_t i = 0; i < keyPositions.size(); ++i)
+    if (i >= onBoundary.size() || !onBoundary[i]) nodeProbes_.push_back(static_cast<int>(i));
   const int level = options_.level;
   const float s = 1.f / static_cast<float>(1 << level);
   keyHighPass_ = highPass(downTo(keyLuma, level));
@@ -45,9 +51,7 @@ void KeyAnchor::setKey(const cv::Mat1b& keyLuma, const cv::Mat1b& region,
   for (size_t i = 0; i < keyPositions.size(); ++i) keyPositions_[i] = keyPositions[i] * s;
 }
 
-int KeyAnchor::refine(const cv::Mat1b& currentLuma, const std::vector<cv::Vec3i>& triangles,
-                      std::vector<cv::Point2f>& positions, std::vector<uint8_t>* corrected) {
-  if (corrected) corrected->assign(positions.size(), 0);
+int KeyAnchor::refine(const cv::Mat1b& currentLuma, std::vector<cv::Point2f>& positions) {
   if (!ready() || positions.size() != keyPositions_.size()) return 0;
   const int level = options_.level;
   const float s = 1.f / static_cast<float>(1 << level);
@@ -56,7 +60,7 @@ int KeyAnchor::refine(const cv::Mat1b& currentLuma, const std::vector<cv::Vec3i>
   for (size_t i = 0; i < positions.size(); ++i) scaled_[i] = positions[i] * s;
 
   // The key frame's appearance where the mesh says it is now.
-  warper_.warp(keyIdentity_, keyPositions_, scaled_, triangles, current_.size(), warped_);
+  warper_.warp(keyIdentity_, keyPositions_, scaled_, triangles_, current_.size(), warped_);
   if (warped_.empty()) return 0;
   const int margin = options_.window;
   const cv::Rect box = (cv::Rect(warped_.box.tl() - cv::Point(margin, margin),
@@ -76,23 +80,71 @@ int KeyAnchor::refine(const cv::Mat1b& currentLuma, const std::vector<cv::Vec3i>
       p[x] = static_cast<uint8_t>((k[x] * c[x] + p[x] * (255 - c[x]) + 127) / 255);
   }
 
-  for (cv::Point2f& p : scaled_) p -= cv::Point2f(box.tl());
-  found_ = scaled_;
+  // Probes: interior nodes, then every triangle's centroid.
+  const size_t nodeCount = nodeProbes_.size();
+  probes_.clear();
+  for (int i : nodeProbes_) probes_.push_back(scaled_[i] - cv::Point2f(box.tl()));
+  for (const cv::Vec3i& t : triangles_)
+    probes_.push_back((scaled_[t[0]] + scaled_[t[1]] + scaled_[t[2]]) * (1.f / 3.f) -
+                      cv::Point2f(box.tl()));
+  found_ = probes_;
   const cv::Size window(options_.window, options_.window);
   const cv::TermCriteria criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 20, 0.005);
-  cv::calcOpticalFlowPyrLK(predicted_, currentHighPass_, scaled_, found_, status_, error_, window,
+  cv::calcOpticalFlowPyrLK(predicted_, currentHighPass_, probes_, found_, status_, error_, window,
                            1, criteria, cv::OPTFLOW_USE_INITIAL_FLOW, options_.minEigen);
+
+  // Least squares: sum over probes |B c - d|^2 + lambda sum over edges |c_i - c_j|^2 + mu |c|^2.
+  const int n = static_cast<int>(positions.size());
   const float limit = static_cast<float>(options_.maxCorrection) * s;
-  int count = 0;
-  for (size_t i = 0; i < positions.size(); ++i) {
-    if (!status_[i]) continue;
-    const cv::Point2f d = found_[i] - scaled_[i];
+  triplets_.clear();
+  Eigen::VectorXd bx = Eigen::VectorXd::Zero(n), by = Eigen::VectorXd::Zero(n);
+  int used = 0;
+  auto observe = [&](const int* nodes, const double* w, int k, cv::Point2f d) {
+    for (int a = 0; a < k; ++a) {
+      for (int b = 0; b < k; ++b) triplets_.emplace_back(nodes[a], nodes[b], w[a] * w[b]);
+      bx[nodes[a]] += w[a] * d.x;
+      by[nodes[a]] += w[a] * d.y;
+    }
+  };
+  for (size_t p = 0; p < probes_.size(); ++p) {
+    if (!status_[p]) continue;
+    const cv::Point2f d = found_[p] - probes_[p];
     if (!(std::sqrt(d.dot(d)) <= limit)) continue;
-    positions[i] += d * static_cast<float>(1 << level);
-    if (corrected) (*corrected)[i] = 1;
-    ++count;
+    ++used;
+    if (p < nodeCount) {
+      const int node = nodeProbes_[p];
+      const double one = 1.0;
+      observe(&node, &one, 1, d);
+    } else {
+      const cv::Vec3i& t = triangles_[p - nodeCount];
+      const int nodes[3] = {t[0], t[1], t[2]};
+      const double third[3] = {1.0 / 3, 1.0 / 3, 1.0 / 3};
+      observe(nodes, third, 3, d);
+    }
   }
-  return count;
+  if (used == 0) return 0;
+  const double lambda = 0.01, mu = 1e-4;
+  for (const cv::Vec3i& t : triangles_)
+    for (int k = 0; k < 3; ++k) {
+      const int i = t[k], j = t[(k + 1) % 3];
+      triplets_.emplace_back(i, i, lambda);
+      triplets_.emplace_back(j, j, lambda);
+      triplets_.emplace_back(i, j, -lambda);
+      triplets_.emplace_back(j, i, -lambda);
+    }
+  for (int i = 0; i < n; ++i) triplets_.emplace_back(i, i, mu);
+  Eigen::SparseMatrix<double> A(n, n);
+  A.setFromTriplets(triplets_.begin(), triplets_.end());
+  solver_.compute(A);
+  if (solver_.info() != Eigen::Success) return 0;
+  const Eigen::VectorXd cx = solver_.solve(bx), cy = solver_.solve(by);
+  const float up = static_cast<float>(1 << level);
+  for (int i = 0; i < n; ++i) {
+    cv::Point2f c(static_cast<float>(cx[i]), static_cast<float>(cy[i]));
+    if (!(std::sqrt(c.dot(c)) <= limit)) continue;
+    positions[i] += c * up;
+  }
+  return used;
 }
 
 }  // namespace retexture

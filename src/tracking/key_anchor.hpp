@@ -2,7 +2,9 @@
 // KeyAnchor: pulls tracked nodes onto the key frame's appearance, so that drift cannot accumulate.
 #pragma once
 
+#include <Eigen/Sparse>
 #include <opencv2/core.hpp>
+#include <utility>
 #include <vector>
 
 #include "mapping/uv_map.hpp"
@@ -27,15 +29,23 @@ class KeyAnchor {
  public:
   explicit KeyAnchor(const AnchorOptions& options = {}) : options_(options) {}
 
-  // keyLuma: full-resolution key frame; region: its 0/255 region mask.
+  // keyLuma: full-resolution key frame; region: its 0/255 region mask. onBoundary: per node; the
+  // windows of outline nodes see background, so they are measured through their triangles.
   void setKey(const cv::Mat1b& keyLuma, const cv::Mat1b& region,
-              const std::vector<cv::Point2f>& keyPositions);
+              const std::vector<cv::Point2f>& keyPositions, const std::vector<uint8_t>& onBoundary,
+              const std::vector<cv::Vec3i>& triangles);
+  // Takes effect at the next setKey().
+  void setOptions(const AnchorOptions& options) {
+    options_ = options;
+    keyHighPass_.release();
+  }
   void reset() { keyHighPass_.release(); }
   bool ready() const { return !keyHighPass_.empty(); }
 
-  // Refines positions in place; returns how many nodes were corrected.
-  int refine(const cv::Mat1b& currentLuma, const std::vector<cv::Vec3i>& triangles,
-             std::vector<cv::Point2f>& positions, std::vector<uint8_t>* corrected = nullptr);
+  // Refines positions in place; returns how many probes measured a usable residual.
+  // The residual is measured by LK at probes (interior nodes and triangle centroids); the node
+  // corrections are the smooth least-squares fit to them through the mesh's barycentric weights.
+  int refine(const cv::Mat1b& currentLuma, std::vector<cv::Point2f>& positions);
 
  private:
   cv::Mat1b highPass(const cv::Mat1b& luma) const;
@@ -44,10 +54,15 @@ class KeyAnchor {
   cv::Mat1b keyHighPass_;                  // at options_.level
   UvMap keyIdentity_;                      // uv = key position at that level, coverage = key region
   std::vector<cv::Point2f> keyPositions_;  // at that level
+  std::vector<cv::Vec3i> triangles_;
+  std::vector<int> nodeProbes_;  // interior nodes measured directly
+  std::vector<std::vector<std::pair<int, int>>> edges_;
   UvWarper warper_;
   UvMap warped_;
   cv::Mat1b current_, currentHighPass_, predicted_;
-  std::vector<cv::Point2f> scaled_, found_;
+  std::vector<cv::Point2f> scaled_, probes_, found_;
+  std::vector<Eigen::Triplet<double>> triplets_;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver_;
   std::vector<uint8_t> status_;
   std::vector<float> error_;
 };

@@ -2,10 +2,17 @@
 // Tracking stage: LK on stored pyramids, the forward-backward flag, and eq. 13-14 repair.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <opencv2/imgproc.hpp>
 
+#include "mesh/mesh.hpp"
+
+#include "tracking/key_anchor.hpp"
+#include "tracking/mesh_stabilizer.hpp"
 #include "tracking/node_repair.hpp"
 #include "tracking/node_tracker.hpp"
+#include "tracking/patch_sampler.hpp"
+#include "tracking/unstable_detector.hpp"
 
 namespace retexture {
 namespace {
@@ -103,6 +110,168 @@ TEST(NodeRepair, IsolatedNodesFollowTheGlobalModel) {
   EXPECT_EQ(NodeRepair::repair(prev, cur, stable, rings), 1);
   EXPECT_NEAR(cur[4].x, 7.0, 1e-3);
   EXPECT_NEAR(cur[4].y, 4.0, 1e-3);
+}
+
+// A 3x3 grid of nodes 20 px apart, 8 triangles, counter-clockwise (y down).
+struct GridMesh {
+  std::vector<cv::Point2f> pos;
+  std::vector<cv::Vec3i> tris;
+  std::vector<std::vector<int>> rings;
+  std::vector<double> areas;
+  GridMesh() {
+    for (int y = 0; y < 3; ++y)
+      for (int x = 0; x < 3; ++x) pos.emplace_back(100 + 20 * x, 100 + 20 * y);
+    for (int y = 0; y < 2; ++y)
+      for (int x = 0; x < 2; ++x) {
+        const int a = y * 3 + x, b = a + 1, c = a + 3, d = a + 4;
+        tris.emplace_back(a, b, c);
+        tris.emplace_back(b, d, c);
+      }
+    rings.resize(pos.size());
+    for (const cv::Vec3i& t : tris)
+      for (int k = 0; k < 3; ++k)
+        for (int j = 0; j < 3; ++j)
+          if (j != k) rings[t[k]].push_back(t[j]);
+    for (auto& r : rings) {
+      std::sort(r.begin(), r.end());
+      r.erase(std::unique(r.begin(), r.end()), r.end());
+    }
+    for (const cv::Vec3i& t : tris) areas.push_back(Mesh::signedArea(pos, t));
+  }
+};
+
+TEST(UnstableDetector, GridIsCounterClockwise) {
+  const GridMesh m;
+  for (double a : m.areas) EXPECT_GT(a, 0.0);
+}
+
+TEST(UnstableDetector, FlippedTriangleFlagsItsNodes) {
+  const GridMesh m;
+  std::vector<cv::Point2f> cur = m.pos;
+  cur[4] = {150, 150};  // the centre node jumps past the corner: its triangles fold
+  UnstableDetector d({});
+  std::vector<uint8_t> flags(cur.size(), kStable);
+  EXPECT_GT(d.orientation(cur, m.tris, m.areas, flags), 0);
+  EXPECT_TRUE(flags[4] & kFlipped);
+  std::vector<uint8_t> none(cur.size(), kStable);
+  EXPECT_EQ(d.orientation(m.pos, m.tris, m.areas, none), 0);
+  EXPECT_TRUE(std::all_of(none.begin(), none.end(), [](uint8_t f) { return f == kStable; }));
+}
+
+TEST(UnstableDetector, OutlierMotionIsFlaggedOthersAreNot) {
+  const GridMesh m;
+  std::vector<cv::Point2f> cur = m.pos;
+  for (auto& p : cur) p += cv::Point2f(3.f, 1.f);
+  cur[4] += cv::Point2f(6.f, 0.f);  // 6 px off its neighbours' median motion
+  UnstableDetector d({});
+  std::vector<uint8_t> flags(cur.size(), kStable);
+  d.relativeMotion(m.pos, cur, m.rings, flags);
+  EXPECT_TRUE(flags[4] & kOddMotion);
+  for (int i : {0, 2, 6, 8}) EXPECT_EQ(flags[i], kStable) << i;
+  // The per-frame bound.
+  DetectorOptions o;
+  o.maxMotion = 2.0;
+  std::vector<uint8_t> bounded(cur.size(), kStable);
+  UnstableDetector(o).relativeMotion(m.pos, cur, m.rings, bounded);
+  EXPECT_TRUE(
+      std::all_of(bounded.begin(), bounded.end(), [](uint8_t f) { return f & kOddMotion; }));
+}
+
+TEST(UnstableDetector, MismatchedPatchIsFlagged) {
+  cv::Mat3b img(200, 200);
+  cv::randu(img, 0, 255);
+  FrameView v;
+  v.format = PixelFormat::BGR;
+  v.width = 200;
+  v.height = 200;
+  v.data[0] = img.data;
+  v.stride[0] = static_cast<int>(img.step[0]);
+  const auto a = PatchSampler::sample(v, {50, 50});
+  const auto same = PatchSampler::sample(v, {50.2f, 49.9f});
+  const auto other = PatchSampler::sample(v, {120, 80});
+  EXPECT_EQ(PatchSampler::difference(a, same), 0.f);
+  EXPECT_GT(PatchSampler::difference(a, other), 30.f);
+  EXPECT_FALSE(PatchSampler::sample(v, {1, 1}).valid);
+  UnstableDetector d({});
+  std::vector<uint8_t> flags(3, kStable);
+  d.matching({PatchSampler::difference(a, same), PatchSampler::difference(a, other), 0.f},
+             {1, 1, 0}, flags);
+  EXPECT_EQ(flags[0], kStable);
+  EXPECT_TRUE(flags[1] & kMismatch);
+  EXPECT_TRUE(flags[2] & kMismatch);  // LK's own failure counts as a mismatch
+}
+
+TEST(MeshStabilizer, RepairsAFoldedNodeAndLeavesNoFlip) {
+  const GridMesh m;
+  cv::Mat3b img(300, 300, cv::Vec3b(90, 90, 90));
+  FrameView v;
+  v.format = PixelFormat::BGR;
+  v.width = 300;
+  v.height = 300;
+  v.data[0] = img.data;
+  v.stride[0] = static_cast<int>(img.step[0]);
+  std::vector<PatchSampler::Patch> patches;
+  PatchSampler::sampleAll(v, m.pos, patches);
+  TrackResult r;
+  r.positions = m.pos;
+  for (auto& p : r.positions) p += cv::Point2f(2.f, -1.f);
+  r.positions[4] = {150, 150};
+  r.good.assign(m.pos.size(), 1);
+  r.fbError.assign(m.pos.size(), 0.f);
+  MeshStabilizer s({});
+  s.setMesh(m.tris, m.rings, m.areas);
+  std::vector<uint8_t> flags;
+  const StabilizeReport rep = s.run(v, m.pos, patches, r, flags);
+  EXPECT_GE(rep.unstable, 1);
+  EXPECT_GE(rep.repaired, 1);
+  EXPECT_NEAR(r.positions[4].x, 122.f, 1e-3);
+  EXPECT_NEAR(r.positions[4].y, 119.f, 1e-3);
+  for (size_t t = 0; t < m.tris.size(); ++t) EXPECT_GT(Mesh::signedArea(r.positions, m.tris[t]), 0);
+}
+
+TEST(KeyAnchor, RemovesAccumulatedDrift) {
+  // The current frame is the key frame shifted by (3.3, 2.1); the tracked nodes drifted and sit
+  // at the right place plus an error of up to a pixel. Anchoring must take the error out.
+  const cv::Mat1b key = texturedImage({320, 240}, 5);
+  cv::Mat1b region(key.size(), uchar(0));
+  region(cv::Rect(60, 50, 201, 141)).setTo(255);
+  std::vector<cv::Point2f> keyPos;
+  std::vector<cv::Vec3i> tris;
+  for (int y = 0; y < 5; ++y)
+    for (int x = 0; x < 6; ++x) keyPos.emplace_back(60 + 40 * x, 50 + 35 * y);
+  for (int y = 0; y < 4; ++y)
+    for (int x = 0; x < 5; ++x) {
+      const int a = y * 6 + x;
+      tris.emplace_back(a, a + 1, a + 6);
+      tris.emplace_back(a + 1, a + 7, a + 6);
+    }
+  const cv::Point2f shift(3.3f, 2.1f);
+  const cv::Mat1b cur = shifted(key, shift);
+  cv::RNG rng(11);
+  std::vector<cv::Point2f> pos = keyPos;
+  for (cv::Point2f& p : pos)
+    p += shift + cv::Point2f(rng.uniform(-0.6f, 0.6f), rng.uniform(-0.6f, 0.6f));
+  for (int level : {0, 1}) {
+    AnchorOptions o;
+    o.level = level;
+    KeyAnchor anchor(o);
+    std::vector<uint8_t> boundary(keyPos.size(), 0);
+    for (int y = 0; y < 5; ++y)
+      for (int x = 0; x < 6; ++x) boundary[y * 6 + x] = x == 0 || y == 0 || x == 5 || y == 4;
+    anchor.setKey(key, region, keyPos, boundary, tris);
+    auto meanError = [&](const std::vector<cv::Point2f>& p) {
+      double sum = 0.0;
+      for (size_t i = 0; i < p.size(); ++i) {
+        const cv::Point2f e = p[i] - (keyPos[i] + shift);
+        sum += std::sqrt(static_cast<double>(e.dot(e)));
+      }
+      return sum / static_cast<double>(p.size());
+    };
+    std::vector<cv::Point2f> refined = pos;
+    // One round per frame in the engine; each is referenced to the key frame, so they converge.
+    for (int round = 0; round < 4; ++round) EXPECT_GT(anchor.refine(cur, refined), 40);
+    EXPECT_LT(meanError(refined), 0.35 * meanError(pos)) << "level " << level;
+  }
 }
 
 }  // namespace
