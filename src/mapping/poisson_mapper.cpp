@@ -17,8 +17,9 @@ namespace retexture {
 namespace {
 
 // Fills map.uv over map.box: region pixels from their displacement, outside pixels from the
-// displacement of the nearest region pixel (so the map is smooth across the outline), then placed.
-void writeMap(const PoissonSystem& system, const cv::Mat2d& displacement, const cv::Mat1b& mask,
+// displacement of the nearest region pixel (so the map is smooth across the outline), then placed:
+// (u, v) = scale R(angle) ((û, v̂) - c) + c + offset, c = the bbox centre in unplaced coordinates.
+void writeMap(const PoissonSystem& system, const PoissonSystem::Rhs& x, const cv::Mat1b& mask,
               const PoissonOptions& options, int margin, UvMap& map) {
   const cv::Rect bbox = system.bbox();
   margin = std::max(0, margin);
@@ -28,19 +29,22 @@ void writeMap(const PoissonSystem& system, const cv::Mat2d& displacement, const 
   map.coverage = mask(map.box) != 0;
   map.uv.create(map.box.size());
 
+  // labels: for every box pixel, the label of its nearest region pixel; nearest: label -> that
+  // pixel's bbox position (DIST_LABEL_PIXEL numbers the region pixels 1..count).
   cv::Mat1i labels;
-  std::vector<cv::Vec2d> nearest;
-  if (cv::countNonZero(map.coverage) < map.box.area()) {
+  std::vector<cv::Point> nearest;
+  const int count = cv::countNonZero(map.coverage);
+  if (count < map.box.area()) {
     cv::Mat1f distance;
     cv::distanceTransform(map.coverage == 0, distance, labels, cv::DIST_L2, cv::DIST_MASK_5,
                           cv::DIST_LABEL_PIXEL);
-    nearest.assign(static_cast<size_t>(map.box.area()) + 1, cv::Vec2d(0.0, 0.0));
-    for (int i = 0; i < map.box.height; ++i) {
+    nearest.assign(static_cast<size_t>(count) + 1, cv::Point(-1, -1));
+    for (int bi = 0; bi < bbox.height; ++bi) {  // region pixels all lie in the bbox
+      const int i = bbox.y + bi - map.box.y;
       const uchar* in = map.coverage.ptr(i);
       const int* label = labels.ptr<int>(i);
-      const cv::Vec2d* d = displacement.ptr<cv::Vec2d>(map.box.y + i - bbox.y);
       for (int j = 0; j < map.box.width; ++j)
-        if (in[j]) nearest[label[j]] = d[map.box.x + j - bbox.x];
+        if (in[j] && label[j] <= count) nearest[label[j]] = {map.box.x + j - bbox.x, bi};
     }
   }
 
@@ -51,11 +55,16 @@ void writeMap(const PoissonSystem& system, const cv::Mat2d& displacement, const 
     const int bi = map.box.y + i - bbox.y;  // row in the bbox; v0 = bi
     const uchar* in = map.coverage.ptr(i);
     const int* label = labels.empty() ? nullptr : labels.ptr<int>(i);
-    const cv::Vec2d* drow = (bi >= 0 && bi < bbox.height) ? displacement.ptr<cv::Vec2d>(bi) : nullptr;
     cv::Vec2f* out = map.uv.ptr<cv::Vec2f>(i);
     for (int j = 0; j < map.box.width; ++j) {
       const int bj = map.box.x + j - bbox.x;  // u0 = bj
-      const cv::Vec2d& d = in[j] ? drow[bj] : nearest[label[j]];
+      cv::Vec2d d;
+      if (in[j]) {
+        d = system.displacementAt(x, bi, bj);
+      } else {
+        const cv::Point q = label[j] <= count ? nearest[label[j]] : cv::Point(-1, -1);
+        d = q.x >= 0 ? system.displacementAt(x, q.y, q.x) : cv::Vec2d(0.0, 0.0);
+      }
       const double du = bj + d[0] - cx, dv = bi + d[1] - cy;
       out[j] = cv::Vec2f(static_cast<float>(sc * du - ss * dv + cx + options.offsetX),
                          static_cast<float>(ss * du + sc * dv + cy + options.offsetY));
@@ -63,10 +72,15 @@ void writeMap(const PoissonSystem& system, const cv::Mat2d& displacement, const 
   }
 }
 
+// v clamped to [0, hi]; NaN (a lost node) goes to 0, so the lookup stays in the box.
+float clampNan(float v, int hi) {
+  return v >= 0.f ? std::min(v, static_cast<float>(hi)) : 0.f;
+}
+
 // Bilinear lookup of the map at a frame position, clamped to the box.
 cv::Point2f sample(const UvMap& map, cv::Point2f p) {
-  const float x = std::clamp(p.x - map.box.x, 0.f, static_cast<float>(map.box.width - 1));
-  const float y = std::clamp(p.y - map.box.y, 0.f, static_cast<float>(map.box.height - 1));
+  const float x = clampNan(p.x - map.box.x, map.box.width - 1);
+  const float y = clampNan(p.y - map.box.y, map.box.height - 1);
   const int x0 = std::min(static_cast<int>(x), std::max(0, map.box.width - 2));
   const int y0 = std::min(static_cast<int>(y), std::max(0, map.box.height - 2));
   const int x1 = std::min(x0 + 1, map.box.width - 1), y1 = std::min(y0 + 1, map.box.height - 1);
@@ -79,8 +93,8 @@ cv::Point2f sample(const UvMap& map, cv::Point2f p) {
 
 }  // namespace
 
-Status PoissonMapper::compute(const cv::Mat1b& luma, const cv::Mat1b& mask, Mesh& mesh,
-                              UvMap& map, SolveReport* report, int margin) const {
+Status PoissonMapper::compute(const cv::Mat1b& luma, const cv::Mat1b& mask, Mesh& mesh, UvMap& map,
+                              SolveReport* report, int margin) const {
   try {
     PoissonSystem system;
     Status s = system.build(luma, mask, mesh, options_);
@@ -94,7 +108,7 @@ Status PoissonMapper::compute(const cv::Mat1b& luma, const cv::Mat1b& mask, Mesh
       if (!s) return s;
     }
     if (report) *report = local;
-    writeMap(system, system.displacement(x), mask, options_, margin, map);
+    writeMap(system, x, mask, options_, margin, map);
     mesh.uvs.resize(mesh.positions.size());
     for (size_t n = 0; n < mesh.positions.size(); ++n) mesh.uvs[n] = sample(map, mesh.positions[n]);
     return Status::success();

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <new>
 #include <string>
 #include <utility>
 #include <vector>
@@ -23,8 +24,8 @@ double excess(double t) {
 }
 
 using Preconditioner = Eigen::DiagonalPreconditioner<double>;
-using Solver = Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper,
-                                        Preconditioner>;
+// Lower: the matrix stores its lower triangle only (see assemble()).
+using Solver = Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower, Preconditioner>;
 
 std::string sizeText(const cv::Size& s) {
   return std::to_string(s.width) + "x" + std::to_string(s.height);
@@ -50,41 +51,32 @@ Status PoissonSystem::build(const cv::Mat1b& luma, const cv::Mat1b& mask, const 
     lut2_[d + 255] = excess(options.k2 * d / 255.0);
   }
 
-  // Backward differences at every bbox pixel; the pixel left of (above) the bbox is read from the
-  // frame, so eq. 7 sees the true gradient on the outline too.
-  region_ = mask(bbox_) != 0;
-  dx_.create(bbox_.size());
-  dy_.create(bbox_.size());
+  luma_ = luma;  // a header: differences are read from the frame when needed
   index_.create(bbox_.size());
-  fixed_ = cv::Mat2d(bbox_.size(), cv::Vec2d(0.0, 0.0));
+  const cv::Mat1b region = mask(bbox_);
   for (int i = 0; i < bbox_.height; ++i) {
-    const int y = bbox_.y + i;
-    const uchar* row = luma.ptr(y);
-    const uchar* above = luma.ptr(y > 0 ? y - 1 : y);
-    const uchar* in = region_.ptr(i);
-    short* dx = dx_.ptr<short>(i);
-    short* dy = dy_.ptr<short>(i);
+    const uchar* in = region.ptr(i);
     int* index = index_.ptr<int>(i);
-    for (int j = 0; j < bbox_.width; ++j) {
-      const int x = bbox_.x + j;
-      dx[j] = static_cast<short>(row[x] - row[x > 0 ? x - 1 : x]);
-      dy[j] = static_cast<short>(row[x] - above[x]);
-      index[j] = in[j] ? 0 : kOutside;
-    }
+    for (int j = 0; j < bbox_.width; ++j) index[j] = in[j] ? 0 : kOutside;
   }
 
   if (options.boundary == PoissonBoundary::MeshEdges) {
     Status s = markMeshEdges(mesh);
     if (!s) return s;
   }
-  anchorFreeParts();
+  anchorFreeParts(region);
   assemble();
   return Status::success();
 }
 
-void PoissonSystem::fix(int i, int j) {
-  index_(i, j) = kFixed;
-  fixed_(i, j) = cv::Vec2d(lut1_[dx_(i, j) + 255], lut1_[dy_(i, j) + 255]);  // eq. 7
+cv::Vec2d PoissonSystem::fixedValue(int i, int j) const {
+  // eq. 7 with the backward differences read from the frame (the left / upper neighbour may lie
+  // outside the region); 0 on the frame's first column / row.
+  const int x = bbox_.x + j, y = bbox_.y + i;
+  const uchar* row = luma_.ptr(y);
+  const int dx = x > 0 ? row[x] - row[x - 1] : 0;
+  const int dy = y > 0 ? row[x] - luma_(y - 1, x) : 0;
+  return {lut1_[dx + 255], lut1_[dy + 255]};
 }
 
 Status PoissonSystem::markMeshEdges(const Mesh& mesh) {
@@ -103,26 +95,39 @@ Status PoissonSystem::markMeshEdges(const Mesh& mesh) {
   std::sort(edges.begin(), edges.end());
   edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
 
-  const cv::Point origin = bbox_.tl();
+  // Unclipped and left to right, so that the pixels of an edge do not depend on the bbox or on the
+  // edge's direction (the same pixels cv::line draws). Only edges that leave the frame far (a
+  // lost node) are clipped to the bbox, so that they cannot cost millions of steps.
+  const cv::Rect sane(-bbox_.x - luma_.cols, -bbox_.y - luma_.rows, 3 * luma_.cols, 3 * luma_.rows);
+  auto toBbox = [&](const cv::Point2f& p, cv::Point& q) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) return false;
+    const double x = std::clamp(p.x - bbox_.x, -1e7f, 1e7f),
+                 y = std::clamp(p.y - bbox_.y, -1e7f, 1e7f);
+    q = cv::Point(cvRound(x), cvRound(y));
+    return true;
+  };
   for (const auto& [a, b] : edges) {
-    const cv::Point2f& pa = mesh.positions[a];
-    const cv::Point2f& pb = mesh.positions[b];
-    cv::LineIterator it(bbox_.size(), cv::Point(cvRound(pa.x), cvRound(pa.y)) - origin,
-                        cv::Point(cvRound(pb.x), cvRound(pb.y)) - origin, 8);
+    cv::Point pa, pb;
+    if (!toBbox(mesh.positions[a], pa) || !toBbox(mesh.positions[b], pb)) continue;
+    cv::LineIterator it = sane.contains(pa) && sane.contains(pb)
+                              ? cv::LineIterator(pa, pb, 8, true)
+                              : cv::LineIterator(bbox_.size(), pa, pb, 8, true);
     for (int n = 0; n < it.count; ++n, ++it) {
       const cv::Point p = it.pos();
-      if (index_(p.y, p.x) != kOutside) fix(p.y, p.x);
+      if (p.x >= 0 && p.y >= 0 && p.x < bbox_.width && p.y < bbox_.height &&
+          index_(p.y, p.x) != kOutside)
+        index_(p.y, p.x) = kFixed;
     }
   }
   return Status::success();
 }
 
-void PoissonSystem::anchorFreeParts() {
+void PoissonSystem::anchorFreeParts(const cv::Mat1b& region) {
   // A 4-connected part of the region without a Dirichlet pixel would make L singular; pin the
   // pixel nearest its centroid (the whole region's single anchor in Free mode).
   cv::Mat1i labels;
   cv::Mat stats, centroids;
-  const int parts = cv::connectedComponentsWithStats(region_, labels, stats, centroids, 4, CV_32S);
+  const int parts = cv::connectedComponentsWithStats(region, labels, stats, centroids, 4, CV_32S);
   std::vector<uchar> pinned(parts, 0);
   std::vector<double> best(parts, std::numeric_limits<double>::infinity());
   std::vector<cv::Point> where(parts);
@@ -145,7 +150,7 @@ void PoissonSystem::anchorFreeParts() {
     }
   }
   for (int l = 1; l < parts; ++l)
-    if (!pinned[l]) fix(where[l].y, where[l].x);
+    if (!pinned[l]) index_(where[l].y, where[l].x) = kFixed;
 }
 
 void PoissonSystem::assemble() {
@@ -155,96 +160,123 @@ void PoissonSystem::assemble() {
     for (int j = 0; j < bbox_.width; ++j)
       if (index[j] >= 0) index[j] = n++;
   }
-  rhs_.setZero(n, 2);
+  rhs_.resize(n, 2);
   matrix_.resize(n, n);
-  matrix_.reserve(5 * static_cast<Eigen::Index>(n));
+  matrix_.resizeNonZeros(3 * static_cast<Eigen::Index>(n));
+  int* outer = matrix_.outerIndexPtr();
+  int* inner = matrix_.innerIndexPtr();
+  double* value = matrix_.valuePtr();
+  int nnz = 0;
+  absNorm2_[0] = absNorm2_[1] = 0.0;
 
+  // Only the lower triangle is stored: without OpenMP, Eigen's symmetric product reads it once per
+  // CG iteration, which beats the full matrix (half the memory traffic and first-touch pages).
+  // Unknowns are numbered in scan order, so column k holds k < right < down, written in order
+  // directly, with no triplet sort.
   const int w = bbox_.width, h = bbox_.height;
-  // Unknowns are numbered in scan order, so up < left < self < right < down: every column can be
-  // written in order with the low-level insertBack, with no triplet sort.
   for (int i = 0; i < h; ++i) {
     const int* index = index_.ptr<int>(i);
     const int* up = i > 0 ? index_.ptr<int>(i - 1) : nullptr;
     const int* down = i + 1 < h ? index_.ptr<int>(i + 1) : nullptr;
-    const short* dx = dx_.ptr<short>(i);
-    const short* dy = dy_.ptr<short>(i);
-    const short* dyDown = down ? dy_.ptr<short>(i + 1) : nullptr;
+    // Frame rows, shifted so that [j] is bbox column j; the row above exists wherever up does.
+    const int y = bbox_.y + i;
+    const uchar* row = luma_.ptr(y) + bbox_.x;
+    const uchar* rowUp = luma_.ptr(y > 0 ? y - 1 : y) + bbox_.x;
+    const uchar* rowDown = down ? luma_.ptr(y + 1) + bbox_.x : nullptr;
     for (int j = 0; j < w; ++j) {
       const int k = index[j];
       if (k < 0) continue;
-      double bu = 0.0, bv = 0.0;
+      // b in displacement form; flat = (L u0)_p, what the u0 / v0 layout adds to it in the û / v̂
+      // form (b_û = b + L u0).
+      double bu = 0.0, bv = 0.0, flatU = 0.0, flatV = 0.0;
       int degree = 0;
-      // Adds the neighbour q's coupling; sign +1 for an edge into this pixel, -1 out of it.
-      auto neighbour = [&](int q, int qi, int qj, double tu, double tv, double sign) {
+      outer[k] = nnz;
+      // One neighbour q at bbox (qi, qj), i.e. flat layout (u0, v0) = (qj, qi): sign +1 for the
+      // edge q -> p, -1 for p -> q; d = the edge's luma step; tu / tv = the du / dv tables.
+      auto couple = [&](int q, int qi, int qj, int d, const double* tu, const double* tv,
+                        double sign) {
         if (q == kOutside) return;
         ++degree;
-        bu += sign * tu;
-        bv += sign * tv;
+        bu += sign * tu[d + 255];
+        bv += sign * tv[d + 255];
         if (q == kFixed) {
-          const cv::Vec2d& f = fixed_(qi, qj);
+          const cv::Vec2d f = fixedValue(qi, qj);
           bu += f[0];
           bv += f[1];
+        } else {
+          flatU -= qj;
+          flatV -= qi;
+          if (q > k) {
+            inner[nnz] = q;
+            value[nnz++] = -1.0;
+          }
         }
       };
-      if (up) neighbour(up[j], i - 1, j, lut2_[dy[j] + 255], lut1_[dy[j] + 255], 1.0);
-      if (j > 0) neighbour(index[j - 1], i, j - 1, lut1_[dx[j] + 255], lut2_[dx[j] + 255], 1.0);
-      if (j + 1 < w)
-        neighbour(index[j + 1], i, j + 1, lut1_[dx[j + 1] + 255], lut2_[dx[j + 1] + 255], -1.0);
-      if (down)
-        neighbour(down[j], i + 1, j, lut2_[dyDown[j] + 255], lut1_[dyDown[j] + 255], -1.0);
-      matrix_.startVec(k);
-      if (up && up[j] >= 0) matrix_.insertBack(up[j], k) = -1.0;
-      if (j > 0 && index[j - 1] >= 0) matrix_.insertBack(index[j - 1], k) = -1.0;
-      matrix_.insertBack(k, k) = degree;
-      if (j + 1 < w && index[j + 1] >= 0) matrix_.insertBack(index[j + 1], k) = -1.0;
-      if (down && down[j] >= 0) matrix_.insertBack(down[j], k) = -1.0;
+      // Horizontal edges carry (k1, k2) of I_x, vertical ones (k2, k1) of I_y (eq. 2-5).
+      const int diagonal = nnz++;
+      if (up) couple(up[j], i - 1, j, row[j] - rowUp[j], lut2_, lut1_, 1.0);
+      if (j > 0) couple(index[j - 1], i, j - 1, row[j] - row[j - 1], lut1_, lut2_, 1.0);
+      if (j + 1 < w) couple(index[j + 1], i, j + 1, row[j + 1] - row[j], lut1_, lut2_, -1.0);
+      if (down) couple(down[j], i + 1, j, rowDown[j] - row[j], lut2_, lut1_, -1.0);
+      inner[diagonal] = k;
+      value[diagonal] = degree;
+      flatU += degree * j;
+      flatV += degree * i;
       rhs_(k, 0) = bu;
       rhs_(k, 1) = bv;
+      absNorm2_[0] += (bu + flatU) * (bu + flatU);
+      absNorm2_[1] += (bv + flatV) * (bv + flatV);
     }
   }
-  matrix_.finalize();
+  outer[n] = nnz;
+  matrix_.resizeNonZeros(nnz);
 }
 
-// CG on both displacement columns with one analysed matrix; the initial guess 0 is û = u0.
+// CG on the du and dv columns, one per core (the matrix is shared read-only; the diagonal
+// preconditioner is O(n) to set up, so each column analyses its own); initial guess 0, i.e. û = u0.
 Status PoissonSystem::solve(const PoissonOptions& options, Rhs& x, SolveReport& report) const {
-  const Eigen::SparseMatrix<double>& a = matrix_;
-  Solver cg;
-  cg.setTolerance(options.tolerance);
-  cg.setMaxIterations(std::max(1, options.maxIterations));
-  cg.compute(a);
-  if (cg.info() != Eigen::Success)
-    return Status::error("Poisson mapping: the preconditioner could not be computed");
   x.setZero(unknowns(), 2);
-  for (int c = 0; c < 2; ++c) {
-    const Eigen::VectorXd b = rhs_.col(c);
-    Eigen::VectorXd xc = cg.solveWithGuess(b, Eigen::VectorXd::Zero(b.size()));
-    report.iterations = std::max(report.iterations, static_cast<int>(cg.iterations()));
-    if (cg.info() != Eigen::Success)
-      return Status::error("Poisson mapping: conjugate gradients did not converge in " +
-                           std::to_string(cg.iterations()) + " iterations (residual " +
-                           std::to_string(cg.error()) + ", tolerance " +
-                           std::to_string(options.tolerance) + ")");
-    const double bn = b.norm();
-    if (bn > 0.0) report.residual = std::max(report.residual, (a * xc - b).norm() / bn);
-    x.col(c) = xc;
-  }
-  return Status::success();
-}
-
-cv::Mat2d PoissonSystem::displacement(const Rhs& x) const {
-  cv::Mat2d out(bbox_.size(), cv::Vec2d(0.0, 0.0));
-  for (int i = 0; i < bbox_.height; ++i) {
-    const int* index = index_.ptr<int>(i);
-    cv::Vec2d* row = out.ptr<cv::Vec2d>(i);
-    const cv::Vec2d* fixed = fixed_.ptr<cv::Vec2d>(i);
-    for (int j = 0; j < bbox_.width; ++j) {
-      if (index[j] >= 0)
-        row[j] = cv::Vec2d(x(index[j], 0), x(index[j], 1));
-      else if (index[j] == kFixed)
-        row[j] = fixed[j];
+  struct Column {
+    int iterations = 0;
+    double residual = 0.0;
+    bool converged = true;
+    bool outOfMemory = false;
+  } column[2];
+  cv::parallel_for_(cv::Range(0, 2), [&](const cv::Range& range) {
+    for (int c = range.start; c < range.end; ++c) {
+      Column& out = column[c];
+      try {
+        const double bn = rhs_.col(c).norm();
+        if (bn == 0.0) continue;  // flat image: d = 0 exactly
+        Solver cg;
+        cg.setMaxIterations(std::max(1, options.maxIterations));
+        // Eigen stops at |r| <= tol |b| of the system it is given; scale so that it stops at the
+        // relative residual of the û system, options.tolerance * |b_û|.
+        const double bAbs = absNorm2_[c] > 0.0 ? std::sqrt(absNorm2_[c]) : bn;
+        cg.setTolerance(options.tolerance * bAbs / bn);
+        cg.compute(matrix_);
+        x.col(c) = cg.solveWithGuess(rhs_.col(c), Eigen::VectorXd::Zero(rhs_.rows()));
+        out.iterations = static_cast<int>(cg.iterations());
+        out.converged = cg.info() == Eigen::Success;
+        out.residual =
+            (matrix_.selfadjointView<Eigen::Lower>() * x.col(c) - rhs_.col(c)).norm() / bAbs;
+      } catch (const std::bad_alloc&) {
+        out.outOfMemory = true;
+      }
     }
+  });
+  for (const Column& c : column) {
+    if (c.outOfMemory) throw std::bad_alloc();
+    report.iterations = std::max(report.iterations, c.iterations);
+    report.residual = std::max(report.residual, c.residual);
   }
-  return out;
+  for (const Column& c : column)
+    if (!c.converged)
+      return Status::error("Poisson mapping: conjugate gradients did not converge in " +
+                           std::to_string(c.iterations) + " iterations (relative residual " +
+                           std::to_string(c.residual) + ", tolerance " +
+                           std::to_string(options.tolerance) + ")");
+  return Status::success();
 }
 
 }  // namespace retexture

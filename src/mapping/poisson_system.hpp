@@ -13,10 +13,11 @@
 namespace retexture {
 
 // The unknowns are displacements d = (û - u0, v̂ - v0) from the flat layout u0 = x - x_min,
-// v0 = y - y_min, one per region pixel that is not fixed. Working with displacements is the same
-// system as the one in û, v̂ (the flat layout is subtracted on both sides), but its right-hand side
-// holds only the image-induced part, so the relative tolerance measures what matters and a flat
-// image gives b = 0 and d = 0 exactly. A zero initial guess is the initial guess û = u0.
+// v0 = y - y_min, one per region pixel that is not fixed. This is the system in û, v̂ with the
+// flat layout subtracted on both sides (L û = b_û  <=>  L d = b_û - L u0 = b), so CG from d = 0 is
+// CG from û = u0; the subtraction is done exactly in the assembly instead of in floating point on
+// coordinates of hundreds of px, and a flat image gives b = 0 and d = 0 exactly. The tolerance is
+// the relative residual of the û system, |L û - b_û| / |b_û| = |L d - b| / |b_û|.
 //
 // Per 4-neighbour edge q -> p between region pixels (p is the right / lower one) the target of
 // d_p - d_q is the eq. 2-5 offset minus the flat step of u0 (v0):
@@ -41,36 +42,43 @@ class PoissonSystem {
   Status build(const cv::Mat1b& luma, const cv::Mat1b& mask, const Mesh& mesh,
                const PoissonOptions& options);
 
-  const cv::Rect& bbox() const { return bbox_; }  // the region's bounding box, frame px
+  const cv::Rect& bbox() const { return bbox_; }     // the region's bounding box, frame px
   const cv::Mat1i& index() const { return index_; }  // bbox-sized: unknown index or kOutside/kFixed
-  const Eigen::SparseMatrix<double>& matrix() const { return matrix_; }  // L, full (both halves)
-  const Rhs& rhs() const { return rhs_; }                                // b: du, dv columns
+  // L, symmetric: only its lower triangle is stored (use selfadjointView<Eigen::Lower>()).
+  const Eigen::SparseMatrix<double>& matrix() const { return matrix_; }
+  const Rhs& rhs() const { return rhs_; }  // b: du, dv columns
   int unknowns() const { return static_cast<int>(rhs_.rows()); }
 
   // Conjugate gradients on both columns of b (initial guess 0, i.e. û = u0), with the options'
   // tolerance and iteration limit; an error if either column does not converge. Fills report's
-  // iterations (max) and residual (max |L x - b| / |b|, computed after the solve).
+  // iterations (max) and residual (max |L x - b| / |b_û|, computed after the solve). Throws only
+  // std::bad_alloc.
   Status solve(const PoissonOptions& options, Rhs& x, SolveReport& report) const;
 
-  // The displacement field over the bbox: fixed values, the solution x (unknowns x 2) at the
-  // unknowns, 0 outside the region.
-  cv::Mat2d displacement(const Rhs& x) const;
+  // The displacement (du, dv) of bbox pixel (row i, column j) given the solution x (unknowns x 2):
+  // x at an unknown, eq. 7 at a fixed pixel, 0 outside the region.
+  cv::Vec2d displacementAt(const Rhs& x, int i, int j) const {
+    const int k = index_(i, j);
+    if (k >= 0) return {x(k, 0), x(k, 1)};
+    return k == kFixed ? fixedValue(i, j) : cv::Vec2d(0.0, 0.0);
+  }
+
+  // The eq. 7 displacement of bbox pixel (row i, column j).
+  cv::Vec2d fixedValue(int i, int j) const;
 
  private:
   Status markMeshEdges(const Mesh& mesh);
-  void fix(int i, int j);  // makes bbox pixel (i, j) a Dirichlet pixel with its eq. 7 value
-  void anchorFreeParts();
+  void anchorFreeParts(const cv::Mat1b& region);
   void assemble();
 
   cv::Rect bbox_;
-  cv::Mat1b region_;     // bbox-sized copy of mask != 0
-  cv::Mat1s dx_, dy_;    // bbox-sized backward luma differences (0 at the image's first column/row)
+  cv::Mat1b luma_;  // the frame (a header); differences are read from it, not stored
   cv::Mat1i index_;
-  cv::Mat2d fixed_;      // bbox-sized eq. 7 displacement (valid where index_ == kFixed)
-  double lut1_[511];     // sqrt(1 + (k1 d / 255)^2) - 1 for d = -255..255
-  double lut2_[511];     // same with k2
+  double lut1_[511];  // sqrt(1 + (k1 d / 255)^2) - 1 for d = -255..255
+  double lut2_[511];  // same with k2
   Eigen::SparseMatrix<double> matrix_;
   Rhs rhs_;
+  double absNorm2_[2] = {0.0, 0.0};  // |b|^2 of the û and v̂ forms (what the tolerance refers to)
 };
 
 }  // namespace retexture
