@@ -317,6 +317,42 @@ TEST(Compositor, PartialCoverageFollowsEquation12) {
   }
 }
 
+TEST(Compositor, BoxReachingOutsideTheFrameIsClipped) {
+  for (const PixelFormat f : {PixelFormat::BGRA, PixelFormat::I420}) {
+    SCOPED_TRACE(toString(f));
+    OwnedFrame frame(f, 21, 11, 4);
+    const OwnedFrame before = frame;
+    Texture texture;
+    ASSERT_TRUE(texture.fromBgr(cv::Mat3b(4, 4, cv::Vec3b(30, 160, 90))).ok());
+    const UvMap map = blockMap({-5, -3, 40, 20}, {{-5, -3, 40, 20}});
+    FrameView view = frame.view();
+    Compositor().composite(map, texture, TextureWrap::Repeat, 1.0, view);
+    const cv::Vec3b& yuv = texture.yuv(YuvMatrix::Bt601, true)(0, 0);
+    for (int y = 0; y < 11; ++y)
+      for (int x = 0; x < 21; ++x) {
+        const uint8_t* p = &frame.planes[0][frame.pixel(x, y)];
+        if (f == PixelFormat::BGRA) {
+          ASSERT_EQ(cv::Vec3b(p[0], p[1], p[2]), cv::Vec3b(30, 160, 90)) << x << "," << y;
+          ASSERT_EQ(p[3], before.planes[0][frame.pixel(x, y) + 3]);
+        } else {
+          ASSERT_EQ(p[0], yuv[0]) << x << "," << y;
+        }
+      }
+    if (f == PixelFormat::I420)
+      for (int c = 0; c < 2; ++c)
+        for (int cy = 0; cy < 6; ++cy)
+          for (int cx = 0; cx < 11; ++cx) {
+            const auto [plane, o] = frame.chroma(cx, cy, c);
+            ASSERT_EQ(frame.planes[plane][o], yuv[1 + c]) << cx << "," << cy;
+          }
+    // Row padding stays as it was.
+    for (int y = 0; y < 11; ++y)
+      for (int o = 21 * bytesPerPixel(f); o < frame.strides[0]; ++o)
+        ASSERT_EQ(frame.planes[0][y * frame.strides[0] + o],
+                  before.planes[0][y * frame.strides[0] + o]);
+  }
+}
+
 // One row of pixels with given u (v = 1.0) on a 4 x 3 texture of distinct colours.
 std::vector<cv::Vec3b> sampleRow(const std::vector<float>& us, TextureWrap wrap,
                                  const cv::Mat3b& tex) {
