@@ -173,13 +173,24 @@ inline int rgbLuma(int r, int g, int b) {  // BT.601, full range
                  static_cast<float>(b) * 0.114f);
 }
 
-// One RGB-family pixel: RGB_t + (1 - m) * (Yi - Yt), clamped, blended by a.
+// One RGB-family pixel: RGB_t + (1 - m) * (Yi - Yt), blended by a. Where that leaves the RGB
+// gamut, the texture's chroma is scaled down instead of clipping the channels, so that the luma
+// (and hence the shading) stays exact: the result is Y' + s * (RGB_t - Yt) with s <= 1.
 inline void blendRgbPixel(uint8_t* p, int offB, int offR, const uint8_t* t, float a, float im) {
   const int b = p[offB], g = p[1], r = p[offR];
-  const int d = cvRound(static_cast<float>(rgbLuma(r, g, b) - t[3]) * im);
-  p[offB] = blendScalar(b, clampByte(t[0] + d), a);
-  p[1] = blendScalar(g, clampByte(t[1] + d), a);
-  p[offR] = blendScalar(r, clampByte(t[2] + d), a);
+  const float yt = static_cast<float>(t[3]);
+  const float y =
+      std::min(255.f, std::max(0.f, yt + static_cast<float>(rgbLuma(r, g, b) - t[3]) * im));
+  float scale = 1.f;
+  float delta[3];
+  for (int c = 0; c < 3; ++c) {
+    delta[c] = static_cast<float>(t[c]) - yt;
+    if (delta[c] > 0.f) scale = std::min(scale, (255.f - y) / delta[c]);
+    if (delta[c] < 0.f) scale = std::min(scale, y / -delta[c]);
+  }
+  p[offB] = blendScalar(b, clampByte(cvRound(y + scale * delta[0])), a);
+  p[1] = blendScalar(g, clampByte(cvRound(y + scale * delta[1])), a);
+  p[offR] = blendScalar(r, clampByte(cvRound(y + scale * delta[2])), a);
 }
 
 #if CV_SIMD128
@@ -246,16 +257,25 @@ inline void blendRgb16(uint8_t* p, int bpp, bool rgbOrder, const uint8_t* t, con
   const F16 B = toFloat(rgbOrder ? c2 : c0), G = toFloat(c1), R = toFloat(rgbOrder ? c0 : c2);
   const F16 TB = toFloat(tb), TG = toFloat(tg), TR = toFloat(tr), TY = toFloat(ty);
   v_int32x4 ob[4], og[4], orr[4];
+  const v_float32x4 zero = cv::v_setzero_f32(), full = cv::v_setall_f32(255.f),
+                    tiny = cv::v_setall_f32(1e-6f), one = cv::v_setall_f32(1.f);
   for (int j = 0; j < 4; ++j) {
     const v_float32x4 yi = cv::v_cvt_f32(cv::v_round(R.v[j] * cv::v_setall_f32(0.299f) +
                                                      G.v[j] * cv::v_setall_f32(0.587f) +
                                                      B.v[j] * cv::v_setall_f32(0.114f)));
-    const v_int32x4 d = cv::v_round((yi - TY.v[j]) * cv::v_setall_f32(im));
-    auto one = [&](const F16& I, const F16& T) {
-      const v_float32x4 target = cv::v_cvt_f32(clampInt(cv::v_round(T.v[j]) + d));
+    // Same as blendRgbPixel: target luma, then the largest chroma scale that stays in gamut.
+    const v_float32x4 y =
+        cv::v_min(full, cv::v_max(zero, TY.v[j] + (yi - TY.v[j]) * cv::v_setall_f32(im)));
+    const v_float32x4 db = TB.v[j] - TY.v[j], dg = TG.v[j] - TY.v[j], dr = TR.v[j] - TY.v[j];
+    auto bound = [&](const v_float32x4& d) {
+      return cv::v_select(d > zero, full - y, y) / (cv::v_abs(d) + tiny);
+    };
+    const v_float32x4 sc = cv::v_min(one, cv::v_min(bound(db), cv::v_min(bound(dg), bound(dr))));
+    auto blendOne = [&](const F16& I, const v_float32x4& d) {
+      const v_float32x4 target = cv::v_cvt_f32(clampInt(cv::v_round(y + sc * d)));
       return cv::v_round(I.v[j] + (target - I.v[j]) * a.v[j]);
     };
-    ob[j] = one(B, TB), og[j] = one(G, TG), orr[j] = one(R, TR);
+    ob[j] = blendOne(B, db), og[j] = blendOne(G, dg), orr[j] = blendOne(R, dr);
   }
   const v_uint8x16 nb = toBytes(ob[0], ob[1], ob[2], ob[3]);
   const v_uint8x16 ng = toBytes(og[0], og[1], og[2], og[3]);
