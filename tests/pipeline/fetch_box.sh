@@ -4,7 +4,7 @@
 # CACHE_DIR if the package is not installed. Exit 77 (CTest's skip) when it cannot be had.
 # Usage: fetch_box.sh CACHE_DIR
 set -euo pipefail
-cache=$1
+cache=$(realpath -m "$1")
 mkdir -p "$cache"
 out="$cache/box.mp4"
 if [ -s "$out" ]; then echo "$out"; exit 0; fi
@@ -19,11 +19,14 @@ skip() { echo "SKIP: $*" >&2; exit 77; }
 command -v apt-get >/dev/null || skip "no apt-get to download opencv-doc"
 command -v dpkg-deb >/dev/null || skip "no dpkg-deb to unpack opencv-doc"
 cd "$cache"
-deb=$(ls opencv-doc_*.deb 2>/dev/null | head -n 1 || true)
-if [ -z "$deb" ]; then
+debs=(opencv-doc_*.deb)
+deb=${debs[0]}
+if [ ! -f "$deb" ]; then
   echo "downloading opencv-doc (~95 MB) into $cache" >&2
   timeout 900 apt-get download opencv-doc >&2 || skip "apt-get download opencv-doc failed (no network or package lists?)"
-  deb=$(ls opencv-doc_*.deb | head -n 1)
+  debs=(opencv-doc_*.deb)
+  deb=${debs[0]}
+  [ -f "$deb" ] || skip "apt-get download left no opencv-doc_*.deb in $cache"
 fi
 member=$(dpkg-deb -c "$deb" | awk '{print $NF}' | grep '/box\.mp4\.gz$' | head -n 1 || true)
 [ -n "$member" ] || skip "$deb has no box.mp4.gz"

@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # Shared helpers for the pipeline tests (sourced): checks, frame counting, stats parsing.
+# shellcheck shell=bash
 
 fail() {
   echo "FAIL: $*" >&2
