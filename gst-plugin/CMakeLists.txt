@@ -10,6 +10,4 @@ target_compile_definitions(gstretexture PRIVATE
   GST_LICENSE="GPL"
   GST_PACKAGE_NAME="retexture"
   GST_PACKAGE_ORIGIN="https://example.invalid/retexture")
-# The default build RPATH finds libretexture.so in the build tree; installed, both live in libdir.
-set_target_properties(gstretexture PROPERTIES INSTALL_RPATH "${CMAKE_INSTALL_FULL_LIBDIR}")
-install(TARGETS gstretexture LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/gstreamer-1.0)
+# The default build RPATH finds libretexture.so in the build tree; cmake/Install.cmake installs it.
