@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// MeshBuilder: outline samples, Canny nodes and fill nodes, Delaunay-triangulated inside the
-// region.
+// MeshBuilder: outline, Canny and fill nodes, Delaunay-triangulated inside the region.
 #include "mesh/mesh_builder.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
+#include <unordered_map>
 #include <unordered_set>
 
 #include "region/region_mask.hpp"
@@ -46,20 +46,28 @@ class SpatialHash {
   std::vector<std::vector<cv::Point>> cells_;
 };
 
-// Nodes at integer pixel centres of the (padded) crop; at most one node per pixel.
+// Nodes at integer pixel centres of the (padded) crop; at most one node per pixel. Outline
+// nodes remember their index along the outline, so it can be walked in order.
 struct Nodes {
-  Nodes(cv::Size size, int cell) : index(size, -1), hash(size, cell) {}
-  bool add(cv::Point p, bool onOutline) {
-    if (index(p) >= 0) return false;
-    index(p) = static_cast<int>(points.size());
+  Nodes(cv::Size size, int cell) : hash(size, cell) {}
+  bool add(cv::Point p, int outlineIndex = -1) {
+    if (!lookup.emplace(key(p), static_cast<int>(points.size())).second) return false;
     points.push_back(p);
-    boundary.push_back(onOutline ? 1 : 0);
+    along.push_back(outlineIndex);
     hash.insert(p);
     return true;
   }
+  bool onOutline(int node) const { return along[node] >= 0; }
+  int find(cv::Point p) const {
+    const auto it = lookup.find(key(p));
+    return it == lookup.end() ? -1 : it->second;
+  }
+  static int64_t key(cv::Point p) {
+    return (static_cast<int64_t>(p.y) << 32) | static_cast<uint32_t>(p.x);
+  }
   std::vector<cv::Point> points;
-  std::vector<uint8_t> boundary;
-  cv::Mat1i index;
+  std::vector<int> along;                   // index into Outline::points, -1 for interior nodes
+  std::unordered_map<int64_t, int> lookup;  // pixel -> node; sparse, nodes are few
   SpatialHash hash;
 };
 
@@ -100,19 +108,42 @@ void rasterize(cv::Point a, cv::Point b, cv::Point c, cv::Size size, F&& f) {
   }
 }
 
-std::vector<cv::Point> outerContour(const cv::Mat1b& mask) {
-  std::vector<std::vector<cv::Point>> contours;
-  cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
-  size_t best = 0;
-  for (size_t i = 1; i < contours.size(); ++i) {
-    if (contours[i].size() > contours[best].size()) best = i;
+// The region's outline: its outer contour, then the contours of its holes, end to end.
+struct Outline {
+  std::vector<cv::Point> points;
+  std::vector<int> start = {0};  // loop k is points[start[k], start[k + 1])
+  bool several = false;          // the mask had more than one component
+
+  int loops() const { return static_cast<int>(start.size()) - 1; }
+  int loopOf(int i) const {
+    return static_cast<int>(std::upper_bound(start.begin(), start.end(), i) - start.begin()) - 1;
   }
-  return contours.empty() ? std::vector<cv::Point>() : contours[best];
+};
+
+Outline findOutline(const cv::Mat1b& mask) {
+  std::vector<std::vector<cv::Point>> contours;
+  std::vector<cv::Vec4i> hierarchy;
+  cv::findContours(mask, contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_NONE);
+  Outline outline;
+  int outer = -1;
+  for (int i = 0; i < static_cast<int>(contours.size()); ++i) {
+    if (hierarchy[i][3] >= 0) continue;  // a hole
+    outline.several = outer >= 0;
+    if (outer < 0 || contours[i].size() > contours[outer].size()) outer = i;
+  }
+  if (outer < 0) return outline;
+  auto append = [&](int i) {
+    outline.points.insert(outline.points.end(), contours[i].begin(), contours[i].end());
+    outline.start.push_back(static_cast<int>(outline.points.size()));
+  };
+  append(outer);
+  for (int hole = hierarchy[outer][2]; hole >= 0; hole = hierarchy[hole][0]) append(hole);
+  return outline;
 }
 
 // Outline nodes: Douglas-Peucker vertices (keep corners, within 1 px of the outline) plus
 // evenly spaced samples between them, about `spacing` px of arc length apart.
-void addBoundaryNodes(const std::vector<cv::Point>& contour, int spacing, Nodes& nodes) {
+void addLoopNodes(const std::vector<cv::Point>& contour, int base, int spacing, Nodes& nodes) {
   const size_t n = contour.size();
   std::vector<cv::Point> corners;
   cv::approxPolyDP(contour, corners, 1.0, true);
@@ -132,22 +163,30 @@ void addBoundaryNodes(const std::vector<cv::Point>& contour, int spacing, Nodes&
     const cv::Point d = contour[(i + 1) % n] - contour[i];
     arc[i + 1] = arc[i] + std::sqrt(static_cast<double>(d.x * d.x + d.y * d.y));
   }
+  auto at = [&](size_t m) { return m <= n ? arc[m] : arc[n] + arc[m - n]; };  // m < 2n
   for (size_t j = 0; j < anchors.size(); ++j) {
     const size_t from = anchors[j];
     const size_t to = j + 1 < anchors.size() ? anchors[j + 1] : anchors[0] + n;
     const double start = arc[from];
-    const double length = (to <= n ? arc[to] : arc[n] + arc[to - n]) - start;
-    nodes.add(contour[from], true);
+    const double length = at(to) - start;
+    nodes.add(contour[from], base + static_cast<int>(from));
     const int pieces = std::max(1, static_cast<int>(std::lround(length / spacing)));
     size_t i = from;
     for (int k = 1; k < pieces; ++k) {
       const double target = start + length * k / pieces;
-      auto at = [&](size_t m) { return m <= n ? arc[m] : arc[n] + arc[m - n]; };
       while (i + 1 < to && at(i + 1) <= target) ++i;
       const size_t pick = (i + 1 < to && at(i + 1) - target < target - at(i)) ? i + 1 : i;
-      nodes.add(contour[pick % n], true);
+      nodes.add(contour[pick % n], base + static_cast<int>(pick % n));
     }
   }
+}
+
+// |gx| + |gy| of the 3x3 Sobel at an interior pixel (only needed at a few edge pixels).
+int sobelMagnitude(const cv::Mat1b& luma, int x, int y) {
+  const uint8_t *up = luma[y - 1] + x, *mid = luma[y] + x, *down = luma[y + 1] + x;
+  const int gx = (up[1] + 2 * mid[1] + down[1]) - (up[-1] + 2 * mid[-1] + down[-1]);
+  const int gy = (down[-1] + 2 * down[0] + down[1]) - (up[-1] + 2 * up[0] + up[1]);
+  return std::abs(gx) + std::abs(gy);
 }
 
 // Canny nodes: edge pixels at least spacing/2 inside the outline, strongest gradient first,
@@ -156,23 +195,27 @@ void addCannyNodes(const cv::Mat1b& luma, const cv::Mat1f& dist, const MeshOptio
                    Nodes& nodes) {
   cv::Mat1b edges;
   cv::Canny(luma, edges, options.cannyLow, options.cannyHigh);
-  cv::Mat1s gx, gy;
-  cv::Sobel(luma, gx, CV_16S, 1, 0);
-  cv::Sobel(luma, gy, CV_16S, 0, 1);
   const float inset = options.spacing * 0.5f;
-  constexpr int kBins = 2048;  // |gx| + |gy| of a 3x3 Sobel on 8 bits is at most 2040
-  std::vector<std::vector<cv::Point>> bins(kBins);
+  // Counting sort by |gx| + |gy| (at most 2040 for a 3x3 Sobel on 8 bits), strongest first.
+  constexpr int kLevels = 2048;
+  std::vector<std::pair<int, int>> candidates;  // (level, pixel offset)
+  std::vector<int> count(kLevels + 1, 0);
   for (int y = 0; y < edges.rows; ++y) {
+    const uint8_t* edge = edges[y];
+    const float* depth = dist[y];
     for (int x = 0; x < edges.cols; ++x) {
-      if (!edges(y, x) || dist(y, x) < inset) continue;
-      const int magnitude = std::abs(gx(y, x)) + std::abs(gy(y, x));
-      bins[std::min(magnitude, kBins - 1)].push_back({x, y});
+      if (!edge[x] || depth[x] < inset) continue;  // inset > 0: (x, y) is off the crop's border
+      const int level = kLevels - 1 - std::min(sobelMagnitude(luma, x, y), kLevels - 1);
+      candidates.emplace_back(level, y * edges.cols + x);
+      ++count[level + 1];
     }
   }
-  for (int b = kBins - 1; b >= 0; --b) {
-    for (const cv::Point& p : bins[b]) {
-      if (!nodes.hash.anyWithin(p, inset)) nodes.add(p, false);
-    }
+  for (int level = 0; level < kLevels; ++level) count[level + 1] += count[level];
+  std::vector<int> order(candidates.size());
+  for (const auto& [level, pixel] : candidates) order[count[level]++] = pixel;
+  for (int pixel : order) {
+    const cv::Point p(pixel % edges.cols, pixel / edges.cols);
+    if (!nodes.hash.anyWithin(p, inset)) nodes.add(p);
   }
 }
 
@@ -184,82 +227,180 @@ void addFillNodes(const cv::Mat1f& dist, cv::Point offset, int spacing, Nodes& n
   auto firstLattice = [&](int o) { return ((o + spacing - 1) / spacing) * spacing - o; };
   for (int y = firstLattice(offset.y); y < dist.rows; y += spacing) {
     for (int x = firstLattice(offset.x); x < dist.cols; x += spacing) {
-      if (dist(y, x) >= inset && !nodes.hash.anyWithin({x, y}, radius)) nodes.add({x, y}, false);
+      if (dist(y, x) >= inset && !nodes.hash.anyWithin({x, y}, radius)) nodes.add({x, y});
     }
   }
 }
 
-// Delaunay triangles of all nodes that lie inside the region, counter-clockwise; fills
-// `covered` with the pixel centres they own.
-std::vector<cv::Vec3i> insideTriangles(cv::Subdiv2D& subdiv, const Nodes& nodes,
+// Incremental Delaunay triangulation of the nodes (cv::Subdiv2D), mapped back to node indices.
+class Triangulation {
+ public:
+  explicit Triangulation(cv::Size size) : subdiv_(cv::Rect(0, 0, size.width, size.height)) {}
+
+  // Inserts the nodes added since the last call.
+  void update(const Nodes& nodes) {
+    std::vector<cv::Point2f> fresh(nodes.points.begin() + inserted_, nodes.points.end());
+    // Row order keeps Subdiv2D's point location walks short.
+    std::sort(fresh.begin(), fresh.end(), [](const cv::Point2f& a, const cv::Point2f& b) {
+      return a.y < b.y || (a.y == b.y && a.x < b.x);
+    });
+    if (!fresh.empty()) subdiv_.insert(fresh);
+    inserted_ = nodes.points.size();
+  }
+
+  // Counter-clockwise, non-degenerate triangles over real nodes (the outer virtual ones dropped).
+  std::vector<cv::Vec3i> triangles(const Nodes& nodes) {
+    subdiv_.getTriangleList(list_);
+    std::vector<cv::Vec3i> out;
+    out.reserve(list_.size());
+    for (const cv::Vec6f& t : list_) {
+      cv::Vec3i tri;
+      bool real = true;
+      for (int k = 0; k < 3 && real; ++k) {
+        const cv::Point v(cvRound(t[2 * k]), cvRound(t[2 * k + 1]));
+        real = (tri[k] = nodes.find(v)) >= 0;
+      }
+      if (!real) continue;
+      const int64_t twiceArea =
+          cross(nodes.points[tri[0]], nodes.points[tri[1]], nodes.points[tri[2]]);
+      if (twiceArea == 0) continue;  // integer positions: anything else is at least 0.5 px^2
+      if (twiceArea < 0) std::swap(tri[1], tri[2]);
+      out.push_back(tri);
+    }
+    return out;
+  }
+
+ private:
+  cv::Subdiv2D subdiv_;
+  size_t inserted_ = 0;
+  std::vector<cv::Vec6f> list_;
+};
+
+int64_t edgeKey(int a, int b) {
+  return (static_cast<int64_t>(std::min(a, b)) << 32) | static_cast<uint32_t>(std::max(a, b));
+}
+
+// Conforming Delaunay: an outline segment (consecutive outline nodes) that is not a triangle edge
+// is split at its contour midpoint. Once all are edges, the triangles tile the outline polygon.
+int splitMissingSegments(const std::vector<cv::Vec3i>& triangles, const Outline& outline,
+                         Nodes& nodes) {
+  std::unordered_set<int64_t> edges;
+  edges.reserve(triangles.size() * 2);
+  for (const cv::Vec3i& t : triangles) {
+    for (int k = 0; k < 3; ++k) edges.insert(edgeKey(t[k], t[(k + 1) % 3]));
+  }
+  std::vector<std::pair<int, int>> order;  // (outline index, node)
+  for (size_t i = 0; i < nodes.points.size(); ++i) {
+    if (nodes.onOutline(static_cast<int>(i)))
+      order.emplace_back(nodes.along[i], static_cast<int>(i));
+  }
+  std::sort(order.begin(), order.end());
+  std::vector<int> splits;
+  for (size_t first = 0; first < order.size();) {
+    const int loop = outline.loopOf(order[first].first);
+    const int begin = outline.start[loop], n = outline.start[loop + 1] - begin;
+    size_t last = first;
+    while (last + 1 < order.size() && order[last + 1].first < begin + n) ++last;
+    for (size_t k = first; k <= last && last > first; ++k) {
+      const auto& [from, a] = order[k];
+      const auto& [next, b] = order[k < last ? k + 1 : first];
+      const int to = k < last ? next : next + n;
+      if (to - from >= 2 && !edges.count(edgeKey(a, b)))
+        splits.push_back(begin + ((from - begin + to - begin) / 2) % n);
+    }
+    first = last + 1;
+  }
+  int added = 0;
+  for (int c : splits) added += nodes.add(outline.points[c], c);
+  return added;
+}
+
+// Triangles that lie inside the region: centroid in the mask and >= 90% of the pixel centres
+// they own in the mask. Fills `covered` with the pixel centres the kept triangles own.
+std::vector<cv::Vec3i> insideTriangles(const std::vector<cv::Vec3i>& triangles, const Nodes& nodes,
                                        const cv::Mat1b& mask, cv::Mat1b& covered) {
-  std::vector<cv::Vec6f> list;
-  subdiv.getTriangleList(list);
   std::vector<cv::Vec3i> kept;
   covered.setTo(0);
-  const cv::Rect frame(0, 0, mask.cols, mask.rows);
-  for (const cv::Vec6f& t : list) {
-    cv::Vec3i tri;
-    cv::Point v[3];
-    bool valid = true;
-    for (int k = 0; k < 3 && valid; ++k) {
-      v[k] = cv::Point(cvRound(t[2 * k]), cvRound(t[2 * k + 1]));
-      valid = frame.contains(v[k]) && (tri[k] = nodes.index(v[k])) >= 0;
+  for (const cv::Vec3i& tri : triangles) {
+    const cv::Point a = nodes.points[tri[0]], b = nodes.points[tri[1]], c = nodes.points[tri[2]];
+    // Runs of outline nodes bend slightly inwards and Delaunay bridges them with slivers that
+    // own only outline pixels and make long edges: drop them.
+    if (nodes.onOutline(tri[0]) && nodes.onOutline(tri[1]) && nodes.onOutline(tri[2])) {
+      const double longest = std::max({cv::norm(a - b), cv::norm(b - c), cv::norm(c - a)});
+      if (cross(a, b, c) < 1.5 * longest) continue;  // height under 1.5 px
     }
-    if (!valid) continue;  // a virtual outer vertex of the subdivision
-    int64_t twiceArea = cross(v[0], v[1], v[2]);
-    if (twiceArea < 0) {
-      std::swap(v[1], v[2]);
-      std::swap(tri[1], tri[2]);
-      twiceArea = -twiceArea;
-    }
-    if (twiceArea < 1) continue;  // degenerate: area < 0.5 px^2
-    const cv::Point centroid(cvRound((v[0].x + v[1].x + v[2].x) / 3.0),
-                             cvRound((v[0].y + v[1].y + v[2].y) / 3.0));
+    const cv::Point centroid(cvRound((a.x + b.x + c.x) / 3.0), cvRound((a.y + b.y + c.y) / 3.0));
     if (!mask(centroid)) continue;
     int total = 0, inside = 0;
-    rasterize(v[0], v[1], v[2], mask.size(), [&](int x, int y) {
+    rasterize(a, b, c, mask.size(), [&](int x, int y) {
       ++total;
       inside += mask(y, x) != 0;
     });
     if (inside * 10 < total * 9) continue;
-    rasterize(v[0], v[1], v[2], mask.size(), [&](int x, int y) { covered(y, x) = 255; });
+    rasterize(a, b, c, mask.size(), [&](int x, int y) { covered(y, x) = 255; });
     kept.push_back(tri);
   }
   return kept;
 }
 
-// Nodes for region pixels well inside the outline that no kept triangle owns: near the outline
-// the closest outline pixel (refining the outline where Delaunay cut across it), else the pixel.
-int addHoleNodes(const cv::Mat1b& holes, const cv::Mat1f& dist,
-                 const std::vector<cv::Point>& contour, int spacing, Nodes& nodes) {
+// Region pixels that are not next to the outside (distance > 1.5) and that no triangle owns.
+std::vector<cv::Point> uncovered(const cv::Mat1f& dist, const cv::Mat1b& covered) {
   std::vector<cv::Point> pixels;
-  cv::findNonZero(holes, pixels);
+  for (int y = 0; y < dist.rows; ++y) {
+    const float* depth = dist[y];
+    const uint8_t* owned = covered[y];
+    for (int x = 0; x < dist.cols; ++x) {
+      if (depth[x] > 1.5f && !owned[x]) pixels.emplace_back(x, y);
+    }
+  }
+  return pixels;
+}
+
+// Index of the outline point closest to p.
+int closestOutlinePoint(const Outline& outline, cv::Point p) {
+  int best = 0;
+  int64_t bestDistance = INT64_MAX;
+  for (size_t i = 0; i < outline.points.size(); ++i) {
+    const cv::Point d = outline.points[i] - p;
+    const int64_t d2 = static_cast<int64_t>(d.x) * d.x + static_cast<int64_t>(d.y) * d.y;
+    if (d2 < bestDistance) bestDistance = d2, best = static_cast<int>(i);
+  }
+  return best;
+}
+
+// Fallback after segment recovery, for region pixels well inside the outline that no kept
+// triangle owns: a node at the closest outline pixel when p is near the outline, else at p,
+// else (p is a vertex already) at the deepest free pixel beside p, to change the triangles there.
+int addHoleNodes(std::vector<cv::Point> pixels, const cv::Mat1f& dist, const Outline& outline,
+                 int spacing, Nodes& nodes) {
   std::sort(pixels.begin(), pixels.end(),
             [&](cv::Point a, cv::Point b) { return dist(a) > dist(b); });
   const double suppress = std::max(2.0, spacing * 0.25);
-  SpatialHash handled(holes.size(), static_cast<int>(suppress));
+  SpatialHash handled(dist.size(), static_cast<int>(suppress));
   int added = 0;
   for (const cv::Point& p : pixels) {
     if (handled.anyWithin(p, suppress)) continue;
     handled.insert(p);
-    cv::Point target = p;
-    bool outline = false;
     if (dist(p) < spacing * 0.5f) {
-      int64_t best = INT64_MAX;
-      for (const cv::Point& q : contour) {
-        const int64_t d = static_cast<int64_t>(q.x - p.x) * (q.x - p.x) +
-                          static_cast<int64_t>(q.y - p.y) * (q.y - p.y);
-        if (d < best) best = d, target = q;
+      const int q = closestOutlinePoint(outline, p);
+      if (!nodes.hash.anyWithin(outline.points[q], 1.5) && nodes.add(outline.points[q], q)) {
+        ++added;
+        continue;
       }
-      outline = true;
     }
-    if (nodes.hash.anyWithin(target, 1.5)) {
-      if (outline || nodes.hash.anyWithin(p, 1.5)) continue;
-      target = p;
-      outline = false;
+    if (nodes.add(p)) {
+      ++added;
+      continue;
     }
-    added += nodes.add(target, outline);
+    cv::Point beside = p;
+    float depth = 0.f;
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const cv::Point q = p + cv::Point(dx, dy);
+        if (nodes.find(q) < 0 && dist(q) > depth) beside = q, depth = dist(q);
+      }
+    }
+    added += beside != p && nodes.add(beside);
   }
   return added;
 }
@@ -279,37 +420,46 @@ Status MeshBuilder::build(const cv::Mat1b& luma, const cv::Mat1b& mask, Mesh& me
   try {
     const cv::Rect box = cv::boundingRect(mask);
     if (box.empty()) return Status::error("cannot build a mesh: the region is empty");
-    // Work on the region's bounding box with a 1 px zero frame, so the frame edge counts as
-    // outline.
+    // Work on the region's bounding box in a 1 px zero frame: the frame edge counts as outline.
     const cv::Point offset = box.tl() - cv::Point(1, 1);
     cv::Mat1b region, lumaCrop;
     cv::copyMakeBorder(mask(box) != 0, region, 1, 1, 1, 1, cv::BORDER_CONSTANT, 0);
-    RegionMask::keepLargestComponent(region);
     cv::copyMakeBorder(luma(box), lumaCrop, 1, 1, 1, 1, cv::BORDER_REPLICATE);
+    Outline outline = findOutline(region);
+    if (outline.several) {  // the mask should be one component; mesh the largest one
+      RegionMask::keepLargestComponent(region);
+      outline = findOutline(region);
+    }
+    if (outline.loops() == 0 || outline.start[1] < 3)
+      return Status::error("cannot build a mesh: the region is too small");
     cv::Mat1f dist;
     cv::distanceTransform(region, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
-
-    const std::vector<cv::Point> contour = outerContour(region);
-    if (contour.size() < 3) return Status::error("cannot build a mesh: the region is too small");
     Nodes nodes(region.size(), std::max(spacing / 2, 1));
-    addBoundaryNodes(contour, spacing, nodes);
+    for (int loop = 0; loop < outline.loops(); ++loop) {
+      const int begin = outline.start[loop];
+      const std::vector<cv::Point> contour(outline.points.begin() + begin,
+                                           outline.points.begin() + outline.start[loop + 1]);
+      addLoopNodes(contour, begin, spacing, nodes);
+    }
     addCannyNodes(lumaCrop, dist, options_, nodes);
     addFillNodes(dist, offset, spacing, nodes);
 
-    cv::Subdiv2D subdiv(cv::Rect(0, 0, region.cols, region.rows));
-    std::vector<cv::Point2f> points(nodes.points.begin(), nodes.points.end());
-    subdiv.insert(points);
-    cv::Mat1b covered(region.size()), holes;
-    std::vector<cv::Vec3i> triangles = insideTriangles(subdiv, nodes, region, covered);
-    // Delaunay is not constrained to the outline: where it cut across a concavity, refine.
-    for (int pass = 0; pass < 4; ++pass) {
-      holes = (dist > 1.5f) & (covered == 0);
-      if (cv::countNonZero(holes) == 0) break;
-      const size_t before = nodes.points.size();
-      if (addHoleNodes(holes, dist, contour, spacing, nodes) == 0) break;
-      for (size_t i = before; i < nodes.points.size(); ++i)
-        subdiv.insert(cv::Point2f(nodes.points[i]));
-      triangles = insideTriangles(subdiv, nodes, region, covered);
+    Triangulation delaunay(region.size());
+    cv::Mat1b covered(region.size());
+    std::vector<cv::Vec3i> triangles;
+    // Bounded refinement: recover the outline segments, then fill any remaining interior hole.
+    for (int pass = 0; pass < 64; ++pass) {
+      delaunay.update(nodes);
+      const std::vector<cv::Vec3i> all = delaunay.triangles(nodes);
+      if (splitMissingSegments(all, outline, nodes) > 0) continue;
+      triangles = insideTriangles(all, nodes, region, covered);
+      const std::vector<cv::Point> holes = uncovered(dist, covered);
+      if (holes.empty() || addHoleNodes(holes, dist, outline, spacing, nodes) == 0) break;
+      triangles.clear();
+    }
+    if (triangles.empty()) {
+      delaunay.update(nodes);
+      triangles = insideTriangles(delaunay.triangles(nodes), nodes, region, covered);
     }
     if (triangles.empty())
       return Status::error("cannot build a mesh: the region is too small or thin for any triangle");
@@ -322,7 +472,7 @@ Status MeshBuilder::build(const cv::Mat1b& luma, const cv::Mat1b& mask, Mesh& me
     for (size_t i = 0; i < remap.size(); ++i) {
       if (remap[i] == 0) {
         const cv::Point p = nodes.points[i] + offset;
-        remap[i] = mesh.addNode(cv::Point2f(p), nodes.boundary[i] != 0);
+        remap[i] = mesh.addNode(cv::Point2f(p), nodes.onOutline(static_cast<int>(i)));
       }
     }
     mesh.triangles.reserve(triangles.size());

@@ -2,6 +2,7 @@
 // RegionMask: reads a mask file and turns it into the key frame's single-component region.
 #include "region/region_mask.hpp"
 
+#include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -16,6 +17,8 @@ std::string sizeText(cv::Size s) {
 
 Status RegionMask::load(const std::string& path, cv::Mat1b& raw) {
   try {
+    // Checked first so a wrong path is our error alone, without OpenCV's log line.
+    if (!std::ifstream(path)) return Status::error("cannot read region mask '" + path + "'");
     // ANYDEPTH so that a 16-bit mask with small values is not truncated to 0 by the 8-bit scale.
     cv::Mat image = cv::imread(path, cv::IMREAD_GRAYSCALE | cv::IMREAD_ANYDEPTH);
     if (image.empty()) return Status::error("cannot read region mask '" + path + "'");

@@ -54,6 +54,38 @@ cv::Mat1b notchedBlob() {
   return m;
 }
 
+// Teeth 3-12 px wide, 1-6 px apart, hanging from a bar: Delaunay over outline samples s apart
+// bridges the gaps, so this needs the outline recovery.
+cv::Mat1b comb() {
+  cv::Mat1b m = cv::Mat1b::zeros(kFrame);
+  cv::rectangle(m, cv::Rect(30, 30, 300, 40), 255, cv::FILLED);
+  int x = 34;
+  for (int i = 0; x < 320; ++i) {
+    const int width = 3 + (i * 5) % 10, gap = 1 + (i * 3) % 6;
+    cv::rectangle(m, cv::Rect(x, 70, width, 60 + (i * 37) % 150), 255, cv::FILLED);
+    x += width + gap;
+  }
+  return m;
+}
+
+// A disc with a round hole and a small square one.
+cv::Mat1b holedDisc() {
+  cv::Mat1b m = cv::Mat1b::zeros(kFrame);
+  cv::circle(m, {180, 140}, 110, 255, cv::FILLED);
+  cv::circle(m, {150, 120}, 30, 0, cv::FILLED);
+  m(cv::Rect(220, 170, 4, 4)) = 0;
+  return m;
+}
+
+// A disc with 1 px diagonal cracks (8-connected across, so each is a row of pinholes).
+cv::Mat1b crackedDisc() {
+  cv::Mat1b m = cv::Mat1b::zeros(kFrame);
+  cv::circle(m, {180, 140}, 110, 255, cv::FILLED);
+  cv::line(m, {200, 150}, {260, 210}, 0, 1);
+  cv::line(m, {120, 60}, {60, 130}, 0, 1);
+  return m;
+}
+
 // Random grey blocks: many strong edges for Canny.
 cv::Mat1b texturedLuma() {
   cv::Mat1b luma(kFrame);
@@ -66,10 +98,12 @@ cv::Mat1b texturedLuma() {
   return luma;
 }
 
-cv::Mat1b flatLuma() { return cv::Mat1b(kFrame, 128); }
+cv::Mat1b flatLuma() {
+  return cv::Mat1b(kFrame, 128);
+}
 
-// Independent point-in-triangle test at pixel centres: inside, or on an edge whose direction
-// makes the point fall inside after a nudge towards (-1, -1e-6).
+// Independent point-in-triangle test at pixel centres: strictly inside, or on an edge such that
+// a nudge towards (-1, -1e-6) moves the point inside (a consistent half-open tie rule).
 bool owns(const cv::Point2f& a, const cv::Point2f& b, const cv::Point2f& c, cv::Point2d p) {
   const cv::Point2d v[3] = {a, b, c};
   for (int k = 0; k < 3; ++k) {
@@ -81,24 +115,16 @@ bool owns(const cv::Point2f& a, const cv::Point2f& b, const cv::Point2f& c, cv::
   return true;
 }
 
-// Per-pixel count of the triangles owning each pixel centre.
-cv::Mat1i ownership(const Mesh& mesh, cv::Size size, std::vector<cv::Vec2i>* perTriangle) {
-  cv::Mat1i count = cv::Mat1i::zeros(size);
-  for (const cv::Vec3i& t : mesh.triangles) {
-    const cv::Point2f a = mesh.positions[t[0]], b = mesh.positions[t[1]], c = mesh.positions[t[2]];
-    const cv::Rect box = cv::boundingRect(std::vector<cv::Point2f>{a, b, c});
-    int total = 0, owned = 0;
-    for (int y = box.y; y < box.y + box.height; ++y) {
-      for (int x = box.x; x < box.x + box.width; ++x) {
-        if (!cv::Rect({}, size).contains({x, y}) || !owns(a, b, c, {double(x), double(y)})) continue;
-        ++count(y, x);
-        ++total;
-        owned += x >= 0;
-      }
-    }
-    if (perTriangle) perTriangle->emplace_back(total, owned);
-  }
-  return count;
+// Pixel centres owned by triangle t.
+std::vector<cv::Point> ownedPixels(const Mesh& mesh, const cv::Vec3i& t, cv::Size size) {
+  const cv::Point2f a = mesh.positions[t[0]], b = mesh.positions[t[1]], c = mesh.positions[t[2]];
+  const cv::Rect box =
+      cv::boundingRect(std::vector<cv::Point2f>{a, b, c}) & cv::Rect(cv::Point(), size);
+  std::vector<cv::Point> pixels;
+  for (int y = box.y; y < box.y + box.height; ++y)
+    for (int x = box.x; x < box.x + box.width; ++x)
+      if (owns(a, b, c, {double(x), double(y)})) pixels.emplace_back(x, y);
+  return pixels;
 }
 
 bool onOutline(const cv::Mat1b& mask, cv::Point p) {
@@ -112,10 +138,51 @@ bool onOutline(const cv::Mat1b& mask, cv::Point p) {
   return false;
 }
 
-double distance(cv::Point2f a, cv::Point2f b) { return std::hypot(a.x - b.x, a.y - b.y); }
+double distance(cv::Point2f a, cv::Point2f b) {
+  return std::hypot(a.x - b.x, a.y - b.y);
+}
+
+// Boundary nodes must sit on the outline (outer contour or a hole's) about s apart along it.
+void expectOutlineSampling(const Mesh& mesh, const cv::Mat1b& mask, int s, double densest) {
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(mask.clone(), contours, cv::RETR_CCOMP, cv::CHAIN_APPROX_NONE);
+  // pixel -> (loop, index) for every loop through it (a pixel may be on two loops)
+  std::multimap<std::pair<int, int>, std::pair<size_t, size_t>> where;
+  double perimeter = 0;
+  for (size_t loop = 0; loop < contours.size(); ++loop) {
+    perimeter += cv::arcLength(contours[loop], true);
+    for (size_t i = 0; i < contours[loop].size(); ++i)
+      where.insert({{contours[loop][i].x, contours[loop][i].y}, {loop, i}});
+  }
+  std::vector<std::vector<std::pair<size_t, cv::Point2f>>> perLoop(contours.size());
+  size_t total = 0;
+  for (size_t i = 0; i < mesh.size(); ++i) {
+    if (!mesh.onBoundary[i]) continue;
+    const cv::Point2f p = mesh.positions[i];
+    const auto [first, last] = where.equal_range({cvRound(p.x), cvRound(p.y)});
+    ASSERT_NE(first, last) << "boundary node not on a contour: " << p;
+    std::set<size_t> loops;
+    for (auto it = first; it != last; ++it) {
+      if (loops.insert(it->second.first).second)
+        perLoop[it->second.first].emplace_back(it->second.second, p);
+    }
+    ++total;
+  }
+  double maxGap = 0;
+  for (auto& loop : perLoop) {
+    std::sort(loop.begin(), loop.end(), [](auto& a, auto& b) { return a.first < b.first; });
+    for (size_t i = 0; i < loop.size(); ++i)
+      maxGap =
+          std::max(maxGap, double(distance(loop[i].second, loop[(i + 1) % loop.size()].second)));
+  }
+  EXPECT_LE(maxGap, 1.6 * s);
+  EXPECT_GE(total, perimeter / (1.6 * s));
+  EXPECT_LE(total, perimeter / (densest * s));
+}
 
 // Checks every invariant MeshBuilder promises; `flat` adds the triangle-size bound.
-void expectValidMesh(const Mesh& mesh, const cv::Mat1b& mask, int s, bool flat) {
+void expectValidMesh(const Mesh& mesh, const cv::Mat1b& mask, int s, bool flat,
+                     double densestOutline = 0.4) {
   ASSERT_FALSE(mesh.empty());
   const size_t n = mesh.size();
   ASSERT_EQ(mesh.uvs.size(), n);
@@ -127,37 +194,35 @@ void expectValidMesh(const Mesh& mesh, const cv::Mat1b& mask, int s, bool flat) 
     EXPECT_EQ(mesh.uvs[i], cv::Point2f(0, 0));
   }
 
-  // Triangles: valid indices, counter-clockwise, centroid inside, >= 90% of owned pixels inside.
+  // Triangles: valid indices, counter-clockwise, centroid inside, >= 90% of owned pixels inside;
+  // no pixel centre owned twice, and every one more than 2 px inside owned once.
   std::vector<int> uses(n, 0);
   double longestEdge = 0;
+  cv::Mat1i count = cv::Mat1i::zeros(mask.size());
   for (const cv::Vec3i& t : mesh.triangles) {
     for (int k = 0; k < 3; ++k) {
       ASSERT_GE(t[k], 0);
       ASSERT_LT(t[k], static_cast<int>(n));
       ++uses[t[k]];
-      longestEdge = std::max(longestEdge, distance(mesh.positions[t[k]], mesh.positions[t[(k + 1) % 3]]));
+      longestEdge =
+          std::max(longestEdge, distance(mesh.positions[t[k]], mesh.positions[t[(k + 1) % 3]]));
     }
-    EXPECT_GT(Mesh::signedArea(mesh.positions, t), 0.25);
-    const cv::Point2f centroid = (mesh.positions[t[0]] + mesh.positions[t[1]] + mesh.positions[t[2]]) / 3;
+    EXPECT_GE(Mesh::signedArea(mesh.positions, t), 0.5);
+    const cv::Point2f centroid =
+        (mesh.positions[t[0]] + mesh.positions[t[1]] + mesh.positions[t[2]]) / 3;
     EXPECT_TRUE(mask(cvRound(centroid.y), cvRound(centroid.x))) << "centroid " << centroid;
+    int inside = 0;
+    const std::vector<cv::Point> pixels = ownedPixels(mesh, t, mask.size());
+    for (const cv::Point& p : pixels) {
+      ++count(p);
+      inside += mask(p) != 0;
+    }
+    EXPECT_GE(inside * 10, static_cast<int>(pixels.size()) * 9) << "triangle leaves the region";
   }
   for (size_t i = 0; i < n; ++i) EXPECT_GT(uses[i], 0) << "unused node " << i;
-  if (flat) EXPECT_LE(longestEdge, 2.5 * s);
-
-  std::vector<cv::Vec2i> perTriangle;
-  cv::Mat1i count = ownership(mesh, mask.size(), &perTriangle);
-  for (size_t i = 0; i < mesh.triangles.size(); ++i) {
-    const cv::Vec3i& t = mesh.triangles[i];
-    int inside = 0;
-    const cv::Point2f a = mesh.positions[t[0]], b = mesh.positions[t[1]], c = mesh.positions[t[2]];
-    const cv::Rect box = cv::boundingRect(std::vector<cv::Point2f>{a, b, c});
-    for (int y = box.y; y < box.y + box.height; ++y)
-      for (int x = box.x; x < box.x + box.width; ++x)
-        if (owns(a, b, c, {double(x), double(y)}) && mask(y, x)) ++inside;
-    EXPECT_GE(inside * 10, perTriangle[i][0] * 9) << "triangle " << i << " leaves the region";
+  if (flat) {
+    EXPECT_LE(longestEdge, 2.5 * s);
   }
-
-  // Coverage: every pixel more than 2 px inside is owned by exactly one triangle; none by two.
   cv::Mat1f dist;
   cv::distanceTransform(mask, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
   int uncovered = 0, overlapped = 0;
@@ -170,7 +235,7 @@ void expectValidMesh(const Mesh& mesh, const cv::Mat1b& mask, int s, bool flat) 
   EXPECT_EQ(uncovered, 0);
   EXPECT_EQ(overlapped, 0);
 
-  // Nodes: unique positions, boundary ones on the outline, interior ones inside.
+  // Nodes: unique integer positions, boundary ones on the outline, interior ones inside.
   std::set<std::pair<float, float>> seen;
   for (size_t i = 0; i < n; ++i) {
     const cv::Point2f p = mesh.positions[i];
@@ -184,29 +249,7 @@ void expectValidMesh(const Mesh& mesh, const cv::Mat1b& mask, int s, bool flat) 
       EXPECT_TRUE(mask(q)) << "interior node outside at " << p;
     }
   }
-
-  // Boundary nodes in outline order: gaps about s, none much longer.
-  std::vector<std::vector<cv::Point>> contours;
-  cv::findContours(mask.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
-  ASSERT_EQ(contours.size(), 1u);
-  std::map<std::pair<int, int>, size_t> order;
-  for (size_t i = contours[0].size(); i-- > 0;) order[{contours[0][i].x, contours[0][i].y}] = i;
-  std::vector<std::pair<size_t, cv::Point2f>> outline;
-  for (size_t i = 0; i < n; ++i) {
-    if (!mesh.onBoundary[i]) continue;
-    auto it = order.find({cvRound(mesh.positions[i].x), cvRound(mesh.positions[i].y)});
-    ASSERT_NE(it, order.end()) << "boundary node not on the outer contour: " << mesh.positions[i];
-    outline.emplace_back(it->second, mesh.positions[i]);
-  }
-  std::sort(outline.begin(), outline.end(), [](auto& a, auto& b) { return a.first < b.first; });
-  ASSERT_GE(outline.size(), 3u);
-  const double perimeter = cv::arcLength(contours[0], true);
-  double maxGap = 0;
-  for (size_t i = 0; i < outline.size(); ++i)
-    maxGap = std::max(maxGap, double(distance(outline[i].second, outline[(i + 1) % outline.size()].second)));
-  EXPECT_LE(maxGap, 1.6 * s);
-  EXPECT_GE(outline.size(), perimeter / (1.6 * s));
-  EXPECT_LE(outline.size(), perimeter / (0.4 * s));
+  expectOutlineSampling(mesh, mask, s, densestOutline);
 
   // One-rings: symmetric, sorted, no self loops, every triangle edge present.
   const auto rings = mesh.oneRings();
@@ -224,23 +267,14 @@ void expectValidMesh(const Mesh& mesh, const cv::Mat1b& mask, int s, bool flat) 
       EXPECT_TRUE(std::binary_search(rings[t[k]].begin(), rings[t[k]].end(), t[(k + 1) % 3]));
 }
 
-// Non-boundary nodes closer than `minimum` to another non-boundary node.
-int closeInteriorPairs(const Mesh& mesh, double minimum) {
-  int close = 0;
-  for (size_t i = 0; i < mesh.size(); ++i)
-    for (size_t j = i + 1; j < mesh.size(); ++j)
-      close += !mesh.onBoundary[i] && !mesh.onBoundary[j] &&
-               distance(mesh.positions[i], mesh.positions[j]) < minimum;
-  return close;
-}
-
 struct Shape {
   const char* name;
   cv::Mat1b (*make)();
 };
 
-const Shape kShapes[] = {{"disc", disc},           {"ellipse", ellipse}, {"rotatedRect", rotatedRect},
-                         {"lShape", lShape},       {"notchedBlob", notchedBlob}};
+const Shape kShapes[] = {
+    {"disc", disc},     {"ellipse", ellipse},         {"rotatedRect", rotatedRect},
+    {"lShape", lShape}, {"notchedBlob", notchedBlob}, {"holedDisc", holedDisc}};
 
 TEST(MeshTest, AddNodeAssignsIndicesAndIds) {
   Mesh mesh;
@@ -263,7 +297,8 @@ TEST(MeshTest, SignedAreaIsPositiveForCounterClockwiseInImageCoordinates) {
 
 TEST(MeshTest, OneRingsAndIncidentTriangles) {
   Mesh mesh;
-  for (cv::Point2f p : {cv::Point2f(0, 0), {10, 0}, {10, 10}, {0, 10}, {20, 5}}) mesh.addNode(p, false);
+  for (cv::Point2f p : {cv::Point2f(0, 0), {10, 0}, {10, 10}, {0, 10}, {20, 5}})
+    mesh.addNode(p, false);
   mesh.triangles = {{0, 1, 2}, {0, 2, 3}, {1, 4, 2}};
   const auto rings = mesh.oneRings();
   EXPECT_EQ(rings[0], (std::vector<int>{1, 2, 3}));
@@ -308,6 +343,33 @@ TEST(MeshBuilderTest, FlatRegionsGiveValidMeshesOfAboutTheSpacing) {
   }
 }
 
+TEST(MeshBuilderTest, NarrowTeethAndGapsAreCovered) {
+  for (int s : {8, 16, 32}) {
+    SCOPED_TRACE("s=" + std::to_string(s));
+    MeshOptions options;
+    options.spacing = s;
+    for (const cv::Mat1b& luma : {flatLuma(), texturedLuma()}) {
+      Mesh mesh;
+      const Status status = MeshBuilder(options).build(luma, comb(), mesh);
+      ASSERT_TRUE(status.ok()) << status.message();
+      // The outline is refined where teeth are narrower than s: allow a denser outline.
+      expectValidMesh(mesh, comb(), s, false, 0.05);
+    }
+  }
+}
+
+TEST(MeshBuilderTest, CracksAreCovered) {
+  for (int s : {8, 16, 32}) {
+    SCOPED_TRACE("s=" + std::to_string(s));
+    MeshOptions options;
+    options.spacing = s;
+    Mesh mesh;
+    const Status status = MeshBuilder(options).build(flatLuma(), crackedDisc(), mesh);
+    ASSERT_TRUE(status.ok()) << status.message();
+    expectValidMesh(mesh, crackedDisc(), s, false, 0.05);  // pinholes are outline too
+  }
+}
+
 TEST(MeshBuilderTest, CannyNodesFollowEdgesAndKeepHalfTheSpacing) {
   const int s = 16;
   cv::Mat1b step = flatLuma();
@@ -318,7 +380,8 @@ TEST(MeshBuilderTest, CannyNodesFollowEdgesAndKeepHalfTheSpacing) {
   auto onEdge = [](const Mesh& mesh) {
     std::vector<cv::Point2f> found;
     for (size_t i = 0; i < mesh.size(); ++i)
-      if (!mesh.onBoundary[i] && std::abs(mesh.positions[i].x - 202.5f) < 1.0f) found.push_back(mesh.positions[i]);
+      if (!mesh.onBoundary[i] && std::abs(mesh.positions[i].x - 202.5f) < 1.0f)
+        found.push_back(mesh.positions[i]);
     return found;
   };
   const auto edgeNodes = onEdge(withEdge);
@@ -326,16 +389,27 @@ TEST(MeshBuilderTest, CannyNodesFollowEdgesAndKeepHalfTheSpacing) {
   EXPECT_GE(edgeNodes.size(), 180u / s);
   EXPECT_TRUE(onEdge(flat).empty());
   for (size_t i = 0; i < edgeNodes.size(); ++i)
-    for (size_t j = i + 1; j < edgeNodes.size(); ++j) EXPECT_GE(distance(edgeNodes[i], edgeNodes[j]), s / 2.0);
+    for (size_t j = i + 1; j < edgeNodes.size(); ++j)
+      EXPECT_GE(distance(edgeNodes[i], edgeNodes[j]), s / 2.0);
   expectValidMesh(withEdge, disc(), s, false);
 }
 
-TEST(MeshBuilderTest, InteriorNodesOfConvexRegionsKeepHalfTheSpacing) {
-  for (const Shape& shape : {kShapes[0], kShapes[1], kShapes[2]}) {
+TEST(MeshBuilderTest, InteriorNodesKeepHalfTheSpacing) {
+  const int s = 16;
+  for (const Shape& shape : kShapes) {
     SCOPED_TRACE(shape.name);
     Mesh mesh;
     ASSERT_TRUE(MeshBuilder(MeshOptions{}).build(texturedLuma(), shape.make(), mesh).ok());
-    EXPECT_EQ(closeInteriorPairs(mesh, 8.0), 0);
+    int offLattice = 0, close = 0;
+    for (size_t i = 0; i < mesh.size(); ++i) {
+      if (mesh.onBoundary[i]) continue;
+      const cv::Point2f p = mesh.positions[i];
+      offLattice += int(p.x) % s != 0 || int(p.y) % s != 0;  // fill nodes sit on the s lattice
+      for (size_t j = i + 1; j < mesh.size(); ++j)
+        close += !mesh.onBoundary[j] && distance(p, mesh.positions[j]) < s / 2.0;
+    }
+    EXPECT_GT(offLattice, 40);  // Canny nodes exist
+    EXPECT_EQ(close, 0);
   }
 }
 
@@ -347,7 +421,16 @@ TEST(MeshBuilderTest, RegionOffsetInTheFrameKeepsFrameCoordinates) {
   expectValidMesh(mesh, mask, 16, true);
   // The four corners of the rectangle are nodes.
   for (cv::Point2f corner : {cv::Point2f(250, 180), {309, 180}, {309, 229}, {250, 229}})
-    EXPECT_NE(std::find(mesh.positions.begin(), mesh.positions.end(), corner), mesh.positions.end()) << corner;
+    EXPECT_NE(std::find(mesh.positions.begin(), mesh.positions.end(), corner), mesh.positions.end())
+        << corner;
+}
+
+TEST(MeshBuilderTest, MeshesTheLargestComponentOnly) {
+  cv::Mat1b mask = disc();
+  cv::circle(mask, {20, 20}, 10, 255, cv::FILLED);
+  Mesh mesh;
+  ASSERT_TRUE(MeshBuilder(MeshOptions{}).build(flatLuma(), mask, mesh).ok());
+  expectValidMesh(mesh, disc(), 16, true);
 }
 
 TEST(MeshBuilderTest, EmptyTinyOrMismatchedInputIsAnError) {
@@ -367,11 +450,17 @@ TEST(MeshBuilderTest, EmptyTinyOrMismatchedInputIsAnError) {
 
   cv::Mat1b line = cv::Mat1b::zeros(kFrame);
   cv::line(line, {10, 10}, {100, 10}, 255);
-  EXPECT_FALSE(builder.build(flatLuma(), line, mesh).ok());
+  status = builder.build(flatLuma(), line, mesh);
+  EXPECT_FALSE(status.ok());
+  EXPECT_NE(status.message().find("thin"), std::string::npos) << status.message();
 
   status = builder.build(cv::Mat1b(100, 100, uint8_t(0)), disc(), mesh);
   EXPECT_FALSE(status.ok());
   EXPECT_NE(status.message().find("100x100"), std::string::npos) << status.message();
+
+  MeshOptions bad;
+  bad.spacing = 1;
+  EXPECT_FALSE(MeshBuilder(bad).build(flatLuma(), disc(), mesh).ok());
 }
 
 }  // namespace
