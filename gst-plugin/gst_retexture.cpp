@@ -162,16 +162,15 @@ const gchar* nullIfEmpty(const std::string& s) {
 }
 
 // A region property was set (under the object lock): a non-empty value makes it the source,
-// the last one set wins; an empty one clears it if it was the source.
-void setRegion(GstRetexture* self, RegionSource source, const std::string& text) {
-  RetextureState& s = *self->state;
+// the last one set wins; an empty one clears it if it was the source. Returns the parse error.
+std::string setRegion(RetextureState& s, RegionSource source, const std::string& text) {
   EngineConfig& c = s.config;
   if (text.empty()) {
     if (c.regionSource == source) {
       c.regionSource = RegionSource::None;
       s.regionError.clear();
     }
-    return;
+    return "";
   }
   std::string error;
   bool ok = true;
@@ -182,7 +181,7 @@ void setRegion(GstRetexture* self, RegionSource source, const std::string& text)
     ok = retexture_gst::parseRegionColor(text, &c.regionColor, &error);
   c.regionSource = source;
   s.regionError = error;
-  if (!ok) GST_WARNING_OBJECT(self, "%s", error.c_str());
+  return ok ? "" : error;
 }
 
 void resetWarnings(RetextureState& s) {
@@ -277,6 +276,7 @@ static void gst_retexture_set_property(GObject* object, guint id, const GValue* 
   GstRetexture* self = GST_RETEXTURE(object);
   RetextureState& s = *self->state;
   EngineConfig& c = s.config;
+  std::string regionWarning;
   GST_OBJECT_LOCK(self);
   switch (id) {
     case PROP_TEXTURE:
@@ -284,15 +284,15 @@ static void gst_retexture_set_property(GObject* object, guint id, const GValue* 
       break;
     case PROP_REGION_MASK:
       c.regionMaskPath = stringOf(value);
-      setRegion(self, RegionSource::Mask, c.regionMaskPath);
+      regionWarning = setRegion(s, RegionSource::Mask, c.regionMaskPath);
       break;
     case PROP_REGION_RECT:
       s.rectText = stringOf(value);
-      setRegion(self, RegionSource::Rect, s.rectText);
+      regionWarning = setRegion(s, RegionSource::Rect, s.rectText);
       break;
     case PROP_REGION_COLOR:
       s.colorText = stringOf(value);
-      setRegion(self, RegionSource::Color, s.colorText);
+      regionWarning = setRegion(s, RegionSource::Color, s.colorText);
       break;
     case PROP_REGION_TOLERANCE:
       c.regionTolerance = static_cast<int>(g_value_get_uint(value));
@@ -352,6 +352,8 @@ static void gst_retexture_set_property(GObject* object, guint id, const GValue* 
   }
   if (id != PROP_STATS_INTERVAL) s.dirty = true;
   GST_OBJECT_UNLOCK(self);
+  // Logged after unlocking, to keep the locked section to plain assignments.
+  if (!regionWarning.empty()) GST_WARNING_OBJECT(self, "%s", regionWarning.c_str());
 }
 
 static void gst_retexture_get_property(GObject* object, guint id, GValue* value,

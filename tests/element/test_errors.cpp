@@ -192,3 +192,40 @@ TEST_F(ErrorTest, MaskOfAnotherSizeWarnsAndIsScaled) {
   EXPECT_TRUE(ofType(GST_MESSAGE_ERROR).empty());
   gst_harness_teardown(h);
 }
+
+namespace {
+
+void countRetextureWarnings(GstDebugCategory* category, GstDebugLevel level, const gchar*,
+                            const gchar*, gint, GObject*, GstDebugMessage*, gpointer count) {
+  if (level == GST_LEVEL_WARNING && g_str_equal(gst_debug_category_get_name(category), "retexture"))
+    ++*static_cast<int*>(count);
+}
+
+void countGlibWarnings(const gchar*, GLogLevelFlags, const gchar*, gpointer count) {
+  ++*static_cast<int*>(count);
+}
+
+}  // namespace
+
+TEST_F(ErrorTest, BadRectIsAGstWarningNotAGWarning) {
+  // A typo in a property is logged to the retexture debug category, never a GLib warning.
+  int gstWarnings = 0, glibWarnings = 0;
+  const bool wasActive = gst_debug_is_active();
+  gst_debug_set_active(TRUE);
+  gst_debug_set_threshold_for_name("retexture", GST_LEVEL_WARNING);
+  gst_debug_remove_log_function(gst_debug_log_default);
+  gst_debug_add_log_function(countRetextureWarnings, &gstWarnings, nullptr);
+  const guint handler =
+      g_log_set_handler(nullptr, G_LOG_LEVEL_WARNING, countGlibWarnings, &glibWarnings);
+
+  GstElement* e = makeElement({{"texture", texture_}, {"region-rect", "x,y"}});
+  gst_util_set_object_arg(G_OBJECT(e), "region-color", "#zzzzzz");
+
+  g_log_remove_handler(nullptr, handler);
+  gst_debug_remove_log_function(countRetextureWarnings);
+  gst_debug_add_log_function(gst_debug_log_default, nullptr, nullptr);
+  gst_debug_unset_threshold_for_name("retexture");
+  gst_debug_set_active(wasActive);
+  EXPECT_EQ(gstWarnings, 2);
+  EXPECT_EQ(glibWarnings, 0);
+}
