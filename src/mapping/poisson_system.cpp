@@ -235,7 +235,7 @@ void PoissonSystem::assemble() {
 // CG on the du and dv columns, one per core (the matrix is shared read-only; the diagonal
 // preconditioner is O(n) to set up, so each column analyses its own); initial guess 0, i.e. û = u0.
 Status PoissonSystem::solve(const PoissonOptions& options, Rhs& x, SolveReport& report) const {
-  x.setZero(unknowns(), 2);
+  x.resize(unknowns(), 2);  // each column is written (or zeroed) by its own thread: first touch
   struct Column {
     int iterations = 0;
     double residual = 0.0;
@@ -247,7 +247,10 @@ Status PoissonSystem::solve(const PoissonOptions& options, Rhs& x, SolveReport& 
       Column& out = column[c];
       try {
         const double bn = rhs_.col(c).norm();
-        if (bn == 0.0) continue;  // flat image: d = 0 exactly
+        if (bn == 0.0) {  // flat image: d = 0 exactly
+          x.col(c).setZero();
+          continue;
+        }
         Solver cg;
         cg.setMaxIterations(std::max(1, options.maxIterations));
         // Eigen stops at |r| <= tol |b| of the system it is given; scale so that it stops at the
