@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 if [ "$(id -u)" -eq 0 ] && [ "${RETEXTURE_SKIP_APT:-0}" != 1 ]; then
   apt-get update
   DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
-    ca-certificates cmake g++ make pkg-config file \
+    ca-certificates cmake g++ make pkg-config file dpkg-dev \
     libopencv-dev libeigen3-dev libmaxflow-dev libgtest-dev \
     libgstreamer1.0-dev libgstreamer-plugins-base1.0-dev \
     gstreamer1.0-tools gstreamer1.0-plugins-base gstreamer1.0-plugins-good \
