@@ -1,2 +1,14 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-# bench tests (filled in by their issue).
+# retexture-bench (built, not run as a test) and the CTest quality gate (label "gate").
+# Both use the engine through its public API only.
+add_library(retexture_bench_support STATIC engine_method.cpp flow_method.cpp loop_check.cpp
+                                           result_table.cpp drift_plot.cpp)
+target_include_directories(retexture_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(retexture_bench_support PUBLIC retexture_metrics retexture ${OpenCV_LIBS})
+
+add_executable(retexture-bench bench_main.cpp)
+target_link_libraries(retexture-bench PRIVATE retexture_bench_support)
+
+add_executable(test_quality_gate test_quality_gate.cpp)
+target_link_libraries(test_quality_gate PRIVATE retexture_bench_support GTest::gtest_main)
+gtest_discover_tests(test_quality_gate DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gate TIMEOUT 300)

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <memory>
 
+#include <opencv2/imgproc.hpp>
 #include "generator/scene_renderer.hpp"
 #include "metrics/clip_runner.hpp"
 #include "metrics/code_decoder.hpp"
@@ -16,6 +17,7 @@
 #include "metrics/perfect_tracker.hpp"
 #include "metrics/static_paste.hpp"
 #include "metrics/surface_lookup.hpp"
+#include "metrics/uv_method.hpp"
 
 using namespace retexture;
 using namespace retexture::metrics;
@@ -53,6 +55,49 @@ class ShiftedTracker : public PerfectTracker {
  private:
   cv::Vec2f shift_;
   bool alternate_;
+};
+
+// Advects the key frame's pixel-position UV map with the true backward flow (from the ground
+// truth), as the DIS baseline does with estimated flow: validates that path of the metric.
+class FlowOracle : public UvMethod {
+ public:
+  std::string name() const override { return "flow-oracle"; }
+
+ protected:
+  Status track(const ClipFrame& f, bool key, cv::Mat2f& uv, cv::Mat1f& alpha) override {
+    if (key) {
+      uv_ = keyUv(f.mask);
+      f.mask.convertTo(alpha_, CV_32F, 1.0 / 255);
+    } else {
+      cv::Mat2f pos(f.mask.size());
+      for (int y = 0; y < pos.rows; ++y)
+        for (int x = 0; x < pos.cols; ++x) pos(y, x) = cv::Vec2f(float(x), float(y));
+      SurfaceLookup previous;
+      previous.build(gt_, mask_, pos);
+      cv::Mat2f map(f.mask.size(), cv::Vec2f(-10, -10));
+      for (int y = 0; y < map.rows; ++y)
+        for (int x = 0; x < map.cols; ++x) {
+          cv::Vec2f q;
+          if (f.mask(y, x) && previous.lookup(f.gt(y, x), q)) map(y, x) = q;
+        }
+      cv::Mat2f nextUv;
+      cv::Mat1f nextAlpha;
+      cv::remap(uv_, nextUv, map, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+      cv::remap(alpha_, nextAlpha, map, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_CONSTANT, 0);
+      uv_ = nextUv;
+      cv::threshold(nextAlpha, alpha_, 0.5, 1.0, cv::THRESH_BINARY);
+    }
+    gt_ = f.gt.clone();
+    mask_ = f.mask.clone();
+    uv = uv_;
+    alpha = alpha_;
+    return Status::success();
+  }
+
+ private:
+  cv::Mat2f uv_, gt_;
+  cv::Mat1f alpha_;
+  cv::Mat1b mask_;
 };
 
 SceneConfig shortClip(SceneKind kind) {
@@ -149,6 +194,7 @@ TEST_P(EveryScene, PerfectTrackerScoresNoDriftAndFullCoverageStaticPasteDrifts) 
   ClipRunner runner(shortClip(GetParam()));
   runner.add(std::make_unique<PerfectTracker>());
   runner.add(std::make_unique<StaticPaste>());
+  runner.add(std::make_unique<FlowOracle>());
   ASSERT_TRUE(runner.run());
   const MethodResult& perfect = runner.results()[0];
   const MethodResult& still = runner.results()[1];
@@ -168,6 +214,12 @@ TEST_P(EveryScene, PerfectTrackerScoresNoDriftAndFullCoverageStaticPasteDrifts) 
   EXPECT_GT(p.measuredMean, 0.5);  // the metric sees most of the region
   EXPECT_GE(still.metrics.driftMedianMean, 10.0);
   EXPECT_LT(still.metrics.iouMin, 0.9);
+  // Pixel-position UV advected by the true flow: the metric's other path, also ~0.
+  const ClipMetrics& oracle = runner.results()[2].metrics;
+  std::printf("  flow oracle: drift %.3f / p90 %.3f, iou min %.4f\n", oracle.driftMedianMean,
+              oracle.driftP90Mean, oracle.iouMin);
+  EXPECT_LT(oracle.driftMedianMean, 0.3);
+  EXPECT_LT(oracle.driftP90Mean, 1.0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, EveryScene, ::testing::ValuesIn(synth::allScenes()),

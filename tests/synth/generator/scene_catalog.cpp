@@ -64,7 +64,11 @@ SceneAssets SceneCatalog::make(const SceneConfig& config) {
       a.albedo = AlbedoPainter::tint({0.45f, 0.60f, 0.85f}, mod);
       break;
     case SceneKind::Cylinder:  // smooth, nearly textureless
-      mod = 0.03f * paint.noise(size, 80 * k) + 0.008f * paint.noise(size, 15 * k);
+      // Like the plain cloth: shading dominates; a faint weave and a few marks are all a tracker
+      // can follow (without them no tracker could see the turn at all).
+      mod = 0.03f * paint.noise(size, 80 * k) + 0.01f * paint.weave(size, 4 * k) +
+            0.008f * paint.noise(size, 15 * k);
+      paint.marks(mod, 24, 3 * k, 0.2);
       a.albedo = AlbedoPainter::tint({0.50f, 0.62f, 0.80f}, mod);
       break;
     case SceneKind::Arm:

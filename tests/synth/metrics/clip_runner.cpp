@@ -2,41 +2,22 @@
 // ClipRunner: temp files for the textures and key mask, the frame loop and per-method statistics.
 #include "metrics/clip_runner.hpp"
 
-#include <unistd.h>
-
-#include <atomic>
 #include <chrono>
-#include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 
 #include "generator/scene_renderer.hpp"
 #include "metrics/code_decoder.hpp"
 #include "metrics/drift_meter.hpp"
+#include "metrics/temp_dir.hpp"
 
 namespace retexture::metrics {
 
-namespace fs = std::filesystem;
-
 namespace {
-// Removes the run's temp directory whatever happens.
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    static std::atomic<int> counter{0};
-    path = fs::temp_directory_path() /
-           ("retexture-bench-" + std::to_string(getpid()) + "-" + std::to_string(counter++));
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
-
 void accumulate(StageTimes& sum, const StageTimes& t) {
   sum.pyramid += t.pyramid;
   sum.track += t.track;
   sum.stabilize += t.stabilize;
+  sum.anchor += t.anchor;
   sum.visibility += t.visibility;
   sum.warp += t.warp;
   sum.composite += t.composite;
@@ -49,6 +30,7 @@ StageTimes divide(const StageTimes& s, int n) {
   t.pyramid = s.pyramid / n;
   t.track = s.track / n;
   t.stabilize = s.stabilize / n;
+  t.anchor = s.anchor / n;
   t.visibility = s.visibility / n;
   t.warp = s.warp / n;
   t.composite = s.composite / n;
@@ -66,6 +48,7 @@ void ClipRunner::add(std::unique_ptr<RetextureMethod> method) {
 
 Status ClipRunner::run() {
   results_.assign(methods_.size(), MethodResult());
+  images_.clear();
   synth::SceneRenderer renderer(config_);
   const cv::Size size(config_.width, config_.height);
   CoordinateTexture texture(CoordinateTexture::sizeFor(size));
@@ -73,9 +56,9 @@ Status ClipRunner::run() {
   TempDir tmp;
   MethodContext ctx;
   ctx.texture = &texture;
-  ctx.coarsePath = (tmp.path / "coarse.png").string();
-  ctx.finePath = (tmp.path / "fine.png").string();
-  ctx.maskPath = (tmp.path / "key_mask.png").string();
+  ctx.coarsePath = tmp.file("coarse.png");
+  ctx.finePath = tmp.file("fine.png");
+  ctx.maskPath = tmp.file("key_mask.png");
   ctx.size = size;
   ctx.measure = measure_;
   if (Status st = texture.write(ctx.coarsePath, ctx.finePath); !st) return st;

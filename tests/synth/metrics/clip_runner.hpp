@@ -32,6 +32,10 @@ class ClipRunner {
   Status run();
   const std::vector<MethodResult>& results() const { return results_; }
   double renderMsPerFrame() const { return renderMs_; }
+  // Keeps every rendered image (e.g. for a palindrome run afterwards).
+  void keepImages(bool keep) { keepImages_ = keep; }
+  const std::vector<cv::Mat3b>& images() const { return images_; }
+  const cv::Mat1b& keyMask() const { return keyMask_; }
 
  private:
   synth::SceneConfig config_;
@@ -39,6 +43,9 @@ class ClipRunner {
   std::vector<std::unique_ptr<RetextureMethod>> methods_;
   std::vector<MethodResult> results_;
   double renderMs_ = 0;
+  bool keepImages_ = false;
+  std::vector<cv::Mat3b> images_;
+  cv::Mat1b keyMask_;
 };
 
 }  // namespace retexture::metrics

@@ -1,0 +1,248 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// retexture-bench: drift, coverage, jitter and speed of the engine and baselines on ground-truth
+// clips; also loop closure (palindrome) for real clips with --palindrome.
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "bench_row.hpp"
+#include "drift_plot.hpp"
+#include "engine_method.hpp"
+#include "flow_method.hpp"
+#include "loop_check.hpp"
+#include "metrics/clip_runner.hpp"
+#include "metrics/perfect_tracker.hpp"
+#include "metrics/static_paste.hpp"
+#include "result_table.hpp"
+
+using namespace retexture;
+using namespace retexture::bench;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Options {
+  bool quick = false;
+  bool speed = true;  // 1280x720 and 1920x1080 rows
+  bool loop = true;   // palindrome loop closure for the engine at 640x480
+  int frames = 90;
+  int speedFrames = 30;
+  uint64_t seed = 1;
+  std::string out = "bench-out";
+  std::vector<synth::SceneKind> scenes = synth::allScenes();
+  std::string palindrome, mask, texture;  // real-clip mode
+};
+
+void usage() {
+  std::printf(
+      "usage: retexture-bench [--quick] [--out DIR] [--frames N] [--scenes a,b] [--seed S]\n"
+      "                       [--no-speed] [--speed-frames N] [--no-loop]\n"
+      "       retexture-bench --palindrome DIR --mask MASK.png [--texture TEX.png] [--frames N]\n"
+      "--quick: panel, cloth-plain and cylinder at 640x480, 60 frames, no speed rows or loop.\n"
+      "--palindrome: plays DIR's frame_%%04d.png (or its sorted PNGs) 0..N-1..0 and reports how\n"
+      "  far frame 0's texture moved by the end (loop closure, no ground truth needed).\n");
+}
+
+bool parse(int argc, char** argv, Options& o) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const bool more = i + 1 < argc;
+    if (a == "--quick") {
+      o.quick = true;
+    } else if (a == "--no-speed") {
+      o.speed = false;
+    } else if (a == "--no-loop") {
+      o.loop = false;
+    } else if (a == "--out" && more) {
+      o.out = argv[++i];
+    } else if (a == "--frames" && more) {
+      o.frames = std::atoi(argv[++i]);
+    } else if (a == "--speed-frames" && more) {
+      o.speedFrames = std::atoi(argv[++i]);
+    } else if (a == "--seed" && more) {
+      o.seed = std::strtoull(argv[++i], nullptr, 10);
+    } else if (a == "--palindrome" && more) {
+      o.palindrome = argv[++i];
+    } else if (a == "--mask" && more) {
+      o.mask = argv[++i];
+    } else if (a == "--texture" && more) {
+      o.texture = argv[++i];
+    } else if (a == "--scenes" && more) {
+      o.scenes.clear();
+      std::stringstream list(argv[++i]);
+      std::string name;
+      while (std::getline(list, name, ',')) {
+        synth::SceneKind k;
+        if (!synth::parseScene(name, k)) {
+          std::fprintf(stderr, "unknown scene '%s'\n", name.c_str());
+          return false;
+        }
+        o.scenes.push_back(k);
+      }
+    } else {
+      std::fprintf(stderr, "unknown or incomplete option '%s'\n", a.c_str());
+      return false;
+    }
+  }
+  return o.frames >= 2 && o.speedFrames >= 2;
+}
+
+void addMethods(metrics::ClipRunner& runner, bool accuracy) {
+  if (accuracy) runner.add(std::make_unique<metrics::PerfectTracker>());
+  runner.add(std::make_unique<EngineMethod>("engine"));
+  if (accuracy) runner.add(std::make_unique<metrics::StaticPaste>());
+  runner.add(std::make_unique<FlowMethod>());
+  runner.add(
+      std::make_unique<EngineMethod>("no-stabilize", [](EngineConfig& c) { c.stabilize = false; }));
+  runner.add(std::make_unique<EngineMethod>("no-visibility",
+                                            [](EngineConfig& c) { c.visibility = false; }));
+}
+
+int runPalindrome(const Options& o) {
+  std::vector<std::string> files;
+  for (int i = 0;; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "/frame_%04d.png", i);
+    if (!fs::exists(o.palindrome + name)) break;
+    files.push_back(o.palindrome + name);
+  }
+  if (files.empty()) {
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(o.palindrome, ec))
+      if (e.path().extension() == ".png") files.push_back(e.path().string());
+    std::sort(files.begin(), files.end());
+  }
+  if (o.frames > 0 && static_cast<int>(files.size()) > o.frames) files.resize(o.frames);
+  std::vector<cv::Mat3b> frames;
+  for (const std::string& f : files) frames.push_back(cv::imread(f, cv::IMREAD_COLOR));
+  const cv::Mat1b mask = cv::imread(o.mask, cv::IMREAD_GRAYSCALE);
+  if (frames.empty() || frames[0].empty() || mask.empty()) {
+    std::fprintf(stderr, "need frames in %s and a readable --mask\n", o.palindrome.c_str());
+    return 1;
+  }
+  const LoopCheck::Result r = LoopCheck::run(frames, mask, {}, o.texture);
+  if (!r.error.empty()) {
+    std::fprintf(stderr, "%s\n", r.error.c_str());
+    return 1;
+  }
+  std::printf("palindrome of %zu frames (%zu played)\n", frames.size(), 2 * frames.size() - 1);
+  std::printf(
+      "frame 0 first vs last: texture moved median %.2f px, p90 %.2f px (%.0f%% of the "
+      "region decoded); mean abs diff %.2f levels (%s)\n",
+      r.medianPx, r.p90Px, 100 * r.measured, r.meanAbsDiff,
+      o.texture.empty() ? "coarse coordinate code" : o.texture.c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i)
+    if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
+      usage();
+      return 0;
+    }
+  if (!parse(argc, argv, o)) {
+    usage();
+    return 2;
+  }
+  if (!o.palindrome.empty()) return runPalindrome(o);
+  if (o.quick) {
+    o.scenes = {synth::SceneKind::Panel, synth::SceneKind::ClothPlain, synth::SceneKind::Cylinder};
+    o.frames = std::min(o.frames, 60);
+    o.speed = false;
+    o.loop = false;
+  }
+  std::error_code ec;
+  fs::create_directories(o.out, ec);
+  if (ec) {
+    std::fprintf(stderr, "cannot create %s: %s\n", o.out.c_str(), ec.message().c_str());
+    return 1;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<BenchRow> rows;
+  struct Res {
+    int w, h;
+  };
+  std::vector<Res> sizes = {{640, 480}};
+  if (o.speed) sizes.insert(sizes.end(), {{1280, 720}, {1920, 1080}});
+  for (const Res& res : sizes) {
+    const bool accuracy = res.w == 640;
+    for (synth::SceneKind kind : o.scenes) {
+      synth::SceneConfig c;
+      c.kind = kind;
+      c.width = res.w;
+      c.height = res.h;
+      c.seed = o.seed;
+      c.frames = accuracy ? o.frames : o.speedFrames;
+      // Speed rows only time the engine: no supersampling needed for them.
+      if (!accuracy) c.supersample = 1;
+      metrics::ClipRunner runner(c, accuracy);
+      addMethods(runner, accuracy);
+      runner.keepImages(accuracy && o.loop);
+      std::fprintf(stderr, "%s %dx%d, %d frames ...\n", synth::sceneName(kind), res.w, res.h,
+                   c.frames);
+      if (Status st = runner.run(); !st) {
+        std::fprintf(stderr, "%s: %s\n", synth::sceneName(kind), st.message().c_str());
+        return 1;
+      }
+      for (const metrics::MethodResult& m : runner.results()) {
+        BenchRow r;
+        r.scene = synth::sceneName(kind);
+        r.width = res.w;
+        r.height = res.h;
+        r.frames = c.frames;
+        r.measured = accuracy;
+        r.engine = m.name.rfind("engine", 0) == 0 || m.name.rfind("no-", 0) == 0;
+        r.result = m;
+        if (accuracy && o.loop && m.name == "engine") {
+          const LoopCheck::Result l = LoopCheck::run(runner.images(), runner.keyMask(), {});
+          if (l.error.empty()) r.loopError = l.medianPx;
+        }
+        rows.push_back(r);
+      }
+    }
+  }
+  const double minutes =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / 60;
+
+  ResultTable::print(rows, std::cout);
+  std::printf(
+      "(%.1f min; drift in texture px, mean over frames 1..N-1 and at the last frame; "
+      "ms per frame; loop = palindrome closing error of the engine, median px)\n",
+      minutes);
+  Status st = ResultTable::writeCsv(rows, o.out + "/bench.csv");
+  if (st) st = ResultTable::writeFramesCsv(rows, o.out + "/frames.csv");
+  {
+    std::ofstream md(o.out + "/table.md");
+    ResultTable::printMarkdown(rows, md);
+    std::ofstream txt(o.out + "/table.txt");
+    ResultTable::print(rows, txt);
+  }
+  std::vector<cv::Mat3b> panels;
+  for (synth::SceneKind kind : o.scenes) {
+    const cv::Mat3b p = DriftPlot::draw(rows, synth::sceneName(kind), 640, 480);
+    panels.push_back(p);
+    if (st && !cv::imwrite(o.out + "/drift_" + synth::sceneName(kind) + ".png", p))
+      st = Status::error("cannot write plots to " + o.out);
+  }
+  if (st && !panels.empty() && !cv::imwrite(o.out + "/drift.png", DriftPlot::tile(panels)))
+    st = Status::error("cannot write " + o.out + "/drift.png");
+  if (!st) {
+    std::fprintf(stderr, "%s\n", st.message().c_str());
+    return 1;
+  }
+  std::printf("wrote %s/bench.csv, frames.csv, table.md and drift*.png\n", o.out.c_str());
+  int failures = 0;
+  for (const BenchRow& r : rows) failures += !r.result.error.empty();
+  return failures ? 1 : 0;
+}

@@ -1,0 +1,79 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Quality gate: a short ground-truth clip of every scene through the real Engine, with drift and
+// coverage limits set from measured values plus a margin, so that a regression fails CI.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <memory>
+#include <ostream>
+
+#include "engine_method.hpp"
+#include "metrics/clip_runner.hpp"
+
+using namespace retexture;
+using retexture::synth::SceneKind;
+
+namespace {
+
+struct Limit {
+  SceneKind kind;
+  double driftMedian;  // mean over frames of the per-frame median, texture px: at most
+  double driftP90;     // mean over frames of the per-frame 90th percentile: at most
+  double iouMin;       // worst frame: at least
+};
+
+// 40 frames at 640x480, scene time as in the bench (the first 40 frames of its clips). Limits are
+// the engine's measured values (at commit e6d767b: LK + repair + key anchoring, no visibility
+// stage yet) with a margin of about 1.5x; tighten them as the engine improves. The gate is
+// deterministic: the same build gives the same numbers on every run.
+//                measured:  median  p90   iou.min
+//   panel                     1.74   5.04  0.955
+//   cloth-fabric              2.62   8.30  0.985
+//   cloth-plain               3.99   9.20  0.986
+//   cylinder                 27.2   43.1   0.958
+//   arm                      11.3   22.2   0.446
+//   fast                     33.2   62.1   0.238
+const Limit kLimits[] = {
+    {SceneKind::Panel, 2.5, 7.5, 0.93},       {SceneKind::ClothFabric, 4.0, 12.0, 0.95},
+    {SceneKind::ClothPlain, 6.0, 14.0, 0.95}, {SceneKind::Cylinder, 40.0, 65.0, 0.9},
+    {SceneKind::Arm, 17.0, 33.0, 0.3},        {SceneKind::Fast, 50.0, 90.0, 0.15},
+};
+
+// Names the parameter in test output instead of dumping its bytes.
+void PrintTo(const Limit& l, std::ostream* os) {
+  *os << synth::sceneName(l.kind);
+}
+
+class Gate : public ::testing::TestWithParam<Limit> {};
+
+}  // namespace
+
+TEST_P(Gate, EngineHoldsTheTexture) {
+  const Limit& limit = GetParam();
+  synth::SceneConfig c;
+  c.kind = limit.kind;
+  c.frames = 40;
+  metrics::ClipRunner runner(c);
+  runner.add(std::make_unique<bench::EngineMethod>("engine"));
+  ASSERT_TRUE(runner.run());
+  const metrics::MethodResult& r = runner.results()[0];
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  const metrics::ClipMetrics& m = r.metrics;
+  std::printf(
+      "gate %s: drift median %.2f p90 %.2f (last %.2f / %.2f), iou min %.3f mean %.3f, "
+      "measured %.0f%%\n",
+      synth::sceneName(limit.kind), m.driftMedianMean, m.driftP90Mean, m.driftMedianLast,
+      m.driftP90Last, m.iouMin, m.iouMean, 100 * m.measuredMean);
+  EXPECT_EQ(r.untrackedFrames, 0);
+  EXPECT_GT(m.measuredMean, 0.5);  // the numbers below describe most of the region
+  EXPECT_LE(m.driftMedianMean, limit.driftMedian);
+  EXPECT_LE(m.driftP90Mean, limit.driftP90);
+  EXPECT_GE(m.iouMin, limit.iouMin);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, Gate, ::testing::ValuesIn(kLimits), [](const auto& info) {
+  std::string n = synth::sceneName(info.param.kind);
+  std::replace(n.begin(), n.end(), '-', '_');
+  return n;
+});
