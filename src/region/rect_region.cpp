@@ -2,6 +2,8 @@
 // RectRegion: GrabCut foreground inside a user rectangle, cleaned to one component.
 #include "region/rect_region.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <opencv2/imgproc.hpp>
 
 #include "region/region_mask.hpp"
@@ -35,9 +37,27 @@ Status RectRegion::select(const cv::Mat3b& bgr, const RectI& rect, cv::Mat1b& re
     // A rect covering the whole crop leaves GrabCut no background sample: keep a thin frame.
     if (local.size() == crop.size()) local = cv::Rect(2, 2, local.width - 4, local.height - 4);
 
+    // GrabCut's max-flow grows badly with the pixel count on busy content (a checkerboard took
+    // minutes at 640x480), so it runs on at most kMaxPixels and the mask is scaled back.
+    constexpr double kMaxPixels = 60000.0;
+    const double scale = std::min(1.0, std::sqrt(kMaxPixels / crop.area()));
+    cv::Mat small = bgr(crop);
+    cv::Rect smallRect = local;
+    if (scale < 1.0) {
+      cv::resize(bgr(crop), small, cv::Size(), scale, scale, cv::INTER_AREA);
+      smallRect = cv::Rect(cvRound(local.x * scale), cvRound(local.y * scale),
+                           cvRound(local.width * scale), cvRound(local.height * scale)) &
+                  cv::Rect(1, 1, small.cols - 2, small.rows - 2);
+    }
     cv::Mat labels, bgdModel, fgdModel;
-    cv::grabCut(bgr(crop), labels, local, bgdModel, fgdModel, 5, cv::GC_INIT_WITH_RECT);
+    cv::grabCut(small, labels, smallRect, bgdModel, fgdModel, 5, cv::GC_INIT_WITH_RECT);
     cv::Mat1b fg = (labels == cv::GC_FGD) | (labels == cv::GC_PR_FGD);
+    if (scale < 1.0) {
+      cv::Mat1b up, inRect(crop.size(), uchar(0));
+      cv::resize(fg, up, crop.size(), 0, 0, cv::INTER_LINEAR);
+      inRect(local).setTo(255);
+      fg = (up > 127) & inRect;
+    }
     const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5});
     cv::morphologyEx(fg, fg, cv::MORPH_OPEN, kernel);
     cv::morphologyEx(fg, fg, cv::MORPH_CLOSE, kernel);

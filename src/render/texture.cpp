@@ -2,6 +2,8 @@
 // Texture: loads the replacement image and keeps its BGR+luma and Y'CbCr forms.
 #include "render/texture.hpp"
 
+#include <fstream>
+
 #include <cmath>
 #include <opencv2/imgcodecs.hpp>
 
@@ -16,6 +18,8 @@ uint8_t toByte(double v) {
 }  // namespace
 
 Status Texture::load(const std::string& path) {
+  // Checked first so a wrong path is our error alone, without OpenCV's log line.
+  if (!std::ifstream(path)) return Status::error("cannot read texture '" + path + "'");
   cv::Mat image;
   try {
     image = cv::imread(path, cv::IMREAD_COLOR);
