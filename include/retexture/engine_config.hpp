@@ -75,9 +75,11 @@ struct EngineConfig {
   bool stabilize = true;
   double matchThreshold = 30.0;  // mean YCbCr patch difference, 0-255
   double motionThreshold = 4.0;  // px from the neighbours' median motion
-  bool anchorToKey = true;       // re-align nodes to the key frame's appearance every frame
-  int anchorLevel = 1;           // pyramid level of that alignment, 0-3
-  double maxNodeMotion = 80.0;   // px a node may move in one frame
+  // Re-align nodes to the key frame's appearance every frame. Off by default: it removes drift on
+  // surfaces that keep their look, but pulls the mesh off surfaces that turn (measured on box.mp4).
+  bool anchorToKey = false;
+  int anchorLevel = 1;          // pyramid level of that alignment, 0-3
+  double maxNodeMotion = 80.0;  // px a node may move in one frame
   bool visibility = true;
 
   bool debugOverlay = false;

@@ -17,6 +17,38 @@ cv::Mat1b downTo(const cv::Mat1b& img, int level) {
 
 }  // namespace
 
+bool KeyAnchor::solve(int n, Eigen::VectorXd& cx, Eigen::VectorXd& cy) {
+  triplets_.clear();
+  Eigen::VectorXd bx = Eigen::VectorXd::Zero(n), by = Eigen::VectorXd::Zero(n);
+  for (const Observation& o : observations_) {
+    if (o.weight <= 0.0) continue;
+    const double w = 1.0 / o.count;
+    for (int a = 0; a < o.count; ++a) {
+      for (int b = 0; b < o.count; ++b)
+        triplets_.emplace_back(o.nodes[a], o.nodes[b], o.weight * w * w);
+      bx[o.nodes[a]] += o.weight * w * o.d.x;
+      by[o.nodes[a]] += o.weight * w * o.d.y;
+    }
+  }
+  const double lambda = 0.01, mu = 1e-4;
+  for (const cv::Vec3i& t : triangles_)
+    for (int k = 0; k < 3; ++k) {
+      const int i = t[k], j = t[(k + 1) % 3];
+      triplets_.emplace_back(i, i, lambda);
+      triplets_.emplace_back(j, j, lambda);
+      triplets_.emplace_back(i, j, -lambda);
+      triplets_.emplace_back(j, i, -lambda);
+    }
+  for (int i = 0; i < n; ++i) triplets_.emplace_back(i, i, mu);
+  Eigen::SparseMatrix<double> A(n, n);
+  A.setFromTriplets(triplets_.begin(), triplets_.end());
+  solver_.compute(A);
+  if (solver_.info() != Eigen::Success) return false;
+  cx = solver_.solve(bx);
+  cy = solver_.solve(by);
+  return true;
+}
+
 cv::Mat1b KeyAnchor::highPass(const cv::Mat1b& luma) const {
   cv::Mat1f f, blur;
   luma.convertTo(f, CV_32F);
@@ -93,54 +125,45 @@ int KeyAnchor::refine(const cv::Mat1b& currentLuma, std::vector<cv::Point2f>& po
   cv::calcOpticalFlowPyrLK(predicted_, currentHighPass_, probes_, found_, status_, error_, window,
                            1, criteria, cv::OPTFLOW_USE_INITIAL_FLOW, options_.minEigen);
 
-  // Least squares: sum over probes |B c - d|^2 + lambda sum over edges |c_i - c_j|^2 + mu |c|^2.
+  // Least squares: sum over probes w_p |B_p c - d_p|^2 + lambda sum over edges |c_i - c_j|^2
+  // + mu |c|^2, solved twice: the second time with Tukey weights from the first residuals, so that
+  // probes on occluders, specular spots or background caught in the region do not pull the mesh.
   const int n = static_cast<int>(positions.size());
   const float limit = static_cast<float>(options_.maxCorrection) * s;
-  triplets_.clear();
-  Eigen::VectorXd bx = Eigen::VectorXd::Zero(n), by = Eigen::VectorXd::Zero(n);
-  int used = 0;
-  auto observe = [&](const int* nodes, const double* w, int k, cv::Point2f d) {
-    for (int a = 0; a < k; ++a) {
-      for (int b = 0; b < k; ++b) triplets_.emplace_back(nodes[a], nodes[b], w[a] * w[b]);
-      bx[nodes[a]] += w[a] * d.x;
-      by[nodes[a]] += w[a] * d.y;
-    }
-  };
+  observations_.clear();
   for (size_t p = 0; p < probes_.size(); ++p) {
     if (!status_[p]) continue;
     const cv::Point2f d = found_[p] - probes_[p];
     if (!(std::sqrt(d.dot(d)) <= limit)) continue;
-    ++used;
+    Observation o;
+    o.d = d;
     if (p < nodeCount) {
-      const int node = nodeProbes_[p];
-      const double one = 1.0;
-      observe(&node, &one, 1, d);
+      o.nodes = cv::Vec3i(nodeProbes_[p], nodeProbes_[p], nodeProbes_[p]);
+      o.count = 1;
     } else {
-      const cv::Vec3i& t = triangles_[p - nodeCount];
-      const int nodes[3] = {t[0], t[1], t[2]};
-      const double third[3] = {1.0 / 3, 1.0 / 3, 1.0 / 3};
-      observe(nodes, third, 3, d);
+      o.nodes = triangles_[p - nodeCount];
+      o.count = 3;
     }
+    observations_.push_back(o);
   }
+  const int used = static_cast<int>(observations_.size());
   if (used == 0) return 0;
-  const double lambda = 0.01, mu = 1e-4;
-  for (const cv::Vec3i& t : triangles_)
-    for (int k = 0; k < 3; ++k) {
-      const int i = t[k], j = t[(k + 1) % 3];
-      triplets_.emplace_back(i, i, lambda);
-      triplets_.emplace_back(j, j, lambda);
-      triplets_.emplace_back(i, j, -lambda);
-      triplets_.emplace_back(j, i, -lambda);
-    }
-  for (int i = 0; i < n; ++i) triplets_.emplace_back(i, i, mu);
-  Eigen::SparseMatrix<double> A(n, n);
-  A.setFromTriplets(triplets_.begin(), triplets_.end());
-  solver_.compute(A);
-  if (solver_.info() != Eigen::Success) return 0;
-  const Eigen::VectorXd cx = solver_.solve(bx), cy = solver_.solve(by);
-  const float up = static_cast<float>(1 << level);
+  Eigen::VectorXd cx, cy;
+  if (!solve(n, cx, cy)) return 0;
+  const double tau = 0.5 * s + 0.25;  // px at the working level
+  for (Observation& o : observations_) {
+    cv::Point2d fit(0, 0);
+    for (int k = 0; k < o.count; ++k) fit += cv::Point2d(cx[o.nodes[k]], cy[o.nodes[k]]);
+    fit *= 1.0 / o.count;
+    const cv::Point2d r = cv::Point2d(o.d) - fit;
+    const double u = std::sqrt(r.dot(r)) / tau;
+    o.weight = u < 1.0 ? (1.0 - u * u) * (1.0 - u * u) : 0.0;
+  }
+  if (!solve(n, cx, cy)) return 0;
+  // Damped: a frame's measurement is noisy, and the next frame measures again.
+  const float up = static_cast<float>(1 << level) * 0.8f;
   for (int i = 0; i < n; ++i) {
-    cv::Point2f c(static_cast<float>(cx[i]), static_cast<float>(cy[i]));
+    const cv::Point2f c(static_cast<float>(cx[i]), static_cast<float>(cy[i]));
     if (!(std::sqrt(c.dot(c)) <= limit)) continue;
     positions[i] += c * up;
   }

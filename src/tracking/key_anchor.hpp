@@ -48,7 +48,15 @@ class KeyAnchor {
   int refine(const cv::Mat1b& currentLuma, std::vector<cv::Point2f>& positions);
 
  private:
+  struct Observation {
+    cv::Vec3i nodes;  // a node probe repeats its node
+    int count = 1;    // 1 for a node, 3 for a triangle centroid (equal barycentric weights)
+    cv::Point2f d;    // measured residual at the working level
+    double weight = 1.0;
+  };
+
   cv::Mat1b highPass(const cv::Mat1b& luma) const;
+  bool solve(int n, Eigen::VectorXd& cx, Eigen::VectorXd& cy);
 
   AnchorOptions options_;
   cv::Mat1b keyHighPass_;                  // at options_.level
@@ -61,6 +69,7 @@ class KeyAnchor {
   UvMap warped_;
   cv::Mat1b current_, currentHighPass_, predicted_;
   std::vector<cv::Point2f> scaled_, probes_, found_;
+  std::vector<Observation> observations_;
   std::vector<Eigen::Triplet<double>> triplets_;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver_;
   std::vector<uint8_t> status_;

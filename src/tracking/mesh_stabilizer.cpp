@@ -54,9 +54,8 @@ StabilizeReport MeshStabilizer::run(const FrameView& frame,
       if (!stable[i]) flags[i] |= kFlipped;
     }
     if (it + 1 == maxIterations_) {
-      // Out of rounds: the nodes of folded triangles stay where they were.
-      for (size_t i = 0; i < n; ++i)
-        if (!stable[i]) track.positions[i] = previous[i];
+      // Out of rounds: the nodes of folded triangles move with the whole mesh's robust model.
+      NodeRepair::followGlobalModel(previous, track.positions, stable);
       break;
     }
     report.repaired += NodeRepair::repair(previous, track.positions, stable, rings_);

@@ -7,6 +7,34 @@
 
 namespace retexture {
 
+int NodeRepair::followGlobalModel(const std::vector<cv::Point2f>& previous,
+                                  std::vector<cv::Point2f>& current,
+                                  const std::vector<uint8_t>& stable) {
+  std::vector<cv::Point2f> from, to;
+  for (size_t i = 0; i < previous.size(); ++i)
+    if (stable[i]) {
+      from.push_back(previous[i]);
+      to.push_back(current[i]);
+    }
+  cv::Mat model;
+  if (from.size() >= 3) model = cv::estimateAffinePartial2D(from, to, cv::noArray(), cv::RANSAC);
+  int moved = 0;
+  for (size_t i = 0; i < previous.size(); ++i) {
+    if (stable[i]) continue;
+    ++moved;
+    if (model.empty()) {
+      current[i] = previous[i];
+      continue;
+    }
+    const double* a = model.ptr<double>(0);
+    const double* b = model.ptr<double>(1);
+    const cv::Point2f p = previous[i];
+    current[i] = cv::Point2f(static_cast<float>(a[0] * p.x + a[1] * p.y + a[2]),
+                             static_cast<float>(b[0] * p.x + b[1] * p.y + b[2]));
+  }
+  return moved;
+}
+
 bool NodeRepair::idwMotion(int i, const std::vector<cv::Point2f>& previous,
                            const std::vector<cv::Point2f>& current, const std::vector<uint8_t>& use,
                            const std::vector<int>& ring, cv::Point2f& motion) {
@@ -64,27 +92,9 @@ int NodeRepair::repair(const std::vector<cv::Point2f>& previous, std::vector<cv:
 
   // Last resort: a robust global similarity over the stable nodes.
   if (!pending.empty()) {
-    std::vector<cv::Point2f> from, to;
-    for (int i = 0; i < n; ++i)
-      if (stable[i]) {
-        from.push_back(previous[i]);
-        to.push_back(current[i]);
-      }
-    cv::Mat model;
-    if (from.size() >= 3) model = cv::estimateAffinePartial2D(from, to, cv::noArray(), cv::RANSAC);
-    for (int i : pending) {
-      if (!model.empty()) {
-        const double* m = model.ptr<double>(0);
-        const double* m2 = model.ptr<double>(1);
-        current[i] =
-            cv::Point2f(static_cast<float>(m[0] * previous[i].x + m[1] * previous[i].y + m[2]),
-                        static_cast<float>(m2[0] * previous[i].x + m2[1] * previous[i].y + m2[2]));
-      } else {
-        current[i] = previous[i];
-      }
-      stable[i] = 1;
-      ++repaired;
-    }
+    std::vector<uint8_t> keep = stable;
+    repaired += followGlobalModel(previous, current, keep);
+    for (int i : pending) stable[i] = 1;
   }
   return repaired;
 }

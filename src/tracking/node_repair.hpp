@@ -18,6 +18,12 @@ class NodeRepair {
   static int repair(const std::vector<cv::Point2f>& previous, std::vector<cv::Point2f>& current,
                     std::vector<uint8_t>& stable, const std::vector<std::vector<int>>& rings);
 
+  // Moves the nodes not flagged in `stable` by a robust (RANSAC) similarity fitted to the motion of
+  // the stable ones; nodes stay put when fewer than 3 are stable. Returns how many moved.
+  static int followGlobalModel(const std::vector<cv::Point2f>& previous,
+                               std::vector<cv::Point2f>& current,
+                               const std::vector<uint8_t>& stable);
+
   // The IDW motion of eq. 13-14 for node i from the neighbours flagged in `use`.
   // Returns false when no neighbour is usable.
   static bool idwMotion(int i, const std::vector<cv::Point2f>& previous,

@@ -23,7 +23,7 @@ int UnstableDetector::orientation(const std::vector<cv::Point2f>& current,
   int bad = 0;
   for (size_t t = 0; t < triangles.size(); ++t) {
     const double area = Mesh::signedArea(current, triangles[t]);
-    if (area > options_.minAreaRatio * keyAreas[t]) continue;
+    if (area > std::max(0.25, options_.minAreaRatio * keyAreas[t])) continue;
     ++bad;
     for (int k = 0; k < 3; ++k) flags[triangles[t][k]] |= kFlipped;
   }

@@ -19,8 +19,10 @@ struct DetectorOptions {
   double matchThreshold = 30.0;  // PatchSampler::difference
   double motionThreshold = 4.0;  // px from the neighbours' median motion
   double relativeMotion = 0.5;   // ... or this fraction of the median's length, if over 1 px
-  double minAreaRatio = 0.1;     // a triangle below this fraction of its key area counts as flipped
-  double maxMotion = 80.0;       // px a node may move in one frame
+  // A triangle below this fraction of its key area (or below 0.25 px^2) counts as flipped. Small:
+  // perspective legitimately shrinks triangles, and a false flag starts a cascade of repairs.
+  double minAreaRatio = 0.02;
+  double maxMotion = 80.0;  // px a node may move in one frame
 };
 
 class UnstableDetector {
