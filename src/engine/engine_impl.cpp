@@ -253,6 +253,7 @@ void EngineImpl::initialise(FrameView& frame, FrameStats& stats, const cv::Mat1b
   keyHistogram_ = chromaHistogram(frame, region);
   tracker_.reset();
   tracker_.pushFrame(luma);
+  trackable_ = tracker_.trackable(positions_);
   stats.us.init = since(start);
 
   render(frame, stats, keyMap_);
@@ -274,7 +275,14 @@ void EngineImpl::track(FrameView& frame, FrameStats& stats) {
   stats.us.track = since(t);
   stats.nodes = static_cast<int>(positions_.size());
   stats.trackedNodes = result.goodCount;
-  if (result.goodCount < config_.minTrackedFraction * stats.nodes || result.goodCount < 3) {
+  // Nodes on flat areas never track; only the loss of trackable ones means the region is lost.
+  int trackable = 0, trackedOfThose = 0;
+  for (size_t i = 0; i < trackable_.size() && i < result.good.size(); ++i) {
+    trackable += trackable_[i];
+    trackedOfThose += trackable_[i] && result.good[i];
+  }
+  if (trackable >= 3 &&
+      (trackedOfThose < config_.minTrackedFraction * trackable || trackedOfThose < 3)) {
     enterLost(stats, "too few nodes tracked");
     return;
   }

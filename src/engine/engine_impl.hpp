@@ -59,6 +59,7 @@ class EngineImpl {
   std::vector<cv::Point2f> positions_;  // current node positions
   std::vector<std::vector<int>> rings_;
   std::vector<uint8_t> stable_;               // per node, for the overlay
+  std::vector<uint8_t> trackable_;            // per node: LK could track it at the key frame
   std::vector<uint8_t> flags_;                // UnstableReason bits of the last frame
   std::vector<double> keyAreas_;              // per triangle
   std::vector<PatchSampler::Patch> patches_;  // at the last frame's final positions

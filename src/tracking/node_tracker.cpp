@@ -19,6 +19,18 @@ void NodeTracker::reset() {
   current_.clear();
 }
 
+std::vector<uint8_t> NodeTracker::trackable(const std::vector<cv::Point2f>& points) {
+  std::vector<uint8_t> status(points.size(), 0);
+  if (current_.empty() || points.empty()) return status;
+  std::vector<cv::Point2f> found = points;
+  const cv::Size window(options_.window, options_.window);
+  cv::calcOpticalFlowPyrLK(
+      current_, current_, points, found, status, errors_, window, options_.levels,
+      cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 5, 0.1),
+      cv::OPTFLOW_USE_INITIAL_FLOW);
+  return status;
+}
+
 void NodeTracker::track(const std::vector<cv::Point2f>& previous, TrackResult& result) {
   const size_t n = previous.size();
   result.positions = previous;  // also the initial guess

@@ -32,6 +32,10 @@ class NodeTracker {
   // Tracks points from the previous frame to the current one.
   void track(const std::vector<cv::Point2f>& previous, TrackResult& result);
 
+  // Which points LK can track at all in the current frame (enough texture in their window):
+  // LK run from the current frame onto itself. Flat areas fail here and are not a sign of loss.
+  std::vector<uint8_t> trackable(const std::vector<cv::Point2f>& points);
+
   const std::vector<cv::Mat>& currentPyramid() const { return current_; }
 
  private:
