@@ -80,6 +80,7 @@ struct EngineConfig {
   bool anchorToKey = false;
   int anchorLevel = 1;          // pyramid level of that alignment, 0-3
   double maxNodeMotion = 80.0;  // px a node may move in one frame
+  double stiffness = 4.0;       // smoothing of node motion about a global homography; 0 = off
   bool visibility = true;
 
   bool debugOverlay = false;

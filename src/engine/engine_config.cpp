@@ -94,6 +94,7 @@ Status EngineConfig::check() const {
     return range("match-threshold", matchThreshold, 0.0, 255.0);
   if (outside(motionThreshold, 0.0, 1000.0))
     return range("motion-threshold", motionThreshold, 0.0, 1000.0);
+  if (outside(stiffness, 0.0, 1000.0)) return range("stiffness", stiffness, 0.0, 1000.0);
   if (outside(anchorLevel, 0, 3)) return range("anchor-level", anchorLevel, 0, 3);
   if (outside(maxNodeMotion, 1.0, 10000.0))
     return range("max-node-motion", maxNodeMotion, 1.0, 10000.0);

@@ -107,6 +107,7 @@ Status EngineImpl::update(const EngineConfig& config) {
       config.fbThreshold != config_.fbThreshold)
     tracker_ = NodeTracker(trackerOptions(config));
   stabilizer_.setOptions(detectorOptions(config));
+  stabilizer_.setStiffness(config.stiffness);
   const bool reanchor = config.anchorLevel != config_.anchorLevel;
   config_ = config;
   error_ = Status::success();
@@ -246,7 +247,8 @@ void EngineImpl::initialise(FrameView& frame, FrameStats& stats, const cv::Mat1b
   keyAreas_.resize(mesh_.triangles.size());
   for (size_t t = 0; t < mesh_.triangles.size(); ++t)
     keyAreas_[t] = Mesh::signedArea(positions_, mesh_.triangles[t]);
-  stabilizer_.setMesh(mesh_.triangles, rings_, keyAreas_);
+  stabilizer_.setMesh(mesh_.triangles, rings_, keyAreas_, mesh_.onBoundary);
+  stabilizer_.setStiffness(config_.stiffness);
   anchor_.setKey(luma, region, mesh_.positions, mesh_.onBoundary, mesh_.triangles);
   PatchSampler::sampleAll(frame, positions_, patches_);
   lastBox_ = cv::boundingRect(region);

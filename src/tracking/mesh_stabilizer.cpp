@@ -8,10 +8,13 @@ namespace retexture {
 
 void MeshStabilizer::setMesh(const std::vector<cv::Vec3i>& triangles,
                              const std::vector<std::vector<int>>& rings,
-                             const std::vector<double>& keyAreas) {
+                             const std::vector<double>& keyAreas,
+                             const std::vector<uint8_t>& onBoundary) {
+  onBoundary_ = onBoundary;
   triangles_ = triangles;
   rings_ = rings;
   keyAreas_ = keyAreas;
+  smoother_.setMesh(triangles_, static_cast<int>(rings_.size()));
 }
 
 StabilizeReport MeshStabilizer::run(const FrameView& frame,
@@ -59,6 +62,19 @@ StabilizeReport MeshStabilizer::run(const FrameView& frame,
       break;
     }
     report.repaired += NodeRepair::repair(previous, track.positions, stable, rings_);
+  }
+  if (stiffness_ > 0.0) {
+    // Only nodes that passed every detector are measurements; the rest are interpolated.
+    std::vector<float> confidence(n);
+    for (size_t i = 0; i < n; ++i)
+      confidence[i] =
+          flags[i] == kStable && (i >= onBoundary_.size() || !onBoundary_[i]) ? 1.f : 0.f;
+    const std::vector<cv::Point2f> repaired = track.positions;
+    if (smoother_.smooth(previous, track.positions, confidence)) {
+      std::fill(again.begin(), again.end(), kStable);
+      if (detector_.orientation(track.positions, triangles_, keyAreas_, again) > 0)
+        track.positions = repaired;  // the smooth field folded somewhere: keep the repair
+    }
   }
   return report;
 }

@@ -5,6 +5,7 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "tracking/motion_smoother.hpp"
 #include "tracking/node_tracker.hpp"
 #include "tracking/patch_sampler.hpp"
 #include "tracking/unstable_detector.hpp"
@@ -25,9 +26,19 @@ class MeshStabilizer {
   explicit MeshStabilizer(const DetectorOptions& options, int maxIterations = 5)
       : detector_(options), maxIterations_(maxIterations) {}
 
+  // stiffness > 0 runs the MotionSmoother after the paper's repair; 0 leaves it out.
+  void setStiffness(double stiffness) {
+    stiffness_ = stiffness;
+    SmootherOptions options;
+    options.stiffness = stiffness;
+    smoother_.setOptions(options);
+  }
+
   // The mesh's topology and its key-frame triangle areas.
+  // onBoundary: outline nodes, whose LK windows see the background and lag behind the object;
+  // they are not measurements for the smoother.
   void setMesh(const std::vector<cv::Vec3i>& triangles, const std::vector<std::vector<int>>& rings,
-               const std::vector<double>& keyAreas);
+               const std::vector<double>& keyAreas, const std::vector<uint8_t>& onBoundary = {});
   void setOptions(const DetectorOptions& options) { detector_ = UnstableDetector(options); }
 
   // previous: last frame's final positions, previousPatches: the patches there. track: this
@@ -42,8 +53,11 @@ class MeshStabilizer {
   std::vector<cv::Vec3i> triangles_;
   std::vector<std::vector<int>> rings_;
   std::vector<double> keyAreas_;
+  std::vector<uint8_t> onBoundary_;
   std::vector<PatchSampler::Patch> patches_;
   std::vector<float> differences_;
+  double stiffness_ = 0.0;
+  MotionSmoother smoother_;
 };
 
 }  // namespace retexture

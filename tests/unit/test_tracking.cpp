@@ -9,6 +9,7 @@
 
 #include "tracking/key_anchor.hpp"
 #include "tracking/mesh_stabilizer.hpp"
+#include "tracking/motion_smoother.hpp"
 #include "tracking/node_repair.hpp"
 #include "tracking/node_tracker.hpp"
 #include "tracking/patch_sampler.hpp"
@@ -272,6 +273,54 @@ TEST(KeyAnchor, RemovesAccumulatedDrift) {
     for (int round = 0; round < 4; ++round) EXPECT_GT(anchor.refine(cur, refined), 40);
     EXPECT_LT(meanError(refined), 0.35 * meanError(pos)) << "level " << level;
   }
+}
+
+}  // namespace
+}  // namespace retexture
+
+namespace retexture {
+namespace {
+
+TEST(MotionSmoother, RemovesNoiseAboutAHomographyAndFillsUnreliableNodes) {
+  // A 6x6 grid moved by a homography; measurements carry +-0.5 px noise, one node is garbage
+  // and marked unreliable.
+  std::vector<cv::Point2f> prev;
+  std::vector<cv::Vec3i> tris;
+  for (int y = 0; y < 6; ++y)
+    for (int x = 0; x < 6; ++x) prev.emplace_back(100 + 30 * x, 80 + 30 * y);
+  for (int y = 0; y < 5; ++y)
+    for (int x = 0; x < 5; ++x) {
+      const int a = y * 6 + x;
+      tris.emplace_back(a, a + 1, a + 6);
+      tris.emplace_back(a + 1, a + 7, a + 6);
+    }
+  const cv::Matx33d h(1.02, 0.05, 3.0, -0.04, 0.99, -2.0, 1e-4, -5e-5, 1.0);
+  std::vector<cv::Point2f> truth(prev.size()), measured(prev.size());
+  cv::RNG rng(3);
+  for (size_t i = 0; i < prev.size(); ++i) {
+    const cv::Vec3d p = h * cv::Vec3d(prev[i].x, prev[i].y, 1.0);
+    truth[i] = cv::Point2f(static_cast<float>(p[0] / p[2]), static_cast<float>(p[1] / p[2]));
+    measured[i] = truth[i] + cv::Point2f(rng.uniform(-0.5f, 0.5f), rng.uniform(-0.5f, 0.5f));
+  }
+  std::vector<float> confidence(prev.size(), 1.f);
+  measured[14] += cv::Point2f(9.f, -7.f);
+  confidence[14] = 0.f;
+  auto meanError = [&](const std::vector<cv::Point2f>& p) {
+    double sum = 0.0;
+    for (size_t i = 0; i < p.size(); ++i) sum += cv::norm(p[i] - truth[i]);
+    return sum / static_cast<double>(p.size());
+  };
+  const double before = meanError(measured);
+  MotionSmoother smoother;
+  smoother.setMesh(tris, static_cast<int>(prev.size()));
+  ASSERT_TRUE(smoother.smooth(prev, measured, confidence));
+  EXPECT_LT(meanError(measured), 0.5 * before);
+  EXPECT_LT(cv::norm(measured[14] - truth[14]), 0.5);
+  // Too few reliable nodes: no model, positions untouched.
+  std::vector<float> none(prev.size(), 0.f);
+  std::vector<cv::Point2f> untouched = truth;
+  EXPECT_FALSE(smoother.smooth(prev, untouched, none));
+  EXPECT_EQ(untouched, truth);
 }
 
 }  // namespace
