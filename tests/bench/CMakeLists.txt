@@ -12,3 +12,7 @@ target_link_libraries(retexture-bench PRIVATE retexture_bench_support)
 add_executable(test_quality_gate test_quality_gate.cpp)
 target_link_libraries(test_quality_gate PRIVATE retexture_bench_support GTest::gtest_main)
 gtest_discover_tests(test_quality_gate DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gate TIMEOUT 300)
+
+add_executable(test_bench_tools test_bench_tools.cpp)
+target_link_libraries(test_bench_tools PRIVATE retexture_bench_support GTest::gtest_main)
+gtest_discover_tests(test_bench_tools DISCOVERY_TIMEOUT 60 PROPERTIES LABELS bench)

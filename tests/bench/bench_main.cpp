@@ -206,7 +206,10 @@ int main(int argc, char** argv) {
         r.result = m;
         if (accuracy && o.loop && m.name == "engine") {
           const LoopCheck::Result l = LoopCheck::run(runner.images(), runner.keyMask(), {});
-          if (l.error.empty()) r.loopError = l.medianPx;
+          if (l.error.empty())
+            r.loopError = l.medianPx;
+          else
+            std::fprintf(stderr, "loop check: %s\n", l.error.c_str());
         }
         rows.push_back(r);
       }

@@ -24,20 +24,20 @@ struct Limit {
 };
 
 // 40 frames at 640x480, scene time as in the bench (the first 40 frames of its clips). Limits are
-// the engine's measured values (at commit e6d767b: LK + repair + key anchoring, no visibility
-// stage yet) with a margin of about 1.5x; tighten them as the engine improves. The gate is
-// deterministic: the same build gives the same numbers on every run.
+// the engine's measured values (at commit 6840fba: LK, repair with a robust global model, no
+// visibility stage yet) with a margin of about 1.5x; tighten them as the engine improves. The
+// gate is deterministic: the same build gives the same numbers on every run.
 //                measured:  median  p90   iou.min
-//   panel                     1.74   5.04  0.955
-//   cloth-fabric              2.62   8.30  0.985
-//   cloth-plain               3.99   9.20  0.986
-//   cylinder                 27.2   43.1   0.958
-//   arm                      11.3   22.2   0.446
-//   fast                     33.2   62.1   0.238
+//   panel                     3.80   6.04  0.963
+//   cloth-fabric              0.71   5.31  0.984
+//   cloth-plain               2.59   8.30  0.987
+//   cylinder                 13.8   27.0   0.970
+//   arm                       6.62  10.5   0.933
+//   fast                      2.33   6.94  0.916
 const Limit kLimits[] = {
-    {SceneKind::Panel, 2.5, 7.5, 0.93},       {SceneKind::ClothFabric, 4.0, 12.0, 0.95},
-    {SceneKind::ClothPlain, 6.0, 14.0, 0.95}, {SceneKind::Cylinder, 40.0, 65.0, 0.9},
-    {SceneKind::Arm, 17.0, 33.0, 0.3},        {SceneKind::Fast, 50.0, 90.0, 0.15},
+    {SceneKind::Panel, 5.5, 9.0, 0.93},       {SceneKind::ClothFabric, 1.5, 8.0, 0.95},
+    {SceneKind::ClothPlain, 4.0, 12.0, 0.95}, {SceneKind::Cylinder, 20.0, 40.0, 0.93},
+    {SceneKind::Arm, 10.0, 16.0, 0.88},       {SceneKind::Fast, 3.5, 10.0, 0.85},
 };
 
 // Names the parameter in test output instead of dumping its bytes.

@@ -37,7 +37,7 @@ void ArmSurface::build(double time, std::vector<SurfaceGrid>& grids) const {
   const double ease = 0.5 - 0.5 * std::cos(kPi * time / 90);
   const double a = deg(80 - 100 * ease);
   const double b = deg(35 * std::sin(kPi * time / 90));
-  const double roll = deg(30 * std::sin(kPi * time / 90));
+  const double roll = deg(12 * std::sin(kPi * time / 90));
   const cv::Vec3d shoulder(-90, -110, 640);
   const cv::Vec3d d(std::cos(a) * std::cos(b), std::sin(a) * std::cos(b), -std::sin(b));
   const cv::Vec3d toCamera(0, 0, -1);

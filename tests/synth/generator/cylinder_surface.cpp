@@ -15,7 +15,7 @@ cv::Size2d CylinderSurface::extent() const {
 }
 
 double CylinderSurface::turn(double time) {
-  return 75 * std::sin(kPi * time / 180);
+  return 45 * std::sin(kPi * time / 180);
 }
 
 void CylinderSurface::build(double time, std::vector<SurfaceGrid>& grids) const {

@@ -12,7 +12,7 @@ class CylinderSurface : public SurfaceModel {
   void build(double time, std::vector<SurfaceGrid>& grids) const override;
   // s = arc length (texture px) from the back seam, t = height from the bottom.
   cv::Size2d extent() const override;
-  // Turn angle about the axis at `time` (degrees); bounded by 75 so the back seam stays hidden.
+  // Turn angle about the axis at `time` (degrees); bounded by 45 so the back seam stays hidden.
   static double turn(double time);
 
  private:

@@ -73,7 +73,9 @@ Status ClipRunner::run() {
     const synth::ClipFrame frame = renderer.render(i);
     renderUs +=
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+    if (keepImages_) images_.push_back(frame.image);
     if (i == 0) {
+      keyMask_ = frame.mask.clone();
       if (!cv::imwrite(ctx.maskPath, frame.mask))
         return Status::error("cannot write " + ctx.maskPath);
       for (size_t m = 0; m < methods_.size(); ++m) {
