@@ -223,5 +223,41 @@ TEST_F(EngineTest, I420IsCompositedInPlaceInsideTheBoxOnly) {
   EXPECT_EQ(cv::countNonZero(outside), 0);
 }
 
+TEST_F(EngineTest, ReacquiresARegionThatLeftAndCameBack) {
+  // A reddish textured square (colour key) slides out to the right, is gone for a while, and
+  // comes back from the left. The engine goes Lost and re-acquires it by colour.
+  config_.regionSource = RegionSource::Color;
+  config_.regionColor = ColorRgb{200, 60, 50};
+  config_.regionTolerance = 40;
+  config_.reacquireInterval = 3;
+  Engine e(config_);
+  ASSERT_TRUE(e.valid()) << e.error().message();
+  cv::RNG rng(5);
+  cv::Mat3b red(60, 60);
+  rng.fill(red, cv::RNG::UNIFORM, 0, 40);
+  red += cv::Scalar(50, 60, 200);  // BGR
+  auto frameAt = [&](int x) {
+    cv::Mat3b f = background_.clone();
+    const cv::Rect r = cv::Rect(x, 90, 60, 60) & cv::Rect(0, 0, 320, 240);
+    if (!r.empty()) red(cv::Rect(r.x - x, 0, r.width, r.height)).copyTo(f(r));
+    return f;
+  };
+  bool lost = false, back = false;
+  int texturedPixels = 0;
+  for (int i = 0; i < 70; ++i) {
+    // 0-19: moves right and leaves; 20-39: gone; 40-69: back, moving right from x = 20.
+    const int x = i < 20 ? 200 + 8 * i : i < 40 ? 400 : 20 + 2 * (i - 40);
+    cv::Mat3b f = frameAt(x);
+    FrameView v = view(f);
+    const FrameStats s = e.process(v);
+    if (s.state == EngineState::Lost) lost = true;
+    if (lost && s.event == FrameEvent::Reacquired) back = true;
+    if (i == 69) texturedPixels = cv::countNonZero(textured(f)(cv::Rect(x + 5, 95, 50, 50)));
+  }
+  EXPECT_TRUE(lost);
+  EXPECT_TRUE(back);
+  EXPECT_GT(texturedPixels, 50 * 50 * 9 / 10);
+}
+
 }  // namespace
 }  // namespace retexture
