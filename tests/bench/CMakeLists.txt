@@ -16,3 +16,12 @@ gtest_discover_tests(test_quality_gate DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ga
 add_executable(test_bench_tools test_bench_tools.cpp)
 target_link_libraries(test_bench_tools PRIVATE retexture_bench_support GTest::gtest_main)
 gtest_discover_tests(test_bench_tools DISCOVERY_TIMEOUT 60 PROPERTIES LABELS bench)
+
+# Still-image timings (foundation issue): built, not a test. Run build/tests/bench/retexture-image-bench.
+add_executable(retexture-image-bench image_bench.cpp)
+target_link_libraries(retexture-image-bench PRIVATE retexture ${OpenCV_LIBS})
+
+# Element cost per frame (element issue): `cmake --build build --target bench-element`.
+add_custom_target(bench-element
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/bench/element_cost.sh ${PROJECT_BINARY_DIR}
+  DEPENDS gstretexture USES_TERMINAL)
