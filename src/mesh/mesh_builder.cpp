@@ -190,9 +190,11 @@ int sobelMagnitude(const cv::Mat1b& luma, int x, int y) {
 }
 
 // Canny nodes: edge pixels at least spacing/2 inside the outline, strongest gradient first,
-// each at least spacing/2 from every node taken before it.
+// each at least spacing/2 from every node taken before it, and at most `budget` of them: on busy
+// content edges are everywhere, and four times the fill density would cost four times the
+// tracking without following the surface any better.
 void addCannyNodes(const cv::Mat1b& luma, const cv::Mat1f& dist, const MeshOptions& options,
-                   Nodes& nodes) {
+                   int budget, Nodes& nodes) {
   cv::Mat1b edges;
   cv::Canny(luma, edges, options.cannyLow, options.cannyHigh);
   const float inset = options.spacing * 0.5f;
@@ -213,9 +215,14 @@ void addCannyNodes(const cv::Mat1b& luma, const cv::Mat1f& dist, const MeshOptio
   for (int level = 0; level < kLevels; ++level) count[level + 1] += count[level];
   std::vector<int> order(candidates.size());
   for (const auto& [level, pixel] : candidates) order[count[level]++] = pixel;
+  int added = 0;
   for (int pixel : order) {
+    if (added >= budget) break;
     const cv::Point p(pixel % edges.cols, pixel / edges.cols);
-    if (!nodes.hash.anyWithin(p, inset)) nodes.add(p);
+    if (!nodes.hash.anyWithin(p, inset)) {
+      nodes.add(p);
+      ++added;
+    }
   }
 }
 
@@ -441,7 +448,9 @@ Status MeshBuilder::build(const cv::Mat1b& luma, const cv::Mat1b& mask, Mesh& me
                                            outline.points.begin() + outline.start[loop + 1]);
       addLoopNodes(contour, begin, spacing, nodes);
     }
-    addCannyNodes(lumaCrop, dist, options_, nodes);
+    // As many Canny nodes as the fill lattice would have nodes, at most.
+    const int budget = std::max(1, cv::countNonZero(region) / (spacing * spacing));
+    addCannyNodes(lumaCrop, dist, options_, budget, nodes);
     addFillNodes(dist, offset, spacing, nodes);
 
     Triangulation delaunay(region.size());
