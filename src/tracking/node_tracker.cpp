@@ -40,7 +40,7 @@ void NodeTracker::track(const std::vector<cv::Point2f>& previous, TrackResult& r
   if (!canTrack() || n == 0) return;
 
   const cv::Size window(options_.window, options_.window);
-  const cv::TermCriteria criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 30, 0.01);
+  const cv::TermCriteria criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 20, 0.03);
   cv::calcOpticalFlowPyrLK(previous_, current_, previous, result.positions, statusForward_, errors_,
                            window, options_.levels, criteria, cv::OPTFLOW_USE_INITIAL_FLOW);
   back_ = previous;
