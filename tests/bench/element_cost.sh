@@ -53,7 +53,7 @@ stage_means() {
     END {
       if (n == 0) { print "  no retexture-stats messages"; exit }
       printf "  tracking %d/%d frames; mean us/frame:", tracked, n
-      split("us-init us-pyramid us-track us-stabilize us-visibility us-warp us-composite us-total", order, " ")
+      split("us-init us-pyramid us-track us-stabilize us-anchor us-visibility us-warp us-composite us-total", order, " ")
       for (k = 1; k <= 8; k++) printf " %s=%.0f", substr(order[k], 4), sum[order[k]] / n
       printf "\n"
     }'

@@ -39,8 +39,8 @@ TEST_F(StreamingTest, StatsMessagesCarryEveryField) {
   const char* ints[] = {
       "nodes",           "tracked-nodes", "unstable",    "unstable-match", "unstable-orientation",
       "unstable-motion", "repaired",      "band-pixels", "nodes-added",    "nodes-removed"};
-  const char* times[] = {"cut-us",        "us-init", "us-pyramid",   "us-track", "us-stabilize",
-                         "us-visibility", "us-warp", "us-composite", "us-total"};
+  const char* times[] = {"cut-us",    "us-init",       "us-pyramid", "us-track",     "us-stabilize",
+                         "us-anchor", "us-visibility", "us-warp",    "us-composite", "us-total"};
   for (size_t k = 0; k < all.size(); ++k) {
     const GstStructure* s = all[k];
     const char* state = gst_structure_get_string(s, "state");
