@@ -26,6 +26,18 @@ FrameView viewOf(cv::Mat3b& bgr) {
 
 LoopCheck::Result LoopCheck::run(const std::vector<cv::Mat3b>& frames, const cv::Mat1b& keyMask,
                                  const EngineMethod::Tweak& tweak, const std::string& userTexture) {
+  try {
+    return play(frames, keyMask, tweak, userTexture);
+  } catch (const cv::Exception& e) {
+    Result r;
+    r.error = std::string("loop check failed: ") + e.what();
+    return r;
+  }
+}
+
+LoopCheck::Result LoopCheck::play(const std::vector<cv::Mat3b>& frames, const cv::Mat1b& keyMask,
+                                  const EngineMethod::Tweak& tweak,
+                                  const std::string& userTexture) {
   Result r;
   if (frames.empty() || keyMask.size() != frames[0].size()) {
     r.error = "no frames, or the mask does not match them";

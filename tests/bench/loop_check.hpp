@@ -23,6 +23,10 @@ class LoopCheck {
   // mean absolute difference of its outputs; otherwise that of the coarse code's outputs.
   static Result run(const std::vector<cv::Mat3b>& frames, const cv::Mat1b& keyMask,
                     const EngineMethod::Tweak& tweak, const std::string& userTexture = {});
+
+ private:
+  static Result play(const std::vector<cv::Mat3b>& frames, const cv::Mat1b& keyMask,
+                     const EngineMethod::Tweak& tweak, const std::string& userTexture);
 };
 
 }  // namespace retexture::bench

@@ -47,6 +47,14 @@ void ClipRunner::add(std::unique_ptr<RetextureMethod> method) {
 }
 
 Status ClipRunner::run() {
+  try {
+    return runFrames();
+  } catch (const cv::Exception& e) {
+    return Status::error(std::string("clip run failed: ") + e.what());
+  }
+}
+
+Status ClipRunner::runFrames() {
   results_.assign(methods_.size(), MethodResult());
   images_.clear();
   synth::SceneRenderer renderer(config_);

@@ -38,6 +38,8 @@ class ClipRunner {
   const cv::Mat1b& keyMask() const { return keyMask_; }
 
  private:
+  Status runFrames();
+
   synth::SceneConfig config_;
   bool measure_;
   std::vector<std::unique_ptr<RetextureMethod>> methods_;
