@@ -2,6 +2,7 @@
 // The bench's own parts: loop closure, the DIS baseline, the table/CSV and the plot.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -87,6 +88,8 @@ TEST(ResultTable, PrintsAndWritesEveryRow) {
   EXPECT_EQ(header.rfind("scene,method,res,n,drift.med", 0), 0u);
   EXPECT_EQ(first.rfind("panel,engine,640x480,3,1.25,", 0), 0u);
   EXPECT_EQ(second.rfind("panel,engine,640x480,3,-,", 0), 0u);  // speed-only: no drift
+  in.close();
+  std::remove(path.c_str());
 }
 
 TEST(DriftPlot, DrawsOneLinePerMeasuredMethod) {
