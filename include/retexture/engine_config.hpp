@@ -75,10 +75,12 @@ struct EngineConfig {
   bool stabilize = true;
   double matchThreshold = 30.0;  // mean YCbCr patch difference, 0-255
   double motionThreshold = 4.0;  // px from the neighbours' median motion
-  // Re-align nodes to the key frame's appearance every frame. Off by default: it removes drift on
-  // surfaces that keep their look, but pulls the mesh off surfaces that turn (measured on box.mp4).
-  bool anchorToKey = false;
+  // Re-align nodes to the key frame's appearance every anchorInterval frames: it stops drift from
+  // accumulating. Every frame it costs more and fights surfaces whose look changes (folds, turns);
+  // every 5th frame was best on the ground-truth rig (panel drift 2.1 -> 0.6 px).
+  bool anchorToKey = true;
   int anchorLevel = 1;          // pyramid level of that alignment, 0-3
+  int anchorInterval = 5;       // frames between anchor passes, 1 = every frame
   double maxNodeMotion = 80.0;  // px a node may move in one frame
   double stiffness = 4.0;       // smoothing of node motion about a global homography; 0 = off
   bool visibility = true;

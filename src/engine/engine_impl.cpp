@@ -311,7 +311,8 @@ void EngineImpl::track(FrameView& frame, FrameStats& stats) {
   stable_.resize(flags_.size());
   for (size_t i = 0; i < flags_.size(); ++i) stable_[i] = flags_[i] == kStable;
   stats.us.stabilize = since(t);
-  if (config_.stabilize && config_.anchorToKey) {
+  if (config_.stabilize && config_.anchorToKey &&
+      stats.frameIndex % static_cast<uint64_t>(config_.anchorInterval) == 0) {
     t = Clock::now();
     anchorNodes(luma, result.positions);
     stats.us.anchor = since(t);
