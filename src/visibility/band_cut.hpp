@@ -1,0 +1,68 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// BandCut: the visibility-shift graph cut inside the trimap's unknown band (Guo et al., Fig. 4).
+#pragma once
+
+#include <cstdint>
+#include <opencv2/core.hpp>
+
+#include "retexture/status.hpp"
+#include "visibility/band_graph.hpp"
+#include "visibility/color_model.hpp"
+#include "visibility/trimap.hpp"
+
+namespace retexture {
+
+struct BandCutOptions {
+  double lambda = 1.0;        // weight of the colour data term (nats)
+  double gamma = 50.0;        // weight of the contrast-sensitive smoothness (GrabCut's value)
+  double maxDataCost = 20.0;  // clamp of D_bg - D_fg, nats
+  // Cells of slack kept around T_U so that small motions reuse the graph (at the trimap's scale).
+  int margin = 1;
+  bool forceRebuild = false;  // rebuild the graph every call (to measure what reuse saves)
+  // A trimap at scale > 1 is cut there first; the outline is then refined by a second cut at
+  // full resolution over the pixels within refineRadius px of the coarse outline.
+  int refineRadius = 2;
+};
+
+struct BandCutReport {
+  int bandPixels = 0;  // T_U area in frame pixels (cells * scale^2)
+
+  int nodes = 0;                 // graph nodes of every level together
+  bool reused = false;           // every level reused its graph
+  int64_t us = 0;                // the whole call
+  BandSolveReport coarse, fine;  // coarse is empty for a trimap at scale 1
+};
+
+class BandCut {
+ public:
+  explicit BandCut(const BandCutOptions& options = {}) : options_(options) {}
+
+  // Tabulates the integer capacities; call once per key frame (and after setOptions).
+  Status setModel(const ColorModel& model);
+  void setOptions(const BandCutOptions& options);
+  const BandCutOptions& options() const { return options_; }
+
+  // colour: the current frame (same colour space as the model), colour(0, 0) = frame pixel
+  // colourOrigin, covering trimap.box. region: trimap.box-sized at full resolution, 255 = T_F +
+  // T_U cut foreground.
+  Status solve(const Trimap& trimap, const cv::Mat3b& colour, cv::Point colourOrigin,
+               cv::Mat1b& region, BandCutReport& report);
+
+  const CutCosts& costs() const { return costs_; }
+
+ private:
+  void tabulate();
+  // The full-resolution problem along the coarse outline: fineTrimap_ from coarse_ result.
+  void refineProblem(const Trimap& coarse, const cv::Mat1b& coarseForeground);
+
+  BandCutOptions options_;
+  ColorModel model_;
+  CutCosts costs_;
+  BandGraph coarse_, fine_;
+  Trimap fineTrimap_;
+  cv::Mat1b coarseForeground_;
+  std::vector<int> rowStart_;
+  std::vector<cv::Point> sorted_;
+};
+
+}  // namespace retexture

@@ -1,0 +1,386 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// BandGraph: pixel graph over the band, capacity updates by reparametrisation, canonical labels.
+#include "visibility/band_graph.hpp"
+
+#include <maxflow/graph.h>
+
+#include <algorithm>
+#include <chrono>
+#include <stdexcept>
+
+#include "visibility/color_model.hpp"
+
+namespace retexture {
+namespace {
+
+using FlowGraph = maxflow::Graph<int, int, int>;  // instantiated in libmaxflow
+
+// Direction d and d + 4 are opposite; d < 4 (right, down-left, down, down-right) own the edge.
+constexpr int kDx[8] = {1, -1, 0, 1, -1, 1, 0, -1};
+constexpr int kDy[8] = {0, 1, 1, 1, 0, -1, -1, -1};
+constexpr bool kDiagonal[8] = {false, true, false, true, false, true, false, true};
+
+[[noreturn]] void graphError(const char* message) {
+  // libmaxflow would call exit(1); turn it into an exception that solve() reports as a Status.
+  throw std::runtime_error(std::string("maxflow: ") + message);
+}
+
+int sign(int v) {
+  return (v > 0) - (v < 0);
+}
+
+}  // namespace
+
+struct BandGraph::State {
+  std::unique_ptr<FlowGraph> graph;
+  int nodeRoom = 0, edgeRoom = 0;  // what the graph was allocated for
+  bool built = false;
+
+  cv::Mat1i index;                // label coordinates: node, or -1 (cleared node by node)
+  std::vector<cv::Point> pixel;   // per node, label coordinates
+  std::vector<int> incident;      // 8 per node: edge in direction d, or -1
+  std::vector<cv::Vec2i> ends;    // per edge: owner (forward) node, other node
+  std::vector<uint8_t> diagonal;  // per edge
+  std::vector<int> edgeCap;       // per edge: capacity in the graph, both directions
+  std::vector<int> nodeTr;        // per node: source minus sink capacity in the graph
+  // Per call.
+  const Trimap* trimap = nullptr;
+  const cv::Mat3b* image = nullptr;
+  cv::Point imageOffset;  // image pixel of label cell (0, 0)'s top-left
+  std::vector<uint8_t> status, mark, reach;
+  std::vector<cv::Vec3b> colour;
+  std::vector<int> residual, flowShift, queue, frontier, next;
+
+  size_t nodes() const { return pixel.size(); }
+  FlowGraph::arc_id arc(int e, int from) const {
+    return graph->get_first_arc() + 2 * e + (ends[e][0] == from ? 0 : 1);
+  }
+  int other(int e, int node) const { return ends[e][0] == node ? ends[e][1] : ends[e][0]; }
+  bool inside(cv::Point p) const {
+    return p.x >= 0 && p.y >= 0 && p.x < trimap->labels.cols && p.y < trimap->labels.rows;
+  }
+
+  void rebuildDomain(int margin);
+  bool fits() const;
+  cv::Vec3b cellColour(cv::Point cell) const;
+  void classify();  // status and colour of every node
+  int smooth(const cv::Vec3b& a, const cv::Vec3b& b, bool diagonal, const CutCosts& costs) const;
+  int edgeCapacity(int e, const CutCosts& costs) const;
+  int tlink(int node, const CutCosts& costs) const;
+  void build(const CutCosts& costs);
+  int update(const CutCosts& costs);  // returns the marked node count
+  void label();
+};
+
+void BandGraph::State::rebuildDomain(int margin) {
+  built = false;
+  for (const cv::Point& p : pixel) index(p) = -1;
+  const cv::Size size = trimap->labels.size();
+  if (index.rows < size.height || index.cols < size.width) {
+    index.create(std::max(index.rows, size.height), std::max(index.cols, size.width));
+    index.setTo(-1);
+  }
+  pixel.clear();
+  ends.clear();
+  diagonal.clear();
+  next.clear();
+  auto add = [&](cv::Point p) {
+    if (!inside(p) || index(p) >= 0) return;
+    index(p) = static_cast<int>(pixel.size());
+    next.push_back(index(p));
+    pixel.push_back(p);
+  };
+  // T_U, then `margin` rings of slack.
+  for (const cv::Point& p : trimap->unknown) add(p);
+  for (int ring = 0; ring < margin; ++ring) {
+    frontier.swap(next);
+    next.clear();
+    for (int n : frontier) {
+      for (int d = 0; d < 8; ++d) add(pixel[n] + cv::Point(kDx[d], kDy[d]));
+    }
+  }
+  incident.assign(pixel.size() * 8, -1);
+  for (int n = 0; n < static_cast<int>(pixel.size()); ++n) {
+    const cv::Point p = pixel[n];
+    for (int d = 0; d < 4; ++d) {
+      const cv::Point q(p.x + kDx[d], p.y + kDy[d]);
+      if (!inside(q)) continue;
+      const int m = index(q);
+      if (m < 0) continue;
+      const int e = static_cast<int>(ends.size());
+      ends.emplace_back(n, m);
+      diagonal.push_back(kDiagonal[d]);
+      incident[8 * n + d] = e;
+      incident[8 * m + d + 4] = e;
+    }
+  }
+}
+
+bool BandGraph::State::fits() const {
+  for (const cv::Point& p : trimap->unknown) {
+    if (p.x >= index.cols || p.y >= index.rows || index(p) < 0) return false;
+  }
+  return true;
+}
+
+namespace {
+
+// Mean of an S x S block of a BGR image, all inside it.
+template <int S>
+cv::Vec3b blockMean(const cv::Mat3b& image, int x0, int y0) {
+  int sum[3] = {0, 0, 0};
+  for (int y = 0; y < S; ++y) {
+    const uint8_t* row = image.ptr<uint8_t>(y0 + y) + 3 * x0;
+    for (int k = 0; k < 3 * S; ++k) sum[k % 3] += row[k];
+  }
+  constexpr int kHalf = S * S / 2;
+  return cv::Vec3b(static_cast<uint8_t>((sum[0] + kHalf) / (S * S)),
+                   static_cast<uint8_t>((sum[1] + kHalf) / (S * S)),
+                   static_cast<uint8_t>((sum[2] + kHalf) / (S * S)));
+}
+
+}  // namespace
+
+cv::Vec3b BandGraph::State::cellColour(cv::Point cell) const {
+  const int s = trimap->scale;
+  // Clamped: a cell outside the colour image is a fixed one and only its position matters.
+  const int x0 = std::clamp(imageOffset.x + s * cell.x, 0, image->cols - 1);
+  const int y0 = std::clamp(imageOffset.y + s * cell.y, 0, image->rows - 1);
+  if (s == 1) return (*image)(y0, x0);
+  const int x1 = std::min(x0 + s, image->cols), y1 = std::min(y0 + s, image->rows);
+  if (x1 - x0 == s && y1 - y0 == s) {
+    if (s == 4) return blockMean<4>(*image, x0, y0);
+    if (s == 2) return blockMean<2>(*image, x0, y0);
+  }
+  int b = 0, g = 0, r = 0;
+
+  for (int y = y0; y < y1; ++y) {
+    const uint8_t* row = image->ptr<uint8_t>(y) + 3 * x0;
+    for (int k = 0; k < 3 * (x1 - x0); k += 3) {
+      b += row[k];
+      g += row[k + 1];
+      r += row[k + 2];
+    }
+  }
+  const int count = (x1 - x0) * (y1 - y0), half = count / 2;
+  return cv::Vec3b(static_cast<uint8_t>((b + half) / count),
+                   static_cast<uint8_t>((g + half) / count),
+                   static_cast<uint8_t>((r + half) / count));
+}
+
+int BandGraph::State::smooth(const cv::Vec3b& a, const cv::Vec3b& b, bool diag,
+                             const CutCosts& costs) const {
+  const int d0 = a[0] - b[0], d1 = a[1] - b[1], d2 = a[2] - b[2];
+  const std::vector<int>& table = diag ? costs.diagonal : costs.orthogonal;
+  const int k = static_cast<int>((d0 * d0 + d1 * d1 + d2 * d2) * costs.smoothIndexScale);
+  return table[std::min(k, static_cast<int>(table.size()) - 1)];
+}
+
+void BandGraph::State::classify() {
+  const size_t n = nodes();
+  const cv::Mat1b& labels = trimap->labels;
+  status.resize(n);
+  colour.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    const cv::Point p = pixel[i];
+    status[i] = inside(p) ? labels(p) : Trimap::kBackground;
+    colour[i] = cellColour(p);
+  }
+}
+
+int BandGraph::State::edgeCapacity(int e, const CutCosts& costs) const {
+  const int i = ends[e][0], j = ends[e][1];
+  // Between two fixed cells the edge cannot change the cut: leave it empty.
+  if (status[i] != Trimap::kUnknown && status[j] != Trimap::kUnknown) return 0;
+  return smooth(colour[i], colour[j], diagonal[e], costs);
+}
+
+int BandGraph::State::tlink(int node, const CutCosts& costs) const {
+  switch (status[node]) {
+    case Trimap::kUnknown: {
+      int tr = trimap->scale * costs.data[ColorModel::binOf(colour[node].val)];
+      // n-links to fixed cells that are not nodes: to the source (T_F) or the sink (T_B).
+      const cv::Point p = pixel[node];
+      for (int d = 0; d < 8; ++d) {
+        if (incident[8 * node + d] >= 0) continue;
+        const cv::Point q(p.x + kDx[d], p.y + kDy[d]);
+        if (!inside(q)) continue;
+        const uint8_t l = trimap->labels(q);
+        if (l == Trimap::kUnknown) continue;  // cannot happen: T_U cells are nodes
+        const int w = smooth(colour[node], cellColour(q), kDiagonal[d], costs);
+        tr += l == Trimap::kForeground ? w : -w;
+      }
+      return tr;
+    }
+    case Trimap::kForeground:
+      return costs.hard;
+    default:
+      return -costs.hard;
+  }
+}
+
+void BandGraph::State::build(const CutCosts& costs) {
+  const int n = static_cast<int>(nodes()), m = static_cast<int>(ends.size());
+  // Room for a larger band: growing the graph in place reallocates and touches fresh pages,
+  // which costs more than the cut itself.
+  if (!graph || n > nodeRoom || m > edgeRoom) {
+    nodeRoom = n + n / 2 + 64;
+    edgeRoom = m + m / 2 + 256;
+    graph.reset();
+    graph = std::make_unique<FlowGraph>(nodeRoom, edgeRoom, graphError);
+  } else {
+    graph->reset();
+  }
+
+  graph->add_node(n);
+  edgeCap.resize(m);
+  for (int e = 0; e < m; ++e) {
+    edgeCap[e] = edgeCapacity(e, costs);
+    graph->add_edge(ends[e][0], ends[e][1], edgeCap[e], edgeCap[e]);
+  }
+  nodeTr.resize(n);
+  for (int i = 0; i < n; ++i) {
+    nodeTr[i] = tlink(i, costs);
+    graph->add_tweights(i, std::max(nodeTr[i], 0), std::max(-nodeTr[i], 0));
+  }
+  graph->maxflow(false);
+  built = true;
+}
+
+int BandGraph::State::update(const CutCosts& costs) {
+  FlowGraph& g = *graph;
+  const int n = static_cast<int>(nodes()), m = static_cast<int>(ends.size());
+  residual.resize(n);
+  flowShift.assign(n, 0);
+  mark.assign(n, 0);
+  for (int i = 0; i < n; ++i) residual[i] = g.get_trcap(i);
+  const FlowGraph::arc_id base = g.get_first_arc();
+  for (int e = 0; e < m; ++e) {
+    const int cap = edgeCapacity(e, costs);
+    if (cap == edgeCap[e]) continue;
+    const FlowGraph::arc_id forward = base + 2 * e, backward = forward + 1;
+    const int rf = g.get_rcap(forward), rb = g.get_rcap(backward);
+    const int flow = edgeCap[e] - rf;  // net flow owner -> other
+    // Keep as much of the flow as the new capacity allows; the rest becomes excess at the owner
+    // and deficit at the other end, which their t-links absorb (an energy constant).
+    const int kept = std::clamp(flow, -cap, cap);
+    const int nf = cap - kept, nb = cap + kept;
+    g.set_rcap(forward, nf);
+    g.set_rcap(backward, nb);
+    const int i = ends[e][0], j = ends[e][1];
+    flowShift[i] += flow - kept;
+    flowShift[j] -= flow - kept;
+    if ((rf == 0) != (nf == 0) || (rb == 0) != (nb == 0)) mark[i] = mark[j] = 1;
+    edgeCap[e] = cap;
+  }
+  int marked = 0;
+  for (int i = 0; i < n; ++i) {
+    const int tr = tlink(i, costs);
+    const int delta = tr - nodeTr[i] + flowShift[i];
+    nodeTr[i] = tr;
+    if (delta != 0) g.set_trcap(i, residual[i] + delta);
+    // Only a change of sign (or of zero-ness) can invalidate the search trees (graph.h).
+    if (mark[i] || sign(g.get_trcap(i)) != sign(residual[i])) {
+      g.mark_node(i);
+      ++marked;
+    }
+  }
+  g.maxflow(true);
+  return marked;
+}
+
+void BandGraph::State::label() {
+  FlowGraph& g = *graph;
+  const int n = static_cast<int>(nodes());
+  reach.assign(n, 0);
+  queue.clear();
+  // The source tree is reachable; nodes in neither tree may be too, through residual arcs.
+  for (int i = 0; i < n; ++i) {
+    if (g.what_segment(i, FlowGraph::SINK) == FlowGraph::SOURCE) reach[i] = 1;
+  }
+  auto free = [&](int i) {
+    return !reach[i] && g.what_segment(i, FlowGraph::SOURCE) == FlowGraph::SOURCE;
+  };
+  for (int i = 0; i < n; ++i) {
+    if (!free(i)) continue;
+    bool seeded = g.get_trcap(i) > 0;
+    for (int d = 0; d < 8 && !seeded; ++d) {
+      const int e = incident[8 * i + d];
+      if (e < 0) continue;
+      const int w = other(e, i);
+      seeded = reach[w] && g.get_rcap(arc(e, w)) > 0;
+    }
+    if (seeded) {
+      reach[i] = 2;
+      queue.push_back(i);
+    }
+  }
+  for (size_t head = 0; head < queue.size(); ++head) {
+    const int x = queue[head];
+    for (int d = 0; d < 8; ++d) {
+      const int e = incident[8 * x + d];
+      if (e < 0) continue;
+      const int y = other(e, x);
+      if (free(y) && g.get_rcap(arc(e, x)) > 0) {
+        reach[y] = 2;
+        queue.push_back(y);
+      }
+    }
+  }
+}
+
+BandGraph::BandGraph() : state_(std::make_unique<State>()) {}
+BandGraph::~BandGraph() = default;
+
+void BandGraph::clear() {
+  state_ = std::make_unique<State>();
+}
+
+Status BandGraph::solve(const Trimap& trimap, const cv::Mat3b& colour, cv::Point colourOrigin,
+                        const CutCosts& costs, int margin, bool forceRebuild, cv::Mat1b& foreground,
+                        BandSolveReport& report) {
+  const auto start = std::chrono::steady_clock::now();
+  report = BandSolveReport();
+  if (trimap.labels.empty() || trimap.unknownPixels != static_cast<int>(trimap.unknown.size()))
+    return Status::error("graph cut: the trimap is empty or its cell list does not match");
+  if (costs.empty()) return Status::error("graph cut: no costs (learn the colour model first)");
+  if (colour.empty()) return Status::error("graph cut: no colour image");
+  try {
+    State& s = *state_;
+    s.trimap = &trimap;
+    s.image = &colour;
+    s.imageOffset = trimap.box.tl() - colourOrigin;
+    report.bandPixels = trimap.unknownPixels;
+    cv::compare(trimap.labels, Trimap::kForeground, foreground, cv::CMP_EQ);
+    if (trimap.unknownPixels > 0) {
+      const bool reuse = s.built && !forceRebuild && s.fits();
+      if (!reuse) s.rebuildDomain(std::max(margin, 0));
+      s.classify();
+      if (reuse) {
+        report.marked = s.update(costs);
+      } else {
+        s.build(costs);
+      }
+      s.label();
+      for (size_t i = 0; i < s.nodes(); ++i) {
+        if (s.status[i] == Trimap::kUnknown && s.reach[i]) foreground(s.pixel[i]) = 255;
+      }
+      report.reused = reuse;
+      report.nodes = static_cast<int>(s.nodes());
+    }
+    s.trimap = nullptr;
+    s.image = nullptr;
+    report.us = std::chrono::duration_cast<std::chrono::microseconds>(
+                    std::chrono::steady_clock::now() - start)
+                    .count();
+    return Status::success();
+  } catch (const cv::Exception& e) {
+    clear();
+    return Status::error(std::string("graph cut: ") + e.what());
+  } catch (const std::exception& e) {
+    clear();
+    return Status::error(std::string("graph cut: ") + e.what());
+  }
+}
+
+}  // namespace retexture
