@@ -64,11 +64,13 @@ StabilizeReport MeshStabilizer::run(const FrameView& frame,
     report.repaired += NodeRepair::repair(previous, track.positions, stable, rings_);
   }
   if (stiffness_ > 0.0) {
-    // Only nodes that passed every detector are measurements; the rest are interpolated.
+    // Only nodes that passed every detector are measurements; the rest are interpolated. Outline
+    // nodes count less: their windows see background, but without them the outline wanders.
     std::vector<float> confidence(n);
     for (size_t i = 0; i < n; ++i)
-      confidence[i] =
-          flags[i] == kStable && (i >= onBoundary_.size() || !onBoundary_[i]) ? 1.f : 0.f;
+      confidence[i] = flags[i] != kStable                          ? 0.f
+                      : (i < onBoundary_.size() && onBoundary_[i]) ? 0.3f
+                                                                   : 1.f;
     const std::vector<cv::Point2f> repaired = track.positions;
     if (smoother_.smooth(previous, track.positions, confidence)) {
       std::fill(again.begin(), again.end(), kStable);
