@@ -24,21 +24,20 @@ struct Limit {
 };
 
 // 40 frames at 640x480, scene time as in the bench (the first 40 frames of its clips). Limits are
-// the engine's measured values (at commit d45fbea: LK, repair with a robust global model and
-// motion smoothing, no visibility stage yet) with a margin of about 1.5x on drift and 0.05 on
-// IoU; re-baseline them when the engine improves. The gate is deterministic: the same build
-// gives the same numbers on every run.
+// the engine's measured values (LK, repair, motion smoothing, key anchor every 5th frame, no
+// visibility stage yet) with a margin of about 1.5x on drift and 0.05 on IoU; re-baseline them
+// when the engine improves. The gate is deterministic: the same build gives the same numbers.
 //                measured:  median  p90   iou.min
-//   panel                     1.34   2.71  0.911
-//   cloth-fabric              0.86   2.67  0.985
-//   cloth-plain               1.23   2.73  0.978
-//   cylinder                 16.0   24.0   0.715
-//   arm                       6.85  10.7   0.751
-//   fast                      1.04   2.48  0.921
+//   panel                   0.52   1.82  0.966
+//   cloth-fabric            0.99   2.32  0.988
+//   cloth-plain             1.17   2.73  0.990
+//   cylinder               16.05  22.22  0.826
+//   arm                     5.75   7.74  0.831
+//   fast                    0.70   2.00  0.957
 const Limit kLimits[] = {
-    {SceneKind::Panel, 2.0, 4.0, 0.86},      {SceneKind::ClothFabric, 1.3, 4.0, 0.93},
-    {SceneKind::ClothPlain, 1.9, 4.1, 0.93}, {SceneKind::Cylinder, 24.0, 36.0, 0.66},
-    {SceneKind::Arm, 10.3, 16.0, 0.70},      {SceneKind::Fast, 1.6, 3.7, 0.87},
+    {SceneKind::Panel, 0.9, 3.0, 0.92},      {SceneKind::ClothFabric, 1.5, 3.5, 0.94},
+    {SceneKind::ClothPlain, 1.8, 4.1, 0.94}, {SceneKind::Cylinder, 24.0, 33.0, 0.78},
+    {SceneKind::Arm, 8.6, 11.6, 0.78},       {SceneKind::Fast, 1.1, 3.0, 0.91},
 };
 
 // Names the parameter in test output instead of dumping its bytes.
