@@ -10,6 +10,8 @@
 #include "visibility/band_cut.hpp"
 #include "visibility/color_model.hpp"
 #include "visibility/feather.hpp"
+#include "visibility/frame_colour.hpp"
+
 #include "visibility/trimap.hpp"
 
 namespace retexture {
@@ -465,6 +467,80 @@ TEST(Feather, RejectsBadInput) {
   FeatherOptions bad;
   bad.ramp = 0.0;
   EXPECT_FALSE(Feather(bad).apply(cv::Mat1b(10, 10, 255), coverage));
+}
+
+// ---------------------------------------------------------------- frame colour
+
+TEST(FrameColour, EveryLayoutGivesTheSameYCrCbInTheBox) {
+  const cv::Mat3b bgr = scene(kCentre, kRadius);
+  const cv::Rect box(33, 21, 101, 77);  // odd offsets and sizes
+  cv::Mat3b expected;
+  cv::cvtColor(bgr(box), expected, cv::COLOR_BGR2YCrCb);
+
+  FrameView view;
+  view.width = bgr.cols;
+  view.height = bgr.rows;
+  cv::Mat3b out;
+  // BGR and BGRA: OpenCV's conversion of the box.
+  view.format = PixelFormat::BGR;
+  view.data[0] = const_cast<uint8_t*>(bgr.ptr());
+  view.stride[0] = static_cast<int>(bgr.step);
+  ASSERT_TRUE(FrameColour::crop(view, box, out));
+  EXPECT_EQ(cv::norm(out, expected, cv::NORM_INF), 0.0);
+  cv::Mat bgra;
+  cv::cvtColor(bgr, bgra, cv::COLOR_BGR2BGRA);
+  view.format = PixelFormat::BGRA;
+  view.data[0] = bgra.ptr();
+  view.stride[0] = static_cast<int>(bgra.step);
+  ASSERT_TRUE(FrameColour::crop(view, box, out));
+  EXPECT_EQ(cv::norm(out, expected, cv::NORM_INF), 0.0);
+
+  // I420 and NV12 from the same samples: identical crops, the stored Y / V / U.
+  cv::Mat1b i420;
+  cv::cvtColor(bgr, i420, cv::COLOR_BGR2YUV_I420);
+  const int w = bgr.cols, h = bgr.rows;
+  uint8_t* y = i420.ptr();
+  uint8_t* u = y + w * h;
+  uint8_t* v = u + (w / 2) * (h / 2);
+  view.format = PixelFormat::I420;
+  view.data[0] = y, view.data[1] = u, view.data[2] = v;
+  view.stride[0] = w, view.stride[1] = view.stride[2] = w / 2;
+  cv::Mat3b planar;
+  ASSERT_TRUE(FrameColour::crop(view, box, planar));
+  for (const cv::Point p :
+       {cv::Point(0, 0), cv::Point(1, 0), cv::Point(100, 76), cv::Point(50, 33)}) {
+    const cv::Point f = p + box.tl();
+    EXPECT_EQ(planar(p), cv::Vec3b(y[f.y * w + f.x], v[(f.y / 2) * (w / 2) + f.x / 2],
+                                   u[(f.y / 2) * (w / 2) + f.x / 2]));
+  }
+  // Chroma subsampling aside it is the BGR conversion (both BT.601; I420 is limited range).
+  EXPECT_LT(cv::norm(planar, expected, cv::NORM_L1) / planar.total() / 3, 12.0);
+  cv::Mat1b uv(h / 2, w);
+  for (int r = 0; r < h / 2; ++r)
+    for (int c = 0; c < w / 2; ++c)
+      uv(r, 2 * c) = u[r * (w / 2) + c], uv(r, 2 * c + 1) = v[r * (w / 2) + c];
+  view.format = PixelFormat::NV12;
+  view.data[1] = uv.ptr(), view.data[2] = nullptr;
+  view.stride[1] = w;
+  ASSERT_TRUE(FrameColour::crop(view, box, out));
+  EXPECT_EQ(cv::norm(out, planar, cv::NORM_INF), 0.0);
+  // YUY2 with the same luma and the top chroma row of each 2x2 block.
+  cv::Mat1b yuy2(h, 2 * w);
+  for (int r = 0; r < h; ++r)
+    for (int c = 0; c < w; c += 2) {
+      uint8_t* q = yuy2.ptr(r) + 2 * c;
+      q[0] = y[r * w + c], q[1] = u[(r / 2) * (w / 2) + c / 2], q[2] = y[r * w + c + 1],
+      q[3] = v[(r / 2) * (w / 2) + c / 2];
+    }
+  view.format = PixelFormat::YUY2;
+  view.data[0] = yuy2.ptr(), view.data[1] = nullptr;
+  view.stride[0] = 2 * w;
+  ASSERT_TRUE(FrameColour::crop(view, box, out));
+  EXPECT_EQ(cv::norm(out, planar, cv::NORM_INF), 0.0);
+  // Clipped to the frame; outside it is an error.
+  ASSERT_TRUE(FrameColour::crop(view, cv::Rect(w - 10, h - 5, 50, 50), out));
+  EXPECT_EQ(out.size(), cv::Size(10, 5));
+  EXPECT_FALSE(FrameColour::crop(view, cv::Rect(w + 1, 0, 5, 5), out));
 }
 
 }  // namespace
