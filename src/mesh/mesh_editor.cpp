@@ -635,7 +635,7 @@ Status MeshEditor::edit(const cv::Mat1b& regionMask, cv::Point regionOrigin, Mes
                     std::chrono::steady_clock::now() - start)
                     .count();
     return Status::success();
-  } catch (const cv::Exception& e) {
+  } catch (const std::exception& e) {  // cv::Exception or bad_alloc
     return Status::error(std::string("mesh edit: ") + e.what());
   }
 }

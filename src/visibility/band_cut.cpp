@@ -150,7 +150,7 @@ Status BandCut::solve(const Trimap& trimap, const cv::Mat3b& colour, cv::Point c
       }
       report.reused = report.coarse.reused && report.fine.reused;
     }
-  } catch (const cv::Exception& e) {
+  } catch (const std::exception& e) {  // cv::Exception or bad_alloc
     st = Status::error(std::string("graph cut: ") + e.what());
   }
   report.nodes = report.coarse.nodes + report.fine.nodes;

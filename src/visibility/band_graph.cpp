@@ -29,11 +29,15 @@ int sign(int v) {
   return (v > 0) - (v < 0);
 }
 
+constexpr int kMaxReuses = 240;
+
 }  // namespace
 
 struct BandGraph::State {
   std::unique_ptr<FlowGraph> graph;
   int nodeRoom = 0, edgeRoom = 0;  // what the graph was allocated for
+  int reuses = 0;                  // calls since the last rebuild
+
   bool built = false;
 
   cv::Mat1i index;                // label coordinates: node, or -1 (cleared node by node)
@@ -353,7 +357,11 @@ Status BandGraph::solve(const Trimap& trimap, const cv::Mat3b& colour, cv::Point
     report.bandPixels = trimap.unknownPixels;
     cv::compare(trimap.labels, Trimap::kForeground, foreground, cv::CMP_EQ);
     if (trimap.unknownPixels > 0) {
-      const bool reuse = s.built && !forceRebuild && s.fits();
+      // libmaxflow's flow total only grows while the graph is reused; a periodic rebuild keeps it
+      // (an int) far from overflow.
+      const bool reuse = s.built && !forceRebuild && s.reuses < kMaxReuses && s.fits();
+      s.reuses = reuse ? s.reuses + 1 : 0;
+
       if (!reuse) s.rebuildDomain(std::max(margin, 0));
       s.classify();
       if (reuse) {
@@ -374,10 +382,8 @@ Status BandGraph::solve(const Trimap& trimap, const cv::Mat3b& colour, cv::Point
                     std::chrono::steady_clock::now() - start)
                     .count();
     return Status::success();
-  } catch (const cv::Exception& e) {
-    clear();
-    return Status::error(std::string("graph cut: ") + e.what());
-  } catch (const std::exception& e) {
+  } catch (const std::exception& e) {  // cv::Exception, bad_alloc, libmaxflow's errors
+
     clear();
     return Status::error(std::string("graph cut: ") + e.what());
   }

@@ -94,7 +94,7 @@ Status ColorModel::learn(const cv::Mat3b& image, const cv::Mat1b& region,
       }
     }
     return Status::success();
-  } catch (const cv::Exception& e) {
+  } catch (const std::exception& e) {  // cv::Exception or bad_alloc
     fg_.clear();
     bg_.clear();
     return Status::error(std::string("colour model: ") + e.what());

@@ -12,19 +12,19 @@ Status Feather::apply(const cv::Mat1b& mask, cv::Mat1b& coverage) {
   if (!(options_.sigma > 0.0) || !(options_.ramp > 0.0))
     return Status::error("feather: sigma and ramp must be positive");
   try {
-    // 0 / 4096 keeps 12 bits of the blur in 16-bit fixed point (8 bits would band the ramp).
+    // 8-bit blur (OpenCV's fixed-point path); the ramp below steps by under 2 of 255 levels.
     cv::compare(mask, 0, binary_, cv::CMP_NE);
-    binary_.convertTo(smooth_, CV_16S, 4096.0 / 255.0);
     const int radius = std::max(1, static_cast<int>(std::ceil(3.0 * options_.sigma)));
-    cv::GaussianBlur(smooth_, smooth_, {2 * radius + 1, 2 * radius + 1}, options_.sigma,
+    cv::GaussianBlur(binary_, smooth_, {2 * radius + 1, 2 * radius + 1}, options_.sigma,
                      options_.sigma, cv::BORDER_REPLICATE);
     // Across a straight edge the smoothed mask's slope at its 1/2 level is 1 / (sigma sqrt(2 pi)).
     const double slope = 1.0 / (options_.sigma * std::sqrt(2.0 * CV_PI));
-    const double gain = 255.0 / (slope * options_.ramp) / 4096.0;
-    // coverage = 127.5 + gain * (s - 2048), saturated to 0..255.
-    smooth_.convertTo(coverage, CV_8U, gain, 127.5 - gain * 2048.0);
+    const double gain = 1.0 / (slope * options_.ramp);
+    // coverage = 127.5 + gain * (s - 127.5), saturated to 0..255.
+    smooth_.convertTo(coverage, CV_8U, gain, 127.5 - gain * 127.5);
+
     return Status::success();
-  } catch (const cv::Exception& e) {
+  } catch (const std::exception& e) {  // cv::Exception or bad_alloc
     return Status::error(std::string("feather: ") + e.what());
   }
 }

@@ -26,7 +26,7 @@ class Feather {
  private:
   FeatherOptions options_;
   cv::Mat1b binary_;
-  cv::Mat1s smooth_;
+  cv::Mat1b smooth_;
 };
 
 }  // namespace retexture

@@ -83,7 +83,7 @@ Status FrameColour::crop(const FrameView& frame, cv::Rect box, cv::Mat3b& out) {
       }
     }
     return Status::success();
-  } catch (const cv::Exception& e) {
+  } catch (const std::exception& e) {  // cv::Exception or bad_alloc
     return Status::error(std::string("frame colour: ") + e.what());
   }
 }

@@ -191,7 +191,7 @@ Status Trimap::build(const std::vector<cv::Point2f>& positions,
     }
     unknownPixels = static_cast<int>(unknown.size());
     return Status::success();
-  } catch (const cv::Exception& e) {
+  } catch (const std::exception& e) {  // cv::Exception or bad_alloc
     box = cv::Rect();
     labels.release();
     unknown.clear();
