@@ -46,9 +46,9 @@ class BandGraph {
   // every T_U cell of this call is a node of the last rebuild (in label coordinates, which move
   // with the trimap's box), the graph, its flow and its search trees are kept and only
   // capacities change (Kohli-Torr dynamic cut); otherwise, and after 240 reuses in a row, it is
-  // rebuilt. The data term is
+  // rebuilt. The data term is weighted by the scale (a cell stands for scale^2 pixels but only
+  // scale px of outline).
 
-  // weighted by the scale (a cell stands for scale^2 pixels but only scale px of outline).
   // foreground: labels-sized, 255 = T_F or T_U labelled foreground. Labels are the nodes
   // reachable from the source in the residual graph, the same for every maximum flow, so reuse
   // and rebuild agree exactly.
