@@ -94,22 +94,35 @@ const cv::Rect kEverywhere(-(1 << 20), -(1 << 20), 1 << 21, 1 << 21);
 
 // Fraction of the triangle's pixel centres inside the region (the centroid decides for a
 // triangle too small to own any).
-double coverage(Pt a, Pt b, Pt c, const Region& region) {
+// Pixel centres a counter-clockwise triangle owns, and how many of them are region (a triangle
+// too small to own any counts as one pixel, at its centroid).
+struct Cover {
+  double owned = 0.0, inside = 0.0;
+  double fraction() const { return owned > 0.0 ? inside / owned : 0.0; }
+};
+
+Cover cover(Pt a, Pt b, Pt c, const Region& region) {
   // Most triangles lie well inside: their whole bounding box is region.
   const int x0 = cvFloor(std::min({a.x, b.x, c.x})), y0 = cvFloor(std::min({a.y, b.y, c.y}));
   const int x1 = cvCeil(std::max({a.x, b.x, c.x})), y1 = cvCeil(std::max({a.y, b.y, c.y}));
-  if (region.full(cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1))) return 1.0;
-  int owned = 0, inside = 0;
-
-  rasterize(a, b, c, kEverywhere, [&](int x, int y) {
-    ++owned;
-    inside += region.at(x, y);
-  });
-  if (owned == 0) {
-    const Pt g = (a + b + c) / 3.f;
-    return region.at(cvRound(g.x), cvRound(g.y)) ? 1.0 : 0.0;
+  if (region.full(cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1))) {
+    const double area = std::max(0.5 * std::abs(cross(a, b, c)), 1.0);
+    return {area, area};
   }
-  return static_cast<double>(inside) / owned;
+  Cover out;
+  rasterize(a, b, c, kEverywhere, [&](int x, int y) {
+    ++out.owned;
+    out.inside += region.at(x, y);
+  });
+  if (out.owned == 0) {
+    const Pt g = (a + b + c) / 3.f;
+    return {1.0, region.at(cvRound(g.x), cvRound(g.y)) ? 1.0 : 0.0};
+  }
+  return out;
+}
+
+double coverage(Pt a, Pt b, Pt c, const Region& region) {
+  return cover(a, b, c, region).fraction();
 }
 
 double segmentDistance(Pt p, Pt a, Pt b) {
@@ -269,28 +282,44 @@ Status MeshEditor::edit(const cv::Mat1b& regionMask, cv::Point regionOrigin, Mes
     const Region region{regionMask, regionOrigin};
     const float spacing = static_cast<float>(options_.spacing);
     const double appendDistance = options_.appendDistance >= 0 ? options_.appendDistance : 2.0;
-    const double thinDistance = options_.thinDistance >= 0 ? options_.thinDistance : spacing / 2.0;
+    const double thinDistance = options_.thinDistance >= 0 ? options_.thinDistance : spacing * 0.75;
 
     // Nodes of the edit: the input ones, then the new ones.
     std::vector<Pt> cur = mesh.positions, key = keyPositions, uv = mesh.uvs;
     std::vector<uint8_t> alive(n0, 0);
     const std::vector<cv::Vec3i>& tris = mesh.triangles;
 
-    // 1. Triangles that stay: counter-clockwise and covered enough.
-    std::vector<uint8_t> good(tris.size(), 0);
+    // 1. Nodes that stay: their incident triangles together are covered enough, and one of them
+    // is on its own. Triangles that stay: counter-clockwise, covered enough, nodes staying.
+    std::vector<uint8_t> good(tris.size(), 0), hasGood(n0, 0);
+    std::vector<double> fanOwned(n0, 0.0), fanInside(n0, 0.0);
+    for (size_t t = 0; t < tris.size(); ++t) {
+      const Pt a = cur[tris[t][0]], b = cur[tris[t][1]], c = cur[tris[t][2]];
+      const bool ccw = Mesh::signedArea(cur, tris[t]) > 0.0;
+      const Cover fan = ccw ? cover(a, b, c, region) : Cover{std::abs(cross(a, b, c)) / 2 + 1, 0.0};
+      good[t] = ccw && fan.fraction() >= options_.minCoverage;
+      for (int k = 0; k < 3; ++k) {
+        fanOwned[tris[t][k]] += fan.owned;
+        fanInside[tris[t][k]] += fan.inside;
+        hasGood[tris[t][k]] |= good[t];
+      }
+    }
+    for (size_t i = 0; i < n0; ++i) {
+      alive[i] = hasGood[i] && fanInside[i] >= options_.minCoverage * fanOwned[i];
+    }
     bool anyBad = false;
     cv::Rect2f all = n0 ? boundsOf(cur.data(), static_cast<int>(n0), spacing) : cv::Rect2f();
     all |= cv::Rect2f(cv::Point2f(regionOrigin), cv::Size2f(regionMask.size()));
     Grid goodGrid(all, 2 * spacing);
     for (size_t t = 0; t < tris.size(); ++t) {
-      const Pt p[3] = {cur[tris[t][0]], cur[tris[t][1]], cur[tris[t][2]]};
-      good[t] = Mesh::signedArea(cur, tris[t]) > 0.0 &&
-                coverage(p[0], p[1], p[2], region) >= options_.minCoverage;
+      const cv::Vec3i& tri = tris[t];
+      good[t] = good[t] && alive[tri[0]] && alive[tri[1]] && alive[tri[2]];
       anyBad |= !good[t];
       if (!good[t]) continue;
-      for (int k = 0; k < 3; ++k) alive[tris[t][k]] = 1;
+      const Pt p[3] = {cur[tri[0]], cur[tri[1]], cur[tri[2]]};
       goodGrid.insert(static_cast<int>(t), boundsOf(p, 3));
     }
+
     // Whether a good triangle lies within r of p.
     auto nearMesh = [&](Pt p, double r) {
       bool near = false;
@@ -323,18 +352,39 @@ Status MeshEditor::edit(const cv::Mat1b& regionMask, cv::Point regionOrigin, Mes
     for (size_t i = 0; i < n0; ++i) {
       if (alive[i]) nodeGrid.insert(static_cast<int>(i), cv::Rect2f(cur[i], cv::Size2f()));
     }
-    // Old outline nodes now well inside the region are thinned (step 6) when a new node comes
-    // near, so they do not keep new outline nodes away.
-    std::vector<uint8_t> passed(n0, 0);
-    for (size_t i = 0; i < n0; ++i) {
-      passed[i] = thinDistance > 0 && alive[i] && mesh.onBoundary[i] &&
-                  region.deep(cvRound(cur[i].x), cvRound(cur[i].y), 2);
-    }
-    auto nearNode = [&](Pt p, double r, bool outlineNode = false) {
+    auto nearNode = [&](Pt p, double r, size_t from = 0) {
       bool near = false;
       nodeGrid.visit(cv::Rect2f(p.x - r, p.y - r, 2 * r, 2 * r), [&](int j) {
-        if (outlineNode && j < static_cast<int>(n0) && passed[j]) return;
-        near = near || (alive[j] && (cur[j] - p).dot(cur[j] - p) < r * r);
+        near = near ||
+               (j >= static_cast<int>(from) && alive[j] && (cur[j] - p).dot(cur[j] - p) < r * r);
+      });
+      return near;
+    };
+    // Old nodes that go (step 6) when a new node comes near, all strictly inside the new region:
+    // outline nodes the region has passed that have an interior node within 3/4 spacing (else
+    // the rows of a slowly growing outline pile up a few px apart; one without such a neighbour
+    // stays, as the next row), and any node within spacing / 4 of the new outline (a shrinking
+    // outline would otherwise crowd new outline nodes against old interior ones).
+    std::vector<uint8_t> goes(n0, 0);
+    if (thinDistance > 0) {
+      const double r = spacing * 0.75;
+      const int crowd = std::max(1, options_.spacing / 4);
+      for (size_t i = 0; i < n0; ++i) {
+        const cv::Point p(cvRound(cur[i].x), cvRound(cur[i].y));
+        if (!alive[i] || !region.deep(p.x, p.y, 1)) continue;
+        goes[i] = !region.deep(p.x, p.y, crowd);
+        if (goes[i] || !mesh.onBoundary[i]) continue;
+        nodeGrid.visit(cv::Rect2f(cur[i].x - r, cur[i].y - r, 2 * r, 2 * r), [&](int j) {
+          goes[i] = goes[i] || (j != static_cast<int>(i) && alive[j] && !mesh.onBoundary[j] &&
+                                (cur[j] - cur[i]).dot(cur[j] - cur[i]) < r * r);
+        });
+      }
+    }
+    auto nearStaying = [&](Pt p, double r) {
+      bool near = false;
+      nodeGrid.visit(cv::Rect2f(p.x - r, p.y - r, 2 * r, 2 * r), [&](int j) {
+        near = near || (j < static_cast<int>(n0) && alive[j] && !goes[j] &&
+                        (cur[j] - p).dot(cur[j] - p) < r * r);
       });
       return near;
     };
@@ -385,14 +435,33 @@ Status MeshEditor::edit(const cv::Mat1b& regionMask, cv::Point regionOrigin, Mes
           while (i + 1 < len && arc[i + 1] <= target) ++i;
           const int pick = (i + 1 < len && arc[i + 1] - target < target - arc[i]) ? i + 1 : i;
           const Pt p((*loop)[(s + pick) % n]);
-          if (!nearNode(p, spacing * 0.25, true)) addNode(p);  // the outline needs it more
+          // p is farther than appendDistance from every triangle, so from every old node; keep
+          // it a quarter spacing from new nodes, and a pixel further from old nodes that stay.
+          if (!nearNode(p, spacing * 0.25, firstNew) && !nearStaying(p, appendDistance + 1.0))
+            addNode(p);
         }
         done += len;
       }
     }
 
-    // 4. Fill nodes on the spacing lattice where the newly visible area is wide.
+    // 4. Fill nodes on the spacing lattice where the newly visible area is wide: no triangle
+    // near, or inside a triangle much larger than the spacing (one that spans a grown area).
     {
+      const double large = 1.25 * spacing;
+      auto inLargeTriangle = [&](Pt p) {
+        bool large2 = false;
+        goodGrid.visit(cv::Rect2f(p, cv::Size2f()), [&](int t) {
+          const Pt a = cur[tris[t][0]], b = cur[tris[t][1]], c = cur[tris[t][2]];
+          if (large2 || triangleDistance(p, a, b, c) > 0.0) return;
+          // Circumradius = |ab| |bc| |ca| / (4 area).
+          const double area2 = std::abs(cross(a, b, c));
+          const double r =
+              cv::norm(b - a) * cv::norm(c - b) * cv::norm(a - c) / (2.0 * area2 + 1e-9);
+          large2 = r > large;
+        });
+        return large2;
+      };
+
       const cv::Rect box(regionOrigin, regionMask.size());
       const int step = options_.spacing;
       const int r = options_.spacing / 2;
@@ -403,9 +472,9 @@ Status MeshEditor::edit(const cv::Mat1b& regionMask, cv::Point regionOrigin, Mes
       for (int y = firstLattice(box.y); y < box.y + box.height; y += step) {
         for (int x = firstLattice(box.x); x < box.x + box.width; x += step) {
           const Pt p(static_cast<float>(x), static_cast<float>(y));
-          if (!region.at(x, y) || nearMesh(p, spacing * 0.75)) continue;
+          if (!region.at(x, y) || !region.deep(x, y, r) || nearNode(p, spacing * 0.75)) continue;
+          if (nearMesh(p, spacing * 0.75) && !inLargeTriangle(p)) continue;
 
-          if (!region.deep(x, y, r) || nearNode(p, spacing * 0.75)) continue;
           addNode(p);
         }
       }
@@ -446,14 +515,13 @@ Status MeshEditor::edit(const cv::Mat1b& regionMask, cv::Point regionOrigin, Mes
                  static_cast<float>(wa * uv[t[0]].y + wb * uv[t[1]].y + wc * uv[t[2]].y));
     }
 
-    // 6. Thinning: old outline nodes now well inside, next to a new node.
-
+    // 6. Thinning: nodes that go, next to a new node.
     if (thinDistance > 0 && total > firstNew) {
       for (size_t i = 0; i < n0; ++i) {
-        if (!passed[i]) continue;
+        if (!goes[i]) continue;
         bool near = false;
-
         nodeGrid.visit(
+
             cv::Rect2f(cur[i].x - thinDistance, cur[i].y - thinDistance, 2 * thinDistance,
                        2 * thinDistance),
             [&](int j) {
@@ -547,11 +615,14 @@ Status MeshEditor::edit(const cv::Mat1b& regionMask, cv::Point regionOrigin, Mes
     for (size_t j = 0; j < total; ++j) {
       if (alive[j]) live.push_back(static_cast<int>(j));
     }
-    int added = accept(delaunay(key, live), [&](const cv::Vec3i& t) {
+    auto touchesAffected = [&](const cv::Vec3i& t) {
       return affected[t[0]] || affected[t[1]] || affected[t[2]];
-    });
+    };
+    accept(delaunay(key, live), touchesAffected);
 
-    // 9. Holes: region pixels 2 px inside the outline, in the affected area, that no triangle owns.
+    // 9. Holes: region pixels 2 px inside the outline, in the affected area, that no triangle
+    // owns. Current-space Delaunay candidates fill them; a hole that stays (a thin wedge between
+    // two triangles that do not share an edge) has its neighbouring triangles re-made.
     cv::Rect2f zone;
     bool anyZone = false;
     for (size_t j = 0; j < total; ++j) {
@@ -560,35 +631,68 @@ Status MeshEditor::edit(const cv::Mat1b& regionMask, cv::Point regionOrigin, Mes
       zone = anyZone ? (zone | r) : r;
       anyZone = true;
     }
-    if (anyZone) {
-      const cv::Rect roi =
-          cv::Rect(cvFloor(zone.x), cvFloor(zone.y), cvCeil(zone.width), cvCeil(zone.height)) &
-          cv::Rect(regionOrigin, regionMask.size());
-      if (!roi.empty()) {
-        cv::Mat1b owned = cv::Mat1b::zeros(roi.size());
+    const cv::Rect roi = anyZone ? cv::Rect(cvFloor(zone.x), cvFloor(zone.y), cvCeil(zone.width),
+                                            cvCeil(zone.height)) &
+                                       cv::Rect(regionOrigin, regionMask.size())
+                                 : cv::Rect();
+    if (!roi.empty()) {
+      // Deep region pixels: the region eroded by a 5 x 5 square (outside the mask is not region).
+      cv::Mat1b padded = cv::Mat1b::zeros(roi.height + 4, roi.width + 4);
+      const cv::Rect ext = cv::Rect(roi.x - 2, roi.y - 2, roi.width + 4, roi.height + 4);
+      const cv::Rect common = ext & cv::Rect(regionOrigin, regionMask.size());
+      regionMask(common - regionOrigin).copyTo(padded(common - ext.tl()));
+      cv::Mat1b deep;
+      cv::erode(padded, deep, cv::getStructuringElement(cv::MORPH_RECT, {5, 5}));
+      deep = deep(cv::Rect(2, 2, roi.width, roi.height)) != 0;
+      cv::Mat1b owned(roi.size()), hole;
+      for (int round = 0; round < 3; ++round) {
+        owned.setTo(0);
         for (const cv::Vec3i& t : result) {
           Pt p[3];
           corners(t, p);
-          rasterize(p[0], p[1], p[2], roi, [&](int x, int y) { owned(y - roi.y, x - roi.x) = 1; });
+          rasterize(p[0], p[1], p[2], roi,
+                    [&](int x, int y) { owned(y - roi.y, x - roi.x) = 255; });
         }
-        // Deep region pixels: the region eroded by a 5 x 5 square (outside the mask is not region).
-        cv::Mat1b padded = cv::Mat1b::zeros(roi.height + 4, roi.width + 4);
-        const cv::Rect ext = cv::Rect(roi.x - 2, roi.y - 2, roi.width + 4, roi.height + 4);
-        const cv::Rect common = ext & cv::Rect(regionOrigin, regionMask.size());
-        regionMask(common - regionOrigin).copyTo(padded(common - ext.tl()));
-        cv::Mat1b deep;
-        cv::erode(padded, deep, cv::getStructuringElement(cv::MORPH_RECT, {5, 5}));
-        const cv::Mat1b hole = (deep(cv::Rect(2, 2, roi.width, roi.height)) != 0) & (owned == 0);
-        const int holes = cv::countNonZero(hole);
-
-        if (holes > 0) {
-          added += accept(delaunay(cur, live), [&](const cv::Vec3i& t) {
-            bool covers = false;
-            rasterize(cur[t[0]], cur[t[1]], cur[t[2]], roi,
-                      [&](int x, int y) { covers = covers || hole(y - roi.y, x - roi.x); });
-            return covers;
-          });
+        hole = deep & ~owned;
+        if (cv::countNonZero(hole) == 0) break;
+        if (round > 0) {
+          // Drop the triangles within 2 px of a hole pixel; their nodes are affected now.
+          std::vector<uint8_t> drop(result.size(), 0);
+          for (int y = 0; y < roi.height; ++y) {
+            for (int x = 0; x < roi.width; ++x) {
+              if (!hole(y, x)) continue;
+              const Pt q(static_cast<float>(roi.x + x), static_cast<float>(roi.y + y));
+              resultGrid.visit(cv::Rect2f(q.x - 2, q.y - 2, 4, 4), [&](int r) {
+                const cv::Vec3i& t = result[r];
+                if (!drop[r] && triangleDistance(q, cur[t[0]], cur[t[1]], cur[t[2]]) <= 2.0)
+                  drop[r] = 1;
+              });
+            }
+          }
+          std::vector<cv::Vec3i> kept;
+          std::fill(affected.begin(), affected.end(), 0);
+          keptKeys.clear();
+          resultGrid = Grid(all, 2 * spacing);
+          for (size_t r = 0; r < result.size(); ++r) {
+            if (drop[r]) {
+              for (int k = 0; k < 3; ++k) affected[result[r][k]] = 1;
+              continue;
+            }
+            Pt p[3];
+            corners(result[r], p);
+            resultGrid.insert(static_cast<int>(kept.size()), boundsOf(p, 3));
+            keptKeys.insert(triangleKey(result[r]));
+            kept.push_back(result[r]);
+          }
+          result.swap(kept);
+          accept(delaunay(key, live), touchesAffected);
         }
+        accept(delaunay(cur, live), [&](const cv::Vec3i& t) {
+          bool covers = false;
+          rasterize(cur[t[0]], cur[t[1]], cur[t[2]], roi,
+                    [&](int x, int y) { covers = covers || hole(y - roi.y, x - roi.x); });
+          return covers;
+        });
       }
     }
 
@@ -611,7 +715,9 @@ Status MeshEditor::edit(const cv::Mat1b& regionMask, cv::Point regionOrigin, Mes
       if (j >= n0) ++report.added;
     }
     report.removed = static_cast<int>(n0) - (static_cast<int>(out.positions.size()) - report.added);
-    report.triangles = added;
+    std::unordered_set<uint64_t> before;
+    for (const cv::Vec3i& t : tris) before.insert(triangleKey(t));
+    for (const cv::Vec3i& t : result) report.triangles += !before.count(triangleKey(t));
     out.triangles.reserve(result.size());
     for (const cv::Vec3i& t : result)
       out.triangles.emplace_back(remap[t[0]], remap[t[1]], remap[t[2]]);

@@ -104,6 +104,7 @@ void forPixels(const Mesh& mesh, const cv::Vec3i& t, F&& f) {
 
 struct Invariants {
   double worstUncovered = 0.0;  // px from the outline of the deepest region pixel no triangle owns
+  cv::Point where;
 };
 
 // The foundation's invariants: counter-clockwise, >= 90% inside the region, no duplicated node,
@@ -154,8 +155,11 @@ Invariants checkInvariants(const Mesh& mesh, const std::vector<cv::Point2f>& key
   cv::distanceTransform(padded, depth, cv::DIST_L2, cv::DIST_MASK_PRECISE);
   for (int y = 0; y < kFrame.height; ++y)
     for (int x = 0; x < kFrame.width; ++x)
-      if (region(y, x) && !owners(y, x))
-        out.worstUncovered = std::max(out.worstUncovered, double(depth(y + 1, x + 1)));
+      if (region(y, x) && !owners(y, x) && depth(y + 1, x + 1) > out.worstUncovered) {
+        out.worstUncovered = depth(y + 1, x + 1);
+        out.where = cv::Point(x, y);
+      }
+
   return out;
 }
 
@@ -227,7 +231,8 @@ TEST(MeshEditor, GrowthAppendsNodesThatContinueTheTexture) {
   EXPECT_EQ(int(mesh.size()), int(before.size()) + report.added - report.removed);
   EXPECT_GT(mesh.triangles.size(), before.triangles.size());
   const Invariants inv = checkInvariants(mesh, keys, region);
-  EXPECT_LE(inv.worstUncovered, 3.0);  // appendDistance (2 px) + the distance convention
+  EXPECT_LE(inv.worstUncovered, 3.0)
+      << "at " << inv.where;  // appendDistance (2 px) + the distance convention
   EXPECT_GT(checkSurvivors(before, keysBefore, mesh, keys), int(before.size()) * 3 / 4);
 
   // New nodes: key position through the current -> key map, uv continuing the old field.
@@ -269,7 +274,7 @@ TEST(MeshEditor, ShrinkDeletesNodesOutsideTheRegion) {
   EXPECT_TRUE(report.changed);
   EXPECT_GT(report.removed, 20);
   const Invariants inv = checkInvariants(mesh, keys, region);
-  EXPECT_LE(inv.worstUncovered, 3.0);
+  EXPECT_LE(inv.worstUncovered, 3.0) << "at " << inv.where;
   checkSurvivors(before, keysBefore, mesh, keys);
   // Every node is in the region or next to its edge (a survivor may stick out a little while its
   // triangles stay >= 90% covered).
@@ -291,7 +296,7 @@ TEST(MeshEditor, MovedRegionGrowsOnOneSideAndShrinksOnTheOther) {
   EXPECT_GT(report.added, 5);
   EXPECT_GT(report.removed, 5);
   const Invariants inv = checkInvariants(mesh, keys, region);
-  EXPECT_LE(inv.worstUncovered, 3.0);
+  EXPECT_LE(inv.worstUncovered, 3.0) << "at " << inv.where;
   checkSurvivors(before, keysBefore, mesh, keys);
   const UvField field = uvField(mesh);
   EXPECT_LT(field.worstError, 0.05);

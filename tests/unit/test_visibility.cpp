@@ -7,6 +7,8 @@
 
 #include "mesh/mesh.hpp"
 #include "mesh/mesh_builder.hpp"
+#include "mesh/mesh_editor.hpp"
+
 #include "visibility/band_cut.hpp"
 #include "visibility/color_model.hpp"
 #include "visibility/feather.hpp"
@@ -400,6 +402,59 @@ TEST(BandCut, NeedsAModel) {
   EXPECT_FALSE(cut.solve(trimap, scene(kCentre, kRadius), {0, 0}, region, report));
   EXPECT_FALSE(cut.setModel(ColorModel()));
 }
+
+// ---------------------------------------------------------------- the stage, frame after frame
+
+double iou(const cv::Mat1b& a, const cv::Mat1b& b) {
+  return double(cv::countNonZero(a & b)) / std::max(1, cv::countNonZero(a | b));
+}
+
+// Pixels the mesh's triangles cover.
+cv::Mat1b meshCoverage(const Mesh& mesh) {
+  cv::Mat1b m = cv::Mat1b::zeros(kFrame);
+  for (const cv::Vec3i& t : mesh.triangles) {
+    const cv::Point p[3] = {mesh.positions[t[0]], mesh.positions[t[1]], mesh.positions[t[2]]};
+    cv::fillConvexPoly(m, p, 3, 255);
+  }
+  return m;
+}
+
+class VisibilityLoop : public ::testing::TestWithParam<double> {};
+
+// The object grows (or shrinks) by a pixel a frame about a still mesh: trimap, cut and mesh edit
+// each frame keep both the cut and the mesh on the true outline.
+TEST_P(VisibilityLoop, FollowsTheOutline) {
+  const double step = GetParam();
+  const double start = kRadius - 10.0 * step;
+  std::vector<cv::Point2f> keys;
+  Mesh mesh = meshOf(disc(kCentre, start));
+  keys = mesh.positions;
+  ColorModel colours;
+  ASSERT_TRUE(colours.learn(scene(kCentre, start, 7), disc(kCentre, start), ColorModelOptions{}));
+  BandCut cut;
+  ASSERT_TRUE(cut.setModel(colours));
+  Trimap trimap;
+  const size_t startNodes = mesh.size();
+  for (int frame = 1; frame <= 20; ++frame) {
+    const double radius = start + step * frame;
+    ASSERT_TRUE(trimap.build(mesh.positions, mesh.triangles, kFrame, scaled(4)));
+    cv::Mat1b region;
+    BandCutReport report;
+    ASSERT_TRUE(cut.solve(trimap, scene(kCentre, radius, 100 + frame), {0, 0}, region, report));
+    cv::Mat1b full = cv::Mat1b::zeros(kFrame);
+    region.copyTo(full(trimap.box));
+    EXPECT_GT(iou(full, disc(kCentre, radius)), 0.98) << "frame " << frame;
+    MeshEditReport edit;
+    ASSERT_TRUE(MeshEditor().edit(region, trimap.box.tl(), mesh, keys, edit));
+    EXPECT_GT(iou(meshCoverage(mesh), disc(kCentre, radius)), 0.96) << "frame " << frame;
+  }
+  // Node count follows the area.
+  const double areaRatio = std::pow((start + 20 * step) / start, 2.0);
+  EXPECT_LT(mesh.size(), startNodes * areaRatio * 1.4 + 10);
+  EXPECT_GT(mesh.size(), startNodes * areaRatio * 0.6);
+}
+
+INSTANTIATE_TEST_SUITE_P(GrowAndShrink, VisibilityLoop, ::testing::Values(1.0, -1.0));
 
 // ---------------------------------------------------------------- feather
 
