@@ -358,6 +358,28 @@ TEST_P(BandCutReuse, MatchesARebuild) {
 
 INSTANTIATE_TEST_SUITE_P(Scales, BandCutReuse, ::testing::Values(1, 2, 4));
 
+TEST(BandCut, WorksInYCrCb) {
+  // The engine feeds FrameColour crops: Y'CrCb for learning and for cutting.
+  auto ycrcb = [](const cv::Mat3b& bgr) {
+    cv::Mat3b out;
+    cv::cvtColor(bgr, out, cv::COLOR_BGR2YCrCb);
+    return out;
+  };
+  ColorModel colours;
+  ASSERT_TRUE(colours.learn(ycrcb(scene(kCentre, kRadius, 99)), disc(kCentre, kRadius),
+                            ColorModelOptions{}));
+  const Mesh mesh = meshOf(disc(kCentre + cv::Point2d(4, -3), kRadius));
+  Trimap trimap;
+  ASSERT_TRUE(trimap.build(mesh.positions, mesh.triangles, kFrame, scaled(4)));
+  BandCut cut;
+  ASSERT_TRUE(cut.setModel(colours));
+  cv::Mat1b region;
+  BandCutReport report;
+  ASSERT_TRUE(cut.solve(trimap, ycrcb(scene(kCentre, kRadius)), {0, 0}, region, report));
+  const Mismatch m = compare(region, trimap.box, kCentre, kRadius);
+  EXPECT_LE(m.worst, 1.0) << m.pixels << " mislabelled";
+}
+
 TEST(BandCut, ForceRebuildNeverReuses) {
   const Mesh mesh = meshOf(disc(kCentre, kRadius));
   Trimap trimap;
