@@ -2,6 +2,7 @@
 // FrameColour: row loops over the frame's planes inside the box, cvtColor for RGB layouts.
 #include "visibility/frame_colour.hpp"
 
+#include <algorithm>
 #include <opencv2/imgproc.hpp>
 
 namespace retexture {
@@ -30,18 +31,33 @@ Status FrameColour::crop(const FrameView& frame, cv::Rect box, cv::Mat3b& out) {
     switch (frame.format) {
       case PixelFormat::I420:
       case PixelFormat::NV12: {
+        // Chroma sample c of a row serves pixels 2c and 2c + 1; separate loops per layout let the
+        // compiler keep the inner loop branch-free.
         const bool planar = frame.format == PixelFormat::I420;
         for (int y = 0; y < box.height; ++y) {
           const int fy = y0 + y;
           const uint8_t* luma = frame.data[0] + static_cast<size_t>(fy) * frame.stride[0];
           const uint8_t* u = frame.data[1] + static_cast<size_t>(fy / 2) * frame.stride[1];
           const uint8_t* v =
-              planar ? frame.data[2] + static_cast<size_t>(fy / 2) * frame.stride[2] : nullptr;
-          cv::Vec3b* row = out[y];
-          for (int x = 0; x < box.width; ++x) {
-            const int fx = x0 + x, c = fx / 2;
-            const uint8_t cb = planar ? u[c] : u[2 * c], cr = planar ? v[c] : u[2 * c + 1];
-            row[x] = cv::Vec3b(luma[fx], cr, cb);
+              planar ? frame.data[2] + static_cast<size_t>(fy / 2) * frame.stride[2] : u + 1;
+          const int step = planar ? 1 : 2;  // NV12: U V interleaved
+          uint8_t* d = out.ptr<uint8_t>(y);
+          int fx = x0;
+          const int end = x0 + box.width;
+          if (fx & 1) {
+            const int c = (fx >> 1) * step;
+            d[0] = luma[fx], d[1] = v[c], d[2] = u[c];
+            d += 3, ++fx;
+          }
+          for (; fx + 1 < end; fx += 2, d += 6) {
+            const int c = (fx >> 1) * step;
+            const uint8_t cr = v[c], cb = u[c];
+            d[0] = luma[fx], d[1] = cr, d[2] = cb;
+            d[3] = luma[fx + 1], d[4] = cr, d[5] = cb;
+          }
+          if (fx < end) {
+            const int c = (fx >> 1) * step;
+            d[0] = luma[fx], d[1] = v[c], d[2] = u[c];
           }
         }
         break;
