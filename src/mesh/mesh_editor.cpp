@@ -481,7 +481,10 @@ Status MeshEditor::edit(const cv::Mat1b& regionMask, cv::Point regionOrigin, Mes
     }
     const size_t total = cur.size();
     if (!anyBad && total == firstNew) {
+      report.source.resize(n0);
+      for (size_t i = 0; i < n0; ++i) report.source[i] = static_cast<int>(i);
       report.us = std::chrono::duration_cast<std::chrono::microseconds>(
+
                       std::chrono::steady_clock::now() - start)
                       .count();
       return Status::success();
@@ -707,6 +710,8 @@ Status MeshEditor::edit(const cv::Mat1b& regionMask, cv::Point regionOrigin, Mes
     for (size_t j = 0; j < total; ++j) {
       if (remap[j] < 0) continue;
       remap[j] = static_cast<int>(out.positions.size());
+      report.source.push_back(j < n0 ? static_cast<int>(j) : -1);
+
       out.positions.push_back(cur[j]);
       out.uvs.push_back(uv[j]);
       out.ids.push_back(j < n0 ? mesh.ids[j] : out.nextId++);

@@ -25,6 +25,10 @@ struct MeshEditReport {
   int added = 0;      // new nodes in the result
   int removed = 0;    // input nodes not in the result
   int triangles = 0;  // triangles of the result that were not in the input
+  // Per result node: its index in the input mesh, or -1 for a new node (survivors come first, in
+  // their input order), to carry per-node state such as tracker points across the edit.
+  std::vector<int> source;
+
   bool changed = false;
   int64_t us = 0;
 };

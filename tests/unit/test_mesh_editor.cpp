@@ -249,6 +249,16 @@ TEST(MeshEditor, GrowthAppendsNodesThatContinueTheTexture) {
     EXPECT_GT(cv::norm(cv::Point2d(keys[i]) - kKeyCentre), kKeyRadius - 1.0);
   }
   EXPECT_EQ(fresh, report.added);
+  // source maps every result node to its input node (or -1 for a new one).
+  ASSERT_EQ(report.source.size(), mesh.size());
+  for (size_t i = 0; i < mesh.size(); ++i) {
+    if (report.source[i] < 0) {
+      EXPECT_FALSE(old.count(mesh.ids[i]));
+    } else {
+      EXPECT_EQ(before.ids[report.source[i]], mesh.ids[i]);
+    }
+  }
+
   // No jump across the old / new boundary: the interpolated field is the affine one.
   const UvField field = uvField(mesh);
   EXPECT_LT(field.worstError, 0.05);
@@ -333,7 +343,10 @@ TEST(MeshEditor, UnchangedRegionLeavesTheMeshAlone) {
   MeshEditReport report;
   ASSERT_TRUE(MeshEditor().edit(disc(kKeyCentre, kKeyRadius), {0, 0}, mesh, keys, report));
   EXPECT_FALSE(report.changed);
+  ASSERT_EQ(report.source.size(), mesh.size());
+  EXPECT_EQ(report.source.back(), int(mesh.size()) - 1);
   EXPECT_EQ(report.added, 0);
+
   EXPECT_EQ(report.removed, 0);
   EXPECT_EQ(mesh.positions, before.positions);
   EXPECT_EQ(mesh.triangles, before.triangles);
