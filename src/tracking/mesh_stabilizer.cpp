@@ -65,11 +65,12 @@ StabilizeReport MeshStabilizer::run(const FrameView& frame,
   }
   if (stiffness_ > 0.0) {
     // Only nodes that passed every detector are measurements; the rest are interpolated. Outline
-    // nodes count less: their windows see background, but without them the outline wanders.
+    // nodes count for little: their windows see the background (on box.mp4 at 0.3 they dragged
+    // spikes out of the box), but with none at all the outline wanders on the rig.
     std::vector<float> confidence(n);
     for (size_t i = 0; i < n; ++i)
       confidence[i] = flags[i] != kStable                          ? 0.f
-                      : (i < onBoundary_.size() && onBoundary_[i]) ? 0.3f
+                      : (i < onBoundary_.size() && onBoundary_[i]) ? 0.05f
                                                                    : 1.f;
     const std::vector<cv::Point2f> repaired = track.positions;
     if (smoother_.smooth(previous, track.positions, confidence)) {

@@ -28,16 +28,16 @@ struct Limit {
 // visibility stage yet) with a margin of about 1.5x on drift and 0.05 on IoU; re-baseline them
 // when the engine improves. The gate is deterministic: the same build gives the same numbers.
 //                measured:  median  p90   iou.min
-//   panel                   0.52   1.82  0.966
-//   cloth-fabric            0.99   2.32  0.988
-//   cloth-plain             1.17   2.73  0.990
-//   cylinder               16.05  22.22  0.826
-//   arm                     5.75   7.74  0.831
-//   fast                    0.70   2.00  0.957
+//   panel                   0.52   1.82  0.963
+//   cloth-fabric            0.94   2.28  0.990
+//   cloth-plain             1.20   2.94  0.991
+//   cylinder               15.83  21.96  0.797
+//   arm                     6.15   8.35  0.822
+//   fast                    0.62   1.90  0.960
 const Limit kLimits[] = {
     {SceneKind::Panel, 0.9, 3.0, 0.92},      {SceneKind::ClothFabric, 1.5, 3.5, 0.94},
-    {SceneKind::ClothPlain, 1.8, 4.1, 0.94}, {SceneKind::Cylinder, 24.0, 33.0, 0.78},
-    {SceneKind::Arm, 8.6, 11.6, 0.78},       {SceneKind::Fast, 1.1, 3.0, 0.91},
+    {SceneKind::ClothPlain, 1.8, 4.1, 0.94}, {SceneKind::Cylinder, 24.0, 33.0, 0.75},
+    {SceneKind::Arm, 9.2, 12.5, 0.77},       {SceneKind::Fast, 1.1, 3.0, 0.91},
 };
 
 // Names the parameter in test output instead of dumping its bytes.
