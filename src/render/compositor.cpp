@@ -8,6 +8,8 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "render/frame_buffer.hpp"
+
 namespace retexture {
 
 namespace {
@@ -70,22 +72,6 @@ void foldRow(const float* src, float* dst, int n, TextureWrap wrap, cv::Size tex
     if (mirror || clampOnly) x = std::min(std::max(x, 0.f), sz - 1.f);
     dst[i] = x;
   }
-}
-
-// Makes `m` a `size` view of an allocation kept across frames: the box changes size nearly every
-// frame, and a fresh multi-megabyte buffer each time costs page faults. Grows with some slack, up
-// to `cap`; a buffer shared with someone else is never reused.
-void reuseAs(cv::Mat& m, cv::Size size, cv::Size cap, int type) {
-  cv::Size whole(0, 0);
-  cv::Point ofs(0, 0);
-  if (!m.empty() && m.type() == type && m.u && m.u->refcount == 1) m.locateROI(whole, ofs);
-  if (whole.width < size.width || whole.height < size.height) {
-    m.release();
-    m.create(std::min(cap.height, size.height + size.height / 4 + 16),
-             std::min(cap.width, size.width + size.width / 4 + 16), type);
-    ofs = cv::Point(0, 0);
-  }
-  m.adjustROI(ofs.y, size.height - ofs.y - m.rows, ofs.x, size.width - ofs.x - m.cols);
 }
 
 int borderFor(TextureWrap wrap) {
@@ -413,11 +399,11 @@ void Compositor::composite(const UvMap& map, Texture& texture, TextureWrap wrap,
     const cv::Size frameSize(frame.width, frame.height);
     const cv::Size chromaSize((frame.width + cl.sx - 1) / cl.sx,
                               (frame.height + cl.sy - 1) / cl.sy);
-    reuseAs(sampled_, roi.size(), frameSize, tex.type());
+    FrameBuffer::reuseAs(sampled_, roi.size(), frameSize, tex.type());
     if (yuv) {
-      reuseAs(chromaUv_, {cw, ch}, chromaSize, CV_32FC2);
-      reuseAs(chromaCoverage_, {cw, ch}, chromaSize, CV_8UC1);
-      reuseAs(chromaSampled_, {cw, ch}, chromaSize, CV_8UC3);
+      FrameBuffer::reuseAs(chromaUv_, {cw, ch}, chromaSize, CV_32FC2);
+      FrameBuffer::reuseAs(chromaCoverage_, {cw, ch}, chromaSize, CV_8UC1);
+      FrameBuffer::reuseAs(chromaSampled_, {cw, ch}, chromaSize, CV_8UC3);
     }
     forStrips(ch, kStripRows / cl.sy, roi.area(), [&](int c0, int c1) {
       const int r0 = std::max((cy0 + c0) * cl.sy - roi.y, 0);

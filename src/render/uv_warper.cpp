@@ -8,6 +8,8 @@
 #include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/core/utility.hpp>
 
+#include "render/frame_buffer.hpp"
+
 namespace retexture {
 
 namespace {
@@ -75,22 +77,6 @@ void fillTriangle(cv::Mat1i& idx, const Triangle& tri, int value, int rowBegin, 
     const int c1 = std::min(idx.cols - 1, static_cast<int>(std::floor(xmax + 0.5f)));
     if (c0 <= c1) std::fill(idx[r] + c0, idx[r] + c1 + 1, value);
   }
-}
-
-// Makes `m` a `size` view of an allocation kept across frames: the box changes size nearly every
-// frame, and a fresh multi-megabyte buffer each time costs page faults. Grows with some slack, up
-// to `cap`; a buffer shared with someone else is never reused.
-void reuseAs(cv::Mat& m, cv::Size size, cv::Size cap, int type) {
-  cv::Size whole(0, 0);
-  cv::Point ofs(0, 0);
-  if (!m.empty() && m.type() == type && m.u && m.u->refcount == 1) m.locateROI(whole, ofs);
-  if (whole.width < size.width || whole.height < size.height) {
-    m.release();
-    m.create(std::min(cap.height, size.height + size.height / 4 + 16),
-             std::min(cap.width, size.width + size.width / 4 + 16), type);
-    ofs = cv::Point(0, 0);
-  }
-  m.adjustROI(ofs.y, size.height - ofs.y - m.rows, ofs.x, size.width - ofs.x - m.cols);
 }
 
 // Output box: bounding box of the finite current positions, grown 1 px, clipped to the frame.
@@ -278,9 +264,9 @@ void UvWarper::warp(const UvMap& keyMapIn, const std::vector<cv::Point2f>& keyPo
 
     // Bands of rows, each rasterized (index + 1 per pixel, later triangles win ties) and then
     // warped while its part of triIndex_ is still in cache.
-    reuseAs(triIndex_, box.size(), frameSize, CV_32SC1);
-    reuseAs(out.uv, box.size(), frameSize, CV_32FC2);
-    reuseAs(out.coverage, box.size(), frameSize, CV_8UC1);
+    FrameBuffer::reuseAs(triIndex_, box.size(), frameSize, CV_32SC1);
+    FrameBuffer::reuseAs(out.uv, box.size(), frameSize, CV_32FC2);
+    FrameBuffer::reuseAs(out.coverage, box.size(), frameSize, CV_8UC1);
     const KeySampler sampler{keyMap.uv.data,          keyMap.coverage.data, keyMap.uv.step[0],
                              keyMap.coverage.step[0], keyMap.uv.cols,       keyMap.uv.rows};
     std::vector<int> firstId(box.height, 0);
