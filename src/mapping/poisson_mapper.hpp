@@ -26,8 +26,8 @@ struct PoissonOptions {
 
 struct SolveReport {
   int unknowns = 0;
-  int iterations = 0;       // max over the u and v solves
-  double residual = 0.0;    // max relative residual |Ax - b| / |b|
+  int iterations = 0;     // max over the u and v solves
+  double residual = 0.0;  // max relative residual |Ax - b| / |b|
 };
 
 class PoissonMapper {

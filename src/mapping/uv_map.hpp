@@ -7,9 +7,10 @@
 namespace retexture {
 
 struct UvMap {
-  cv::Rect box;        // in frame coordinates
-  cv::Mat2f uv;        // box-sized; texture px (u, v). Valid (extrapolated) outside the region too
-  cv::Mat1b coverage;  // box-sized; 255 = region, 0 = outside, in between = partial (feathered edge)
+  cv::Rect box;  // in frame coordinates
+  cv::Mat2f uv;  // box-sized; texture px (u, v). Valid (extrapolated) outside the region too
+  cv::Mat1b
+      coverage;  // box-sized; 255 = region, 0 = outside, in between = partial (feathered edge)
 
   bool empty() const { return box.empty(); }
 };

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// MeshBuilder: boundary samples + Canny nodes + fill nodes, Delaunay-triangulated inside the region.
+// MeshBuilder: boundary samples + Canny nodes + fill nodes, Delaunay-triangulated inside the
+// region.
 #pragma once
 
 #include <opencv2/core.hpp>

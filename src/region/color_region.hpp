@@ -12,7 +12,8 @@ namespace retexture {
 class ColorRegion {
  public:
   // bgr: the key frame. A pixel belongs when the Euclidean distance of its (Cb, Cr), BT.601,
-  // to the key colour's is <= tolerance. Holes are closed; largest component only; empty is an error.
+  // to the key colour's is <= tolerance. Holes are closed; largest component only; empty is an
+  // error.
   static Status select(const cv::Mat3b& bgr, ColorRgb color, int tolerance, cv::Mat1b& region);
 };
 

@@ -18,9 +18,9 @@ class Compositor {
   //   Y  = Yi + alpha * (m * Yt + (1 - m) * Yi - Yi)   (eq. 12)
   //   Cb = Cbi + alpha * (Cbt - Cbi), Cr likewise     (eq. 10-11)
   // I420, NV12, YUY2: in place on the frame's planes, in the frame's matrix and range; subsampled
-  // chroma gets the texture's chroma at its own resolution, with the block's mean coverage as alpha.
-  // RGB family: only the box's pixels are read; since Y'CbCr -> R'G'B' adds a change of Y equally
-  // to R, G and B, the result is RGB_t + (1 - m) * (Yi - Yt), blended by alpha (BT.601).
+  // chroma gets the texture's chroma at its own resolution, with the block's mean coverage as
+  // alpha. RGB family: only the box's pixels are read; since Y'CbCr -> R'G'B' adds a change of Y
+  // equally to R, G and B, the result is RGB_t + (1 - m) * (Yi - Yt), blended by alpha (BT.601).
   // GRAY8: luma only. Samples with zero coverage are never written.
   void composite(const UvMap& map, Texture& texture, TextureWrap wrap, double shadingWeight,
                  FrameView& frame);
