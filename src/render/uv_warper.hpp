@@ -21,7 +21,6 @@ class UvWarper {
 
  private:
   cv::Mat1i triIndex_;  // scratch: triangle index + 1 per box pixel, 0 = none
-  cv::Mat2f keyPos_;    // scratch: key-frame position per box pixel
 };
 
 }  // namespace retexture
