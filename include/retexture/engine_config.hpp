@@ -65,9 +65,12 @@ struct EngineConfig {
   double shadingWeight = 0.6;
 
   // Tracking (pyramidal Lucas-Kanade).
-  int lkWindow = 21;                // odd, 5-101
-  int lkLevels = 3;                 // 0-8
-  double fbThreshold = 1.0;         // px of forward-backward error before a node is flagged
+  int lkWindow = 21;         // odd, 5-101
+  int lkLevels = 3;          // 0-8
+  double fbThreshold = 1.0;  // px of forward-backward error before a node is flagged
+  // Gaussian sigma (px) of the high-pass LK tracks on; 0 tracks the raw luma. Shading on smooth
+  // material is low-frequency: removing it stops it from dragging the nodes.
+  double trackHighPass = 0.0;
   double minTrackedFraction = 0.3;  // below this fraction of good nodes the engine is Lost
   int reacquireInterval = 15;       // frames between region re-acquisition attempts while Lost
 
@@ -84,6 +87,9 @@ struct EngineConfig {
   double maxNodeMotion = 80.0;  // px a node may move in one frame
   double stiffness = 4.0;       // smoothing of node motion about a global homography; 0 = off
   bool visibility = true;
+  // Reuse the graph cut's graph and flow from the previous frame when its band is unchanged
+  // (libmaxflow's reuse_trees); false rebuilds every frame, to measure what reuse saves.
+  bool visibilityReuse = true;
 
   bool debugOverlay = false;
 

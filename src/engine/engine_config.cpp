@@ -97,6 +97,7 @@ Status EngineConfig::check() const {
   if (outside(stiffness, 0.0, 1000.0)) return range("stiffness", stiffness, 0.0, 1000.0);
   if (outside(anchorInterval, 1, 1000)) return range("anchor-interval", anchorInterval, 1, 1000);
   if (outside(anchorLevel, 0, 3)) return range("anchor-level", anchorLevel, 0, 3);
+  if (outside(trackHighPass, 0.0, 50.0)) return range("track-high-pass", trackHighPass, 0.0, 50.0);
   if (outside(maxNodeMotion, 1.0, 10000.0))
     return range("max-node-motion", maxNodeMotion, 1.0, 10000.0);
   return Status::success();

@@ -25,7 +25,7 @@ int64_t since(Clock::time_point start) {
 }
 
 TrackerOptions trackerOptions(const EngineConfig& c) {
-  return TrackerOptions{c.lkWindow, c.lkLevels, c.fbThreshold};
+  return TrackerOptions{c.lkWindow, c.lkLevels, c.fbThreshold, c.trackHighPass};
 }
 
 DetectorOptions detectorOptions(const EngineConfig& c) {
@@ -60,7 +60,7 @@ bool structural(const EngineConfig& a, const EngineConfig& b) {
          a.poissonBoundary != b.poissonBoundary || a.textureScale != b.textureScale ||
          a.textureAngle != b.textureAngle || a.textureOffsetX != b.textureOffsetX ||
          a.textureOffsetY != b.textureOffsetY || a.lkWindow != b.lkWindow ||
-         a.lkLevels != b.lkLevels;
+         a.lkLevels != b.lkLevels || a.trackHighPass != b.trackHighPass;
 }
 
 }  // namespace
@@ -103,9 +103,12 @@ Status EngineImpl::update(const EngineConfig& config) {
   st = loadInputs(config, reloadTexture, reloadMask);
   if (!st) return st;
   const bool reinitNeeded = !error_.ok() || structural(config, config_);
+  // A new pyramid shape needs a new key frame (structural); the threshold keeps the pyramids.
   if (config.lkWindow != config_.lkWindow || config.lkLevels != config_.lkLevels ||
-      config.fbThreshold != config_.fbThreshold)
+      config.trackHighPass != config_.trackHighPass)
     tracker_ = NodeTracker(trackerOptions(config));
+  else
+    tracker_.setFbThreshold(config.fbThreshold);
   stabilizer_.setOptions(detectorOptions(config));
   stabilizer_.setStiffness(config.stiffness);
   const bool reanchor = config.anchorLevel != config_.anchorLevel;
@@ -319,6 +322,8 @@ void EngineImpl::track(FrameView& frame, FrameStats& stats) {
   }
   positions_ = result.positions;
 
+  for (const cv::Vec3i& tri : mesh_.triangles)
+    stats.flippedTriangles += !(Mesh::signedArea(positions_, tri) > 0.0);
   const double area = meshArea(positions_, mesh_.triangles);
   if (!(area > 0.2 * keyArea_ && area < 5.0 * keyArea_)) {
     enterLost(stats, "region collapsed");

@@ -64,12 +64,7 @@ void KeyAnchor::setKey(const cv::Mat1b& keyLuma, const cv::Mat1b& region,
                        const std::vector<cv::Point2f>& keyPositions,
                        const std::vector<uint8_t>& onBoundary,
                        const std::vector<cv::Vec3i>& triangles) {
-  triangles_ = triangles;
-  nodeProbes_.clear();
-  for (size_t i = 0; i < keyPositions.size(); ++i)
-    if (i >= onBoundary.size() || !onBoundary[i]) nodeProbes_.push_back(static_cast<int>(i));
   const int level = options_.level;
-  const float s = 1.f / static_cast<float>(1 << level);
   keyHighPass_ = highPass(downTo(keyLuma, level));
   cv::Mat1b regionSmall;
   cv::resize(region, regionSmall, keyHighPass_.size(), 0, 0, cv::INTER_AREA);
@@ -79,6 +74,17 @@ void KeyAnchor::setKey(const cv::Mat1b& keyLuma, const cv::Mat1b& region,
     for (int x = 0; x < keyIdentity_.uv.cols; ++x)
       keyIdentity_.uv(y, x) = cv::Vec2f(static_cast<float>(x), static_cast<float>(y));
   keyIdentity_.coverage = regionSmall;
+  setMesh(keyPositions, onBoundary, triangles);
+}
+
+void KeyAnchor::setMesh(const std::vector<cv::Point2f>& keyPositions,
+                        const std::vector<uint8_t>& onBoundary,
+                        const std::vector<cv::Vec3i>& triangles) {
+  triangles_ = triangles;
+  nodeProbes_.clear();
+  for (size_t i = 0; i < keyPositions.size(); ++i)
+    if (i >= onBoundary.size() || !onBoundary[i]) nodeProbes_.push_back(static_cast<int>(i));
+  const float s = 1.f / static_cast<float>(1 << options_.level);
   keyPositions_.resize(keyPositions.size());
   for (size_t i = 0; i < keyPositions.size(); ++i) keyPositions_[i] = keyPositions[i] * s;
 }

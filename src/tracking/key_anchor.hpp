@@ -34,6 +34,9 @@ class KeyAnchor {
   void setKey(const cv::Mat1b& keyLuma, const cv::Mat1b& region,
               const std::vector<cv::Point2f>& keyPositions, const std::vector<uint8_t>& onBoundary,
               const std::vector<cv::Vec3i>& triangles);
+  // After a mesh edit: the new mesh over the same key frame (new nodes may lie outside its region).
+  void setMesh(const std::vector<cv::Point2f>& keyPositions, const std::vector<uint8_t>& onBoundary,
+               const std::vector<cv::Vec3i>& triangles);
   // Takes effect at the next setKey().
   void setOptions(const AnchorOptions& options) {
     options_ = options;

@@ -10,7 +10,8 @@ namespace retexture {
 struct TrackerOptions {
   int window = 21;
   int levels = 3;
-  double fbThreshold = 1.0;  // px
+  double fbThreshold = 1.0;    // px
+  double highPassSigma = 0.0;  // > 0: track on luma minus its Gaussian blur of this sigma
 };
 
 struct TrackResult {
@@ -27,6 +28,8 @@ class NodeTracker {
   // Builds the pyramid of the new frame once; the previous frame's pyramid is kept for track().
   void pushFrame(const cv::Mat1b& luma);
   void reset();
+  // The only option that can change without rebuilding the pyramids.
+  void setFbThreshold(double px) { options_.fbThreshold = px; }
   bool canTrack() const { return !previous_.empty() && !current_.empty(); }
 
   // Tracks points from the previous frame to the current one.
