@@ -36,6 +36,13 @@ DetectorOptions detectorOptions(const EngineConfig& c) {
   return o;
 }
 
+VisibilityOptions visibilityOptions(const EngineConfig& c) {
+  VisibilityOptions o;
+  o.spacing = c.meshSpacing;
+  o.reuse = c.visibilityReuse;
+  return o;
+}
+
 AnchorOptions anchorOptions(const EngineConfig& c) {
   AnchorOptions o;
   o.level = c.anchorLevel;
@@ -69,7 +76,8 @@ EngineImpl::EngineImpl(const EngineConfig& config)
     : config_(config),
       tracker_(trackerOptions(config)),
       stabilizer_(detectorOptions(config)),
-      anchor_(anchorOptions(config)) {
+      anchor_(anchorOptions(config)),
+      visibility_(visibilityOptions(config)) {
   error_ = config_.check();
   if (error_.ok()) error_ = loadInputs(config_, true, true);
 }
@@ -112,13 +120,16 @@ Status EngineImpl::update(const EngineConfig& config) {
   stabilizer_.setOptions(detectorOptions(config));
   stabilizer_.setStiffness(config.stiffness);
   const bool reanchor = config.anchorLevel != config_.anchorLevel;
+  // Turning visibility on needs the key frame's colour models and its wider UV map.
+  const bool relearn = config.visibility && !config_.visibility;
+  visibility_.setOptions(visibilityOptions(config));
   config_ = config;
   error_ = Status::success();
   if (reanchor) {
     anchor_.setOptions(anchorOptions(config));
     if (state_ == EngineState::Tracking) needInit_ = true;
   }
-  if (reinitNeeded && state_ != EngineState::WaitingForKeyFrame) needInit_ = true;
+  if ((reinitNeeded || relearn) && state_ != EngineState::WaitingForKeyFrame) needInit_ = true;
   return Status::success();
 }
 
@@ -233,7 +244,10 @@ void EngineImpl::initialise(FrameView& frame, FrameStats& stats, const cv::Mat1b
     po.angleDeg = config_.textureAngle;
     po.offsetX = config_.textureOffsetX;
     po.offsetY = config_.textureOffsetY;
-    st = PoissonMapper(po).compute(luma, region, mesh, map);
+    // With visibility, nodes appended later take key positions extrapolated beyond the region:
+    // the key map reaches that far, continuing the coordinates smoothly.
+    const int margin = config_.visibility ? 4 * config_.meshSpacing : 4;
+    st = PoissonMapper(po).compute(luma, region, mesh, map, nullptr, margin);
   }
   if (!st) {
     state_ = EngineState::Idle;
@@ -244,15 +258,16 @@ void EngineImpl::initialise(FrameView& frame, FrameStats& stats, const cv::Mat1b
   mesh_ = std::move(mesh);
   keyMap_ = std::move(map);
   positions_ = mesh_.positions;
-  rings_ = mesh_.oneRings();
   stable_.assign(positions_.size(), 1);
-  keyArea_ = meshArea(positions_, mesh_.triangles);
-  keyAreas_.resize(mesh_.triangles.size());
-  for (size_t t = 0; t < mesh_.triangles.size(); ++t)
-    keyAreas_[t] = Mesh::signedArea(positions_, mesh_.triangles[t]);
-  stabilizer_.setMesh(mesh_.triangles, rings_, keyAreas_, mesh_.onBoundary);
-  stabilizer_.setStiffness(config_.stiffness);
+  flags_.assign(positions_.size(), kStable);
   anchor_.setKey(luma, region, mesh_.positions, mesh_.onBoundary, mesh_.triangles);
+  meshChanged();
+  stabilizer_.setStiffness(config_.stiffness);
+  visibility_.setOptions(visibilityOptions(config_));
+  if (config_.visibility) {
+    const Status learnt = visibility_.learn(frame, region);
+    if (!learnt) stats.warning = "visibility off for this key frame: " + learnt.message();
+  }
   PatchSampler::sampleAll(frame, positions_, patches_);
   lastBox_ = cv::boundingRect(region);
   keyHistogram_ = chromaHistogram(frame, region);
@@ -322,21 +337,77 @@ void EngineImpl::track(FrameView& frame, FrameStats& stats) {
   }
   positions_ = result.positions;
 
-  for (const cv::Vec3i& tri : mesh_.triangles)
-    stats.flippedTriangles += !(Mesh::signedArea(positions_, tri) > 0.0);
   const double area = meshArea(positions_, mesh_.triangles);
   if (!(area > 0.2 * keyArea_ && area < 5.0 * keyArea_)) {
     enterLost(stats, "region collapsed");
     return;
   }
+  const bool cut = updateVisibility(frame, stats);
+  for (const cv::Vec3i& tri : mesh_.triangles)
+    stats.flippedTriangles += !(Mesh::signedArea(positions_, tri) > 0.0);
+  stats.nodes = static_cast<int>(positions_.size());
   lastBox_ = cv::boundingRect(positions_) & cv::Rect(cv::Point(), size_);
   if (config_.stabilize)
     PatchSampler::sampleAll(frame, positions_, patches_);  // before compositing
 
   t = Clock::now();
   warper_.warp(keyMap_, mesh_.positions, positions_, mesh_.triangles, size_, currentMap_);
+  if (cut) visibility_.applyCoverage(currentMap_);
   stats.us.warp = since(t);
   render(frame, stats, currentMap_);
+  if (cut && config_.debugOverlay) {
+    const Trimap& band = visibility_.trimap();
+    DebugOverlay::drawBand(frame, band.labels, band.box, band.scale);
+  }
+}
+
+bool EngineImpl::updateVisibility(const FrameView& frame, FrameStats& stats) {
+  if (!config_.visibility || !visibility_.ready()) return false;
+  const Clock::time_point t = Clock::now();
+  VisibilityReport report;
+  const Status st = visibility_.update(frame, mesh_, positions_, report);
+  if (st && report.edited) remapNodes(report.source);
+  stats.bandPixels = report.bandPixels;
+  stats.cutUs = report.cutUs;
+  stats.nodesAdded = report.added;
+  stats.nodesRemoved = report.removed;
+  stats.us.visibility = since(t);
+  return static_cast<bool>(st);
+}
+
+void EngineImpl::remapNodes(const std::vector<int>& source) {
+  const size_t n = source.size();
+  std::vector<uint8_t> stable(n, 1), flags(n, kStable), trackable(n, 0);
+  std::vector<cv::Point2f> fresh;
+  std::vector<size_t> freshIndex;
+  for (size_t i = 0; i < n; ++i) {
+    const int s = source[i];
+    if (s >= 0 && static_cast<size_t>(s) < stable_.size()) {
+      stable[i] = stable_[s];
+      flags[i] = static_cast<size_t>(s) < flags_.size() ? flags_[s] : uint8_t{kStable};
+      trackable[i] = static_cast<size_t>(s) < trackable_.size() ? trackable_[s] : 0;
+    } else {
+      fresh.push_back(positions_[i]);
+      freshIndex.push_back(i);
+    }
+  }
+  // New nodes: can LK track them at all, judged on this frame as at the key frame.
+  const std::vector<uint8_t> freshTrackable = tracker_.trackable(fresh);
+  for (size_t k = 0; k < freshIndex.size(); ++k) trackable[freshIndex[k]] = freshTrackable[k];
+  stable_.swap(stable);
+  flags_.swap(flags);
+  trackable_.swap(trackable);
+  meshChanged();
+  anchor_.setMesh(mesh_.positions, mesh_.onBoundary, mesh_.triangles);
+}
+
+void EngineImpl::meshChanged() {
+  rings_ = mesh_.oneRings();
+  keyArea_ = meshArea(mesh_.positions, mesh_.triangles);
+  keyAreas_.resize(mesh_.triangles.size());
+  for (size_t t = 0; t < mesh_.triangles.size(); ++t)
+    keyAreas_[t] = Mesh::signedArea(mesh_.positions, mesh_.triangles[t]);
+  stabilizer_.setMesh(mesh_.triangles, rings_, keyAreas_, mesh_.onBoundary);
 }
 
 void EngineImpl::anchorNodes(const cv::Mat1b& luma, std::vector<cv::Point2f>& positions) {

@@ -15,6 +15,7 @@
 #include "tracking/mesh_stabilizer.hpp"
 #include "tracking/node_tracker.hpp"
 #include "tracking/patch_sampler.hpp"
+#include "visibility/visibility_stage.hpp"
 
 namespace retexture {
 
@@ -39,6 +40,12 @@ class EngineImpl {
   Status selectRegion(const FrameView& frame, cv::Mat1b& region, std::string* warning,
                       bool* isError) const;
   void anchorNodes(const cv::Mat1b& luma, std::vector<cv::Point2f>& positions);
+  // Visibility shift: cut the outline, edit the mesh where it moved. False: not run this frame.
+  bool updateVisibility(const FrameView& frame, FrameStats& stats);
+  // Carries per-node state across a mesh edit; source[i] = old index of node i or -1 (new).
+  void remapNodes(const std::vector<int>& source);
+  // Per-mesh state that follows from mesh_ (rings, key areas, stabilizer and anchor topology).
+  void meshChanged();
   void render(FrameView& frame, FrameStats& stats, const UvMap& map);
   void enterLost(FrameStats& stats, const char* why);
   cv::Mat chromaHistogram(const FrameView& frame, const cv::Mat1b& region) const;
@@ -71,6 +78,7 @@ class EngineImpl {
   cv::Mat keyHistogram_;
   uint64_t lostAt_ = 0;
 
+  VisibilityStage visibility_;
   UvWarper warper_;
   Compositor compositor_;
   cv::Mat1b lumaScratch_;

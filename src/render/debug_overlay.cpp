@@ -15,6 +15,7 @@ struct Ink {
 const Ink kWhite{{255, 255, 255}, 235, 128, 128};
 const Ink kRed{{255, 0, 0}, 81, 90, 240};
 const Ink kGreen{{0, 255, 0}, 145, 54, 34};
+const Ink kYellow{{255, 255, 0}, 210, 16, 146};
 
 cv::Scalar colourFor(PixelFormat f, const Ink& ink) {
   const bool bgr = f == PixelFormat::BGR || f == PixelFormat::BGRx || f == PixelFormat::BGRA;
@@ -59,6 +60,24 @@ void dot(FrameView& f, cv::Point2f p, const Ink& ink) {
 }
 
 }  // namespace
+
+void DebugOverlay::drawBand(FrameView& frame, const cv::Mat1b& labels, cv::Rect box, int scale) {
+  if (labels.empty() || scale < 1) return;
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(labels == 128, contours, cv::RETR_LIST, cv::CHAIN_APPROX_SIMPLE);
+  const float s = static_cast<float>(scale);
+  const cv::Point2f o(static_cast<float>(box.x), static_cast<float>(box.y));
+  const cv::Rect frameRect(0, 0, frame.width, frame.height);
+  for (const std::vector<cv::Point>& c : contours)
+    for (size_t i = 0; i < c.size(); ++i) {
+      // Cell centres, in frame pixels, clipped so that drawing never leaves the frame.
+      cv::Point2f a = o + cv::Point2f(c[i]) * s + cv::Point2f(0.5f, 0.5f) * (s - 1.f);
+      cv::Point2f b =
+          o + cv::Point2f(c[(i + 1) % c.size()]) * s + cv::Point2f(0.5f, 0.5f) * (s - 1.f);
+      if (!frameRect.contains(a) || !frameRect.contains(b)) continue;
+      line(frame, a, b, kYellow);
+    }
+}
 
 void DebugOverlay::draw(FrameView& frame, const std::vector<cv::Point2f>& positions,
                         const std::vector<cv::Vec3i>& triangles, const std::vector<uint8_t>& stable,

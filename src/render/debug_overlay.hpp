@@ -16,6 +16,10 @@ class DebugOverlay {
   static void draw(FrameView& frame, const std::vector<cv::Point2f>& positions,
                    const std::vector<cv::Vec3i>& triangles, const std::vector<uint8_t>& stable,
                    const std::vector<uint8_t>& onBoundary);
+
+  // The outline of the visibility band (cells of `labels` equal to 128, each `scale` px square,
+  // labels(0, 0) at frame pixel box.tl()) in yellow.
+  static void drawBand(FrameView& frame, const cv::Mat1b& labels, cv::Rect box, int scale);
 };
 
 }  // namespace retexture

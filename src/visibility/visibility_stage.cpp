@@ -1,0 +1,122 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// VisibilityStage: per frame trimap -> band cut -> mesh edit -> feathered coverage (Guo et al.,
+// Fig. 4).
+#include "visibility/visibility_stage.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+#include "visibility/frame_colour.hpp"
+
+namespace retexture {
+namespace {
+
+BandCutOptions cutOptions(const VisibilityOptions& o) {
+  BandCutOptions c;
+  c.forceRebuild = !o.reuse;
+  return c;
+}
+
+}  // namespace
+
+VisibilityStage::VisibilityStage(const VisibilityOptions& options)
+    : options_(options), cut_(cutOptions(options)) {}
+
+void VisibilityStage::setOptions(const VisibilityOptions& options) {
+  options_ = options;
+  cut_.setOptions(cutOptions(options));
+  if (ready_) ready_ = static_cast<bool>(cut_.setModel(model_));
+}
+
+Status VisibilityStage::learn(const FrameView& keyFrame, const cv::Mat1b& region) {
+  ready_ = false;
+  const ColorModelOptions modelOptions;
+  // The models see the region and a band around it only: crop to that, not the whole frame.
+  const int band = modelOptions.bandWidth + 1;
+  const cv::Rect frameRect(0, 0, keyFrame.width, keyFrame.height);
+  const cv::Rect bbox = cv::boundingRect(region);
+  if (bbox.empty()) return Status::error("visibility: empty key region");
+  const cv::Rect box =
+      cv::Rect(bbox.x - band, bbox.y - band, bbox.width + 2 * band, bbox.height + 2 * band) &
+      frameRect;
+  Status st = FrameColour::crop(keyFrame, box, colour_);
+  if (!st) return st;
+  st = model_.learn(colour_, region(box), modelOptions);
+  if (!st) return st;
+  st = cut_.setModel(model_);
+  if (!st) return st;
+  ready_ = true;
+  return Status::success();
+}
+
+bool VisibilityStage::needsEdit(const Mesh& mesh, const std::vector<cv::Point2f>& positions) {
+  const cv::Rect& box = trimap_.box;
+  meshMask_.create(box.size());
+  meshMask_.setTo(0);
+  constexpr int kShift = 4;  // sub-pixel vertices for fillConvexPoly
+  const float s = static_cast<float>(1 << kShift);
+  for (const cv::Vec3i& t : mesh.triangles) {
+    cv::Point p[3];
+    for (int k = 0; k < 3; ++k) {
+      const cv::Point2f q = positions[t[k]] - cv::Point2f(box.tl());
+      p[k] = cv::Point(cvRound(q.x * s), cvRound(q.y * s));
+    }
+    cv::fillConvexPoly(meshMask_, p, 3, 255, cv::LINE_8, kShift);
+  }
+  const int k = 2 * options_.editSlack + 1;
+  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, {k, k});
+  // Region the mesh does not reach, and mesh the region left.
+  cv::dilate(meshMask_, scratch_, kernel);
+  cv::bitwise_and(region_, ~scratch_, grown_);
+  if (cv::countNonZero(grown_) > options_.editPixels) return true;
+  cv::dilate(region_, scratch_, kernel);
+  cv::bitwise_and(meshMask_, ~scratch_, grown_);
+  return cv::countNonZero(grown_) > options_.editPixels;
+}
+
+Status VisibilityStage::update(const FrameView& frame, Mesh& mesh,
+                               std::vector<cv::Point2f>& positions, VisibilityReport& report) {
+  report = VisibilityReport();
+  if (!ready_) return Status::error("visibility: no colour model");
+  TrimapOptions trimapOptions;
+  trimapOptions.scale = options_.trimapScale;
+  Status st = trimap_.build(positions, mesh.triangles, {frame.width, frame.height}, trimapOptions);
+  if (!st) return st;
+  st = FrameColour::crop(frame, trimap_.box, colour_);
+  if (!st) return st;
+  BandCutReport cut;
+  st = cut_.solve(trimap_, colour_, trimap_.box.tl(), region_, cut);
+  if (!st) return st;
+  report.bandPixels = cut.bandPixels;
+  report.cutUs = cut.us;
+
+  if (needsEdit(mesh, positions)) {
+    Mesh current = mesh;
+    current.positions = positions;
+    std::vector<cv::Point2f> keys = mesh.positions;
+    MeshEditOptions editOptions;
+    editOptions.spacing = options_.spacing;
+    MeshEditReport edit;
+    st = MeshEditor(editOptions).edit(region_, trimap_.box.tl(), current, keys, edit);
+    // A failed edit keeps the tracked mesh; the cut still draws the outline this frame.
+    if (st && edit.changed && !current.empty()) {
+      positions = std::move(current.positions);
+      current.positions = std::move(keys);
+      mesh = std::move(current);
+      report.edited = true;
+      report.added = edit.added;
+      report.removed = edit.removed;
+      report.source = std::move(edit.source);
+    }
+  }
+  return feather_.apply(region_, coverage_);
+}
+
+void VisibilityStage::applyCoverage(UvMap& map) const {
+  if (map.empty()) return;
+  map.coverage.setTo(0);
+  const cv::Rect common = map.box & trimap_.box;
+  if (common.empty() || coverage_.size() != trimap_.box.size()) return;
+  coverage_(common - trimap_.box.tl()).copyTo(map.coverage(common - map.box.tl()));
+}
+
+}  // namespace retexture

@@ -1,0 +1,76 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// VisibilityStage: per frame trimap -> band cut -> mesh edit -> feathered coverage (Guo et al.,
+// Fig. 4).
+#pragma once
+
+#include <cstdint>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "mapping/uv_map.hpp"
+#include "mesh/mesh.hpp"
+#include "mesh/mesh_editor.hpp"
+#include "retexture/frame_view.hpp"
+#include "retexture/status.hpp"
+#include "visibility/band_cut.hpp"
+#include "visibility/color_model.hpp"
+#include "visibility/feather.hpp"
+#include "visibility/trimap.hpp"
+
+namespace retexture {
+
+struct VisibilityOptions {
+  int spacing = 16;     // the mesh's node spacing, px
+  bool reuse = true;    // incremental cut (false: rebuild the graph every frame)
+  int trimapScale = 4;  // the cut runs coarse-to-fine from this scale
+  // The mesh is edited only when the cut and the mesh disagree by more than this many pixels
+  // beyond editSlack px of each other: the edit costs milliseconds and a 1 px wobble of the
+  // outline needs none (the feathered cut draws the outline either way).
+  int editSlack = 2;
+  int editPixels = 24;
+};
+
+struct VisibilityReport {
+  int bandPixels = 0;
+  int64_t cutUs = 0;
+  bool edited = false;  // the mesh changed; source maps its nodes to the old ones
+  int added = 0, removed = 0;
+  std::vector<int> source;
+};
+
+class VisibilityStage {
+ public:
+  explicit VisibilityStage(const VisibilityOptions& options = {});
+
+  // At the key frame: learns the colour models from the region and a band around it.
+  Status learn(const FrameView& keyFrame, const cv::Mat1b& region);
+  void setOptions(const VisibilityOptions& options);
+  bool ready() const { return ready_; }
+
+  // mesh: key positions (mesh.positions) and topology; positions: the current ones, parallel.
+  // Cuts the outline in the band around the tracked mesh and, where it moved, edits the mesh
+  // (both arrays) so that its triangles cover the new region. coverage() is then the feathered
+  // cut.
+  Status update(const FrameView& frame, Mesh& mesh, std::vector<cv::Point2f>& positions,
+                VisibilityReport& report);
+
+  // Replaces map.coverage by the feathered cut (0 outside the trimap's box).
+  void applyCoverage(UvMap& map) const;
+
+  const Trimap& trimap() const { return trimap_; }
+
+ private:
+  bool needsEdit(const Mesh& mesh, const std::vector<cv::Point2f>& positions);
+
+  VisibilityOptions options_;
+  bool ready_ = false;
+  ColorModel model_;
+  BandCut cut_;
+  Trimap trimap_;
+  Feather feather_;
+  cv::Mat3b colour_;
+  cv::Mat1b region_, coverage_;  // trimap box sized, full resolution
+  cv::Mat1b meshMask_, grown_, scratch_;
+};
+
+}  // namespace retexture
