@@ -621,7 +621,10 @@ Status MeshEditor::edit(const cv::Mat1b& regionMask, cv::Point regionOrigin, Mes
     auto touchesAffected = [&](const cv::Vec3i& t) {
       return affected[t[0]] || affected[t[1]] || affected[t[2]];
     };
-    accept(delaunay(key, live), touchesAffected);
+    // Neither the nodes nor their positions change from here on: triangulate each space once.
+    const std::vector<cv::Vec3i> keyDelaunay = delaunay(key, live);
+    std::vector<cv::Vec3i> curDelaunay;
+    accept(keyDelaunay, touchesAffected);
 
     // 9. Holes: region pixels 2 px inside the outline, in the affected area, that no triangle
     // owns. Current-space Delaunay candidates fill them; a hole that stays (a thin wedge between
@@ -648,6 +651,7 @@ Status MeshEditor::edit(const cv::Mat1b& regionMask, cv::Point regionOrigin, Mes
       cv::erode(padded, deep, cv::getStructuringElement(cv::MORPH_RECT, {5, 5}));
       deep = deep(cv::Rect(2, 2, roi.width, roi.height)) != 0;
       cv::Mat1b owned(roi.size()), hole;
+      cv::Mat1i holeSum;
       for (int round = 0; round < 3; ++round) {
         owned.setTo(0);
         for (const cv::Vec3i& t : result) {
@@ -688,9 +692,21 @@ Status MeshEditor::edit(const cv::Mat1b& regionMask, cv::Point regionOrigin, Mes
             kept.push_back(result[r]);
           }
           result.swap(kept);
-          accept(delaunay(key, live), touchesAffected);
+          accept(keyDelaunay, touchesAffected);
         }
-        accept(delaunay(cur, live), [&](const cv::Vec3i& t) {
+        if (curDelaunay.empty()) curDelaunay = delaunay(cur, live);
+        cv::integral(hole, holeSum, CV_32S);
+        accept(curDelaunay, [&](const cv::Vec3i& t) {
+          // Most candidates are nowhere near a hole: their bounding box says so in O(1).
+          const Pt p[3] = {cur[t[0]], cur[t[1]], cur[t[2]]};
+          const cv::Rect2f b = boundsOf(p, 3, 1.f);
+          const cv::Rect r = cv::Rect(cvFloor(b.x) - roi.x, cvFloor(b.y) - roi.y,
+                                      cvCeil(b.width) + 1, cvCeil(b.height) + 1) &
+                             cv::Rect(0, 0, roi.width, roi.height);
+          if (r.empty() || holeSum(r.y + r.height, r.x + r.width) - holeSum(r.y, r.x + r.width) -
+                                   holeSum(r.y + r.height, r.x) + holeSum(r.y, r.x) ==
+                               0)
+            return false;
           bool covers = false;
           rasterize(cur[t[0]], cur[t[1]], cur[t[2]], roi,
                     [&](int x, int y) { covers = covers || hole(y - roi.y, x - roi.x); });

@@ -104,6 +104,9 @@ void addMethods(metrics::ClipRunner& runner, bool accuracy) {
       std::make_unique<EngineMethod>("no-stabilize", [](EngineConfig& c) { c.stabilize = false; }));
   runner.add(std::make_unique<EngineMethod>("no-visibility",
                                             [](EngineConfig& c) { c.visibility = false; }));
+  // What the incremental cut saves: the same engine rebuilding the cut's graph every frame.
+  runner.add(std::make_unique<EngineMethod>("cut-rebuild",
+                                            [](EngineConfig& c) { c.visibilityReuse = false; }));
 }
 
 int runPalindrome(const Options& o) {
@@ -202,7 +205,8 @@ int main(int argc, char** argv) {
         r.height = res.h;
         r.frames = c.frames;
         r.measured = accuracy;
-        r.engine = m.name.rfind("engine", 0) == 0 || m.name.rfind("no-", 0) == 0;
+        r.engine = m.name.rfind("engine", 0) == 0 || m.name.rfind("no-", 0) == 0 ||
+                   m.name == "cut-rebuild";
         r.result = m;
         if (accuracy && o.loop && m.name == "engine") {
           const LoopCheck::Result l = LoopCheck::run(runner.images(), runner.keyMask(), {});
