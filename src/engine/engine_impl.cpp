@@ -351,7 +351,8 @@ void EngineImpl::track(FrameView& frame, FrameStats& stats) {
     PatchSampler::sampleAll(frame, positions_, patches_);  // before compositing
 
   t = Clock::now();
-  warper_.warp(keyMap_, mesh_.positions, positions_, mesh_.triangles, size_, currentMap_);
+  warper_.warp(keyMap_, mesh_.positions, positions_, mesh_.triangles, size_, currentMap_,
+               cut ? visibility_.coverageBox() : cv::Rect());
   if (cut) visibility_.applyCoverage(currentMap_);
   stats.us.warp = since(t);
   render(frame, stats, currentMap_);

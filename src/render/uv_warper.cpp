@@ -122,6 +122,16 @@ struct KeySampler {
           static_cast<uint8_t>(cvRound(c0[0] * w00 + c0[1] * w01 + c1[0] * w10 + c1[1] * w11));
     } else {
       *outCov = borderCoverage(x, y);
+      // Beyond the box, continue the map along its border cell's gradient rather than repeating
+      // the border: nodes added for newly visible surface may have key positions out there.
+      const float ex = x - cx, ey = y - cy;
+      if (std::isfinite(ex) && std::isfinite(ey)) {
+        for (int c = 0; c < 2; ++c) {
+          const float gx = (u0[2 + c] - u0[c]) * (1.f - fy) + (u1[2 + c] - u1[c]) * fy;
+          const float gy = (u1[c] - u0[c]) * (1.f - fx) + (u1[2 + c] - u0[2 + c]) * fx;
+          outUv[c] += gx * ex + gy * ey;
+        }
+      }
     }
   }
 
@@ -222,10 +232,12 @@ void warpRow(const KeySampler sampler, const std::vector<Affine>& affines, const
 
 void UvWarper::warp(const UvMap& keyMapIn, const std::vector<cv::Point2f>& keyPositions,
                     const std::vector<cv::Point2f>& currentPositions,
-                    const std::vector<cv::Vec3i>& triangles, cv::Size frameSize, UvMap& out) {
+                    const std::vector<cv::Vec3i>& triangles, cv::Size frameSize, UvMap& out,
+                    cv::Rect extend) {
   const UvMap keyCopy = &keyMapIn == &out ? keyMapIn : UvMap();  // headers; out is rewritten
   const UvMap& keyMap = &keyMapIn == &out ? keyCopy : keyMapIn;
-  const cv::Rect box = keyMap.empty() ? cv::Rect() : outputBox(currentPositions, frameSize);
+  cv::Rect box = keyMap.empty() ? cv::Rect() : outputBox(currentPositions, frameSize);
+  if (!box.empty() && !extend.empty()) box = (box | extend) & cv::Rect(cv::Point(0, 0), frameSize);
   out.box = cv::Rect();
   if (box.empty() || keyMap.uv.size() != keyMap.box.size() ||
       keyMap.coverage.size() != keyMap.box.size() || keyMap.box.width < 2 || keyMap.box.height < 2)

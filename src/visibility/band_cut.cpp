@@ -144,9 +144,8 @@ Status BandCut::solve(const Trimap& trimap, const cv::Mat3b& colour, cv::Point c
                          options_.forceRebuild, coarseForeground_, report.coarse);
       if (st) {
         refineProblem(trimap, coarseForeground_);
-        // The fine band follows the coarse outline; it is reused only when that stayed put.
-        st = fine_.solve(fineTrimap_, colour, colourOrigin, costs_, 0, options_.forceRebuild,
-                         region, report.fine);
+        st = fine_.solve(fineTrimap_, colour, colourOrigin, costs_, options_.fineMargin,
+                         options_.forceRebuild, region, report.fine);
       }
       report.reused = report.coarse.reused && report.fine.reused;
     }

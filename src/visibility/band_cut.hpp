@@ -22,6 +22,9 @@ struct BandCutOptions {
   // A trimap at scale > 1 is cut there first; the outline is then refined by a second cut at
   // full resolution over the pixels within refineRadius px of the coarse outline.
   int refineRadius = 2;
+  // Slack px around the full-resolution band: the coarse outline moves by whole cells, and the
+  // fine graph is reused only while its band stays inside the last one's nodes.
+  int fineMargin = 2;
 };
 
 struct BandCutReport {

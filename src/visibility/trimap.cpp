@@ -41,6 +41,8 @@ void fill(cv::Mat1b& labels, const Polygon& p, cv::Point2f origin, float scale, 
 Status Trimap::build(const std::vector<cv::Point2f>& positions,
                      const std::vector<cv::Vec3i>& triangles, cv::Size frameSize,
                      const TrimapOptions& options) {
+  const cv::Rect previousBox =
+      box.size() == cv::Size() || scale != options.scale ? cv::Rect() : box;
   box = cv::Rect();
   labels.release();
   unknown.clear();
@@ -149,8 +151,20 @@ Status Trimap::build(const std::vector<cv::Point2f>& positions,
                        static_cast<int>(std::floor(bounds.y)) - m);
     const cv::Point br(static_cast<int>(std::ceil(bounds.x + bounds.width)) + m + 1,
                        static_cast<int>(std::ceil(bounds.y + bounds.height)) + m + 1);
-    box = cv::Rect(tl, br) & cv::Rect(cv::Point(), frameSize);
+    const cv::Rect frameRect(cv::Point(), frameSize);
+    box = cv::Rect(tl, br) & frameRect;
     if (box.empty()) return Status::error("trimap: the mesh lies outside the frame");
+    const int slack = std::max(options.boxSlack, 0);
+    if (slack > 0) {
+      // Keep last frame's box (and so its cells) while it holds this one without too much room.
+      const bool keep = !previousBox.empty() && (box & previousBox) == box &&
+                        previousBox.width - box.width <= 4 * slack &&
+                        previousBox.height - box.height <= 4 * slack;
+      box = keep ? previousBox
+                 : cv::Rect(box.x - slack, box.y - slack, box.width + 2 * slack,
+                            box.height + 2 * slack) &
+                       frameRect;
+    }
 
     labels = cv::Mat1b::zeros((box.height + scale - 1) / scale, (box.width + scale - 1) / scale);
     // Cell (0, 0)'s centre is frame point box.tl() + (scale - 1) / 2.

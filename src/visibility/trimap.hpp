@@ -23,6 +23,10 @@ struct TrimapOptions {
   // Instead (or as well), make the triangles that touch the outline only at a vertex unknown.
   bool vertexTriangles = false;
   int margin = 2;  // px added around the bounding box of everything drawn
+  // > 0: the box grows by this many px more, and the next build() keeps it while it still holds
+  // the band with at most 2 * boxSlack px to spare on a side, so that the cells stay where they
+  // were and BandCut can reuse its graph (it keys nodes by cell).
+  int boxSlack = 0;
 
   // Labels at 1 / scale resolution (1, 2 or 4): cell (u, v) stands for the frame pixels
   // box.tl() + scale * (u, v) + [0, scale)^2. BandCut cuts a scaled trimap coarse-to-fine, which

@@ -62,7 +62,7 @@ bool VisibilityStage::needsEdit(const Mesh& mesh, const std::vector<cv::Point2f>
     }
     cv::fillConvexPoly(meshMask_, p, 3, 255, cv::LINE_8, kShift);
   }
-  const int k = 2 * options_.editSlack + 1;
+  const int k = 2 * slack() + 1;
   const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, {k, k});
   // Region the mesh does not reach, and mesh the region left.
   cv::dilate(meshMask_, scratch_, kernel);
@@ -79,6 +79,7 @@ Status VisibilityStage::update(const FrameView& frame, Mesh& mesh,
   if (!ready_) return Status::error("visibility: no colour model");
   TrimapOptions trimapOptions;
   trimapOptions.scale = options_.trimapScale;
+  trimapOptions.boxSlack = 2 * options_.trimapScale;
   Status st = trimap_.build(positions, mesh.triangles, {frame.width, frame.height}, trimapOptions);
   if (!st) return st;
   st = FrameColour::crop(frame, trimap_.box, colour_);
@@ -95,6 +96,7 @@ Status VisibilityStage::update(const FrameView& frame, Mesh& mesh,
     std::vector<cv::Point2f> keys = mesh.positions;
     MeshEditOptions editOptions;
     editOptions.spacing = options_.spacing;
+    editOptions.appendDistance = slack();
     MeshEditReport edit;
     st = MeshEditor(editOptions).edit(region_, trimap_.box.tl(), current, keys, edit);
     // A failed edit keeps the tracked mesh; the cut still draws the outline this frame.
@@ -108,7 +110,10 @@ Status VisibilityStage::update(const FrameView& frame, Mesh& mesh,
       report.source = std::move(edit.source);
     }
   }
-  return feather_.apply(region_, coverage_);
+  st = feather_.apply(region_, coverage_);
+  if (!st) return st;
+  coverageBox_ = cv::boundingRect(coverage_) + trimap_.box.tl();
+  return Status::success();
 }
 
 void VisibilityStage::applyCoverage(UvMap& map) const {

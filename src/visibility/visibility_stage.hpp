@@ -3,6 +3,7 @@
 // Fig. 4).
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <opencv2/core.hpp>
 #include <vector>
@@ -26,6 +27,8 @@ struct VisibilityOptions {
   // The mesh is edited only when the cut and the mesh disagree by more than this many pixels
   // beyond editSlack px of each other: the edit costs milliseconds and a 1 px wobble of the
   // outline needs none (the feathered cut draws the outline either way).
+  // Outline nodes whose windows see a moving occluder edge drift with it; editing as soon as
+  // the outline moves 2 px replaces them with fresh nodes on the cut before that adds up.
   int editSlack = 2;
   int editPixels = 24;
 };
@@ -56,11 +59,14 @@ class VisibilityStage {
 
   // Replaces map.coverage by the feathered cut (0 outside the trimap's box).
   void applyCoverage(UvMap& map) const;
+  // Frame pixels the feathered cut touches: the UV map must reach that far.
+  cv::Rect coverageBox() const { return coverageBox_; }
 
   const Trimap& trimap() const { return trimap_; }
 
  private:
   bool needsEdit(const Mesh& mesh, const std::vector<cv::Point2f>& positions);
+  int slack() const { return std::max(options_.editSlack, 0); }
 
   VisibilityOptions options_;
   bool ready_ = false;
@@ -70,6 +76,7 @@ class VisibilityStage {
   Feather feather_;
   cv::Mat3b colour_;
   cv::Mat1b region_, coverage_;  // trimap box sized, full resolution
+  cv::Rect coverageBox_;
   cv::Mat1b meshMask_, grown_, scratch_;
 };
 
