@@ -42,41 +42,41 @@ StabilizeReport MeshStabilizer::run(const FrameView& frame,
     report.oddMotion += (f & kOddMotion) != 0;
   }
 
-  std::vector<uint8_t> stable(n);
-  for (size_t i = 0; i < n; ++i) stable[i] = flags[i] == kStable;
-  report.repaired = NodeRepair::repair(previous, track.positions, stable, rings_);
+  stable_.resize(n);
+  for (size_t i = 0; i < n; ++i) stable_[i] = flags[i] == kStable;
+  report.repaired = NodeRepair::repair(previous, track.positions, stable_, rings_);
 
   // Repairs can themselves fold the mesh: flag the nodes of bad triangles and repair again.
-  std::vector<uint8_t> again(n);
+  again_.resize(n);
   for (int it = 0; it < maxIterations_; ++it) {
-    std::fill(again.begin(), again.end(), kStable);
-    if (detector_.orientation(track.positions, triangles_, keyAreas_, again) == 0) break;
+    std::fill(again_.begin(), again_.end(), kStable);
+    if (detector_.orientation(track.positions, triangles_, keyAreas_, again_) == 0) break;
     ++report.iterations;
     for (size_t i = 0; i < n; ++i) {
-      stable[i] = again[i] == kStable;
-      if (!stable[i]) flags[i] |= kFlipped;
+      stable_[i] = again_[i] == kStable;
+      if (!stable_[i]) flags[i] |= kFlipped;
     }
     if (it + 1 == maxIterations_) {
       // Out of rounds: the nodes of folded triangles move with the whole mesh's robust model.
-      NodeRepair::followGlobalModel(previous, track.positions, stable);
+      NodeRepair::followGlobalModel(previous, track.positions, stable_);
       break;
     }
-    report.repaired += NodeRepair::repair(previous, track.positions, stable, rings_);
+    report.repaired += NodeRepair::repair(previous, track.positions, stable_, rings_);
   }
   if (stiffness_ > 0.0) {
     // Only nodes that passed every detector are measurements; the rest are interpolated. Outline
     // nodes count for little: their windows see the background (on box.mp4 at 0.3 they dragged
     // spikes out of the box), but with none at all the outline wanders on the rig.
-    std::vector<float> confidence(n);
+    confidence_.resize(n);
     for (size_t i = 0; i < n; ++i)
-      confidence[i] = flags[i] != kStable                          ? 0.f
-                      : (i < onBoundary_.size() && onBoundary_[i]) ? 0.05f
-                                                                   : 1.f;
-    const std::vector<cv::Point2f> repaired = track.positions;
-    if (smoother_.smooth(previous, track.positions, confidence)) {
-      std::fill(again.begin(), again.end(), kStable);
-      if (detector_.orientation(track.positions, triangles_, keyAreas_, again) > 0)
-        track.positions = repaired;  // the smooth field folded somewhere: keep the repair
+      confidence_[i] = flags[i] != kStable                          ? 0.f
+                       : (i < onBoundary_.size() && onBoundary_[i]) ? 0.05f
+                                                                    : 1.f;
+    repaired_ = track.positions;
+    if (smoother_.smooth(previous, track.positions, confidence_)) {
+      std::fill(again_.begin(), again_.end(), kStable);
+      if (detector_.orientation(track.positions, triangles_, keyAreas_, again_) > 0)
+        track.positions = repaired_;  // the smooth field folded somewhere: keep the repair
     }
   }
   return report;

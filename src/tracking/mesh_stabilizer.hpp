@@ -56,6 +56,10 @@ class MeshStabilizer {
   std::vector<uint8_t> onBoundary_;
   std::vector<PatchSampler::Patch> patches_;
   std::vector<float> differences_;
+  // Per-frame scratch, kept to avoid reallocating.
+  std::vector<uint8_t> stable_, again_;
+  std::vector<float> confidence_;
+  std::vector<cv::Point2f> repaired_;
   double stiffness_ = 0.0;
   MotionSmoother smoother_;
 };

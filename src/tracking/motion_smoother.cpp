@@ -3,7 +3,9 @@
 #include "tracking/motion_smoother.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
 
 namespace retexture {
 namespace {
@@ -15,7 +17,167 @@ cv::Point2f apply(const cv::Matx33d& h, cv::Point2f p) {
   return cv::Point2f(static_cast<float>(x / w), static_cast<float>(y / w));
 }
 
+bool isInlier(const cv::Matx33d& h, cv::Point2f p, cv::Point2f q, double threshold2) {
+  const double w = h(2, 0) * p.x + h(2, 1) * p.y + h(2, 2);
+  if (!(w > 1e-9)) return false;  // behind the camera, or degenerate
+  const double dx = (h(0, 0) * p.x + h(0, 1) * p.y + h(0, 2)) / w - q.x;
+  const double dy = (h(1, 0) * p.x + h(1, 1) * p.y + h(1, 2)) / w - q.y;
+  return dx * dx + dy * dy < threshold2;
+}
+
+// Similarity that moves the centroid to 0 and the RMS distance to sqrt(2) (Hartley), so that the
+// normal equations below are well conditioned at pixel scale.
+cv::Matx33d normaliser(const std::vector<cv::Point2f>& p, const std::vector<int>& use) {
+  double mx = 0, my = 0;
+  for (int i : use) {
+    mx += p[i].x;
+    my += p[i].y;
+  }
+  mx /= use.size();
+  my /= use.size();
+  double d2 = 0;
+  for (int i : use) d2 += (p[i].x - mx) * (p[i].x - mx) + (p[i].y - my) * (p[i].y - my);
+  const double s = std::sqrt(2.0 * use.size() / std::max(d2, 1e-12));
+  return cv::Matx33d(s, 0, -s * mx, 0, s, -s * my, 0, 0, 1);
+}
+
+// Normal equations of rows ru = (x, y, 1, 0, 0, 0, -xu, -yu), rv = (0, 0, 0, x, y, 1, -xv, -yv)
+// with weight k and right-hand sides bu, bv: the shape shared by the algebraic fit of a homography
+// (h22 = 1) and by the Gauss-Newton step of its reprojection error. Accumulated from the few
+// distinct products those rows have.
+class NormalEquations {
+ public:
+  void add(double x, double y, double u, double v, double k, double bu, double bv) {
+    const double xx = k * x * x, xy = k * x * y, yy = k * y * y, kx = k * x, ky = k * y;
+    s_[0] += xx, s_[1] += xy, s_[2] += yy, s_[3] += kx, s_[4] += ky, s_[5] += k;
+    const double w = u * u + v * v;
+    s_[6] += u * xx, s_[7] += u * xy, s_[8] += u * yy, s_[9] += u * kx, s_[10] += u * ky;
+    s_[11] += v * xx, s_[12] += v * xy, s_[13] += v * yy, s_[14] += v * kx, s_[15] += v * ky;
+    s_[16] += w * xx, s_[17] += w * xy, s_[18] += w * yy;
+    const double c = u * bu + v * bv;
+    b_[0] += kx * bu, b_[1] += ky * bu, b_[2] += k * bu;
+    b_[3] += kx * bv, b_[4] += ky * bv, b_[5] += k * bv;
+    b_[6] -= kx * c, b_[7] -= ky * c;
+  }
+  bool solve(cv::Matx<double, 8, 1>& x) const {
+    const double* s = s_;
+    // clang-format off
+    const double a[64] = {
+        s[0],   s[1],   s[3],  0,      0,      0,      -s[6],  -s[7],
+        s[1],   s[2],   s[4],  0,      0,      0,      -s[7],  -s[8],
+        s[3],   s[4],   s[5],  0,      0,      0,      -s[9],  -s[10],
+        0,      0,      0,     s[0],   s[1],   s[3],   -s[11], -s[12],
+        0,      0,      0,     s[1],   s[2],   s[4],   -s[12], -s[13],
+        0,      0,      0,     s[3],   s[4],   s[5],   -s[14], -s[15],
+        -s[6],  -s[7],  -s[9], -s[11], -s[12], -s[14], s[16],  s[17],
+        -s[7],  -s[8], -s[10], -s[12], -s[13], -s[15], s[17],  s[18]};
+    // clang-format on
+    return cv::solve(cv::Matx<double, 8, 8>(a), cv::Matx<double, 8, 1>(b_), x, cv::DECOMP_CHOLESKY);
+  }
+
+ private:
+  double s_[19] = {};
+  double b_[8] = {};
+};
+
+// Least squares over the points in `use`: the algebraic fit, then a few Gauss-Newton steps on the
+// reprojection error (what cv::findHomography's Levenberg-Marquardt polish minimises), all in
+// normalised coordinates.
+bool leastSquares(const std::vector<cv::Point2f>& from, const std::vector<cv::Point2f>& to,
+                  const std::vector<int>& use, cv::Matx33d& h) {
+  const cv::Matx33d t1 = normaliser(from, use), t2 = normaliser(to, use);
+  auto px = [&](int i) { return t1(0, 0) * from[i].x + t1(0, 2); };
+  auto py = [&](int i) { return t1(1, 1) * from[i].y + t1(1, 2); };
+  auto qx = [&](int i) { return t2(0, 0) * to[i].x + t2(0, 2); };
+  auto qy = [&](int i) { return t2(1, 1) * to[i].y + t2(1, 2); };
+  NormalEquations algebraic;
+  for (int i : use) algebraic.add(px(i), py(i), qx(i), qy(i), 1.0, qx(i), qy(i));
+  cv::Matx<double, 8, 1> x;
+  if (!algebraic.solve(x)) return false;
+  for (int step = 0; step < 3; ++step) {
+    NormalEquations gn;
+    for (int i : use) {
+      const double a = px(i), b = py(i);
+      const double w = x(6) * a + x(7) * b + 1.0;
+      if (!(std::abs(w) > 1e-9)) continue;
+      const double u = (x(0) * a + x(1) * b + x(2)) / w, v = (x(3) * a + x(4) * b + x(5)) / w;
+      gn.add(a, b, u, v, 1.0 / (w * w), w * (qx(i) - u), w * (qy(i) - v));
+    }
+    cv::Matx<double, 8, 1> dx;
+    if (!gn.solve(dx)) break;
+    x += dx;
+  }
+  const cv::Matx33d hn(x(0), x(1), x(2), x(3), x(4), x(5), x(6), x(7), 1.0);
+  h = t2.inv() * hn * t1;
+  if (!(std::abs(h(2, 2)) > 1e-12)) return false;
+  h *= 1.0 / h(2, 2);
+  return true;
+}
+
 }  // namespace
+
+// Hand-written rather than cv::findHomography: that one ran up to 2000 rounds and a
+// Levenberg-Marquardt polish, over half of the stabiliser's budget at 720p. Here the points are
+// mesh nodes moving nearly rigidly between two frames, so few rounds and a linear refit suffice.
+bool MotionSmoother::fitHomography(const std::vector<cv::Point2f>& from,
+                                   const std::vector<cv::Point2f>& to, double threshold,
+                                   cv::Matx33d& h) {
+  const int n = static_cast<int>(from.size());
+  if (n < 4 || to.size() != from.size()) return false;
+  const double threshold2 = threshold * threshold;
+  // Hypotheses are scored on an even subset: enough to tell a good model from a bad one, and the
+  // refits below see every point.
+  const int scored = std::min(n, 128);
+  const int maxRounds = 200;
+  const double logFail = std::log(1.0 - 0.995);  // confidence that one sample is all inliers
+  cv::RNG rng(0x9e3779b9u);                      // fixed seed: the same input gives the same model
+  int bestCount = 0, rounds = maxRounds;
+  cv::Matx33d best;
+  for (int round = 0; round < rounds; ++round) {
+    int idx[4];
+    for (int k = 0; k < 4; ++k) {
+      do idx[k] = rng.uniform(0, n);
+      while (std::find(idx, idx + k, idx[k]) != idx + k);
+    }
+    cv::Point2f src[4], dst[4];
+    for (int k = 0; k < 4; ++k) {
+      src[k] = from[idx[k]];
+      dst[k] = to[idx[k]];
+    }
+    const cv::Matx33d m(cv::getPerspectiveTransform(src, dst));
+    int count = 0;
+    for (int k = 0; k < scored; ++k) {
+      const int i = k * n / scored;
+      count += isInlier(m, from[i], to[i], threshold2);
+    }
+    if (count <= bestCount) continue;
+    bestCount = count;
+    best = m;
+    const double w = static_cast<double>(count) / scored;
+    const double p = 1.0 - w * w * w * w;
+    rounds =
+        p <= 1e-12 ? 0 : std::min(maxRounds, static_cast<int>(std::ceil(logFail / std::log(p))));
+  }
+  if (bestCount < 4) return false;
+  // Refit on the inliers, then once more on the refit's inliers.
+  std::vector<int> use;
+  for (int pass = 0; pass < 2; ++pass) {
+    use.clear();
+    for (int i = 0; i < n; ++i)
+      if (isInlier(best, from[i], to[i], threshold2)) use.push_back(i);
+    cv::Matx33d refit;
+    if (use.size() < 4 || !leastSquares(from, to, use, refit)) break;
+    best = refit;
+  }
+  h = best;
+  return true;
+}
+
+void MotionSmoother::setOptions(const SmootherOptions& options) {
+  const bool rebuild = options.stiffness != options_.stiffness;
+  options_ = options;
+  if (rebuild) buildSystem();
+}
 
 void MotionSmoother::setMesh(const std::vector<cv::Vec3i>& triangles, int nodes) {
   nodes_ = nodes;
@@ -27,57 +189,73 @@ void MotionSmoother::setMesh(const std::vector<cv::Vec3i>& triangles, int nodes)
     }
   std::sort(edges_.begin(), edges_.end());
   edges_.erase(std::unique(edges_.begin(), edges_.end()), edges_.end());
+  buildSystem();
+}
+
+void MotionSmoother::buildSystem() {
+  analysed_ = false;
+  diagonal_.clear();
+  if (nodes_ <= 0) return;
+  const double lambda = options_.stiffness;
+  degree_.assign(nodes_, 0.0);
+  std::vector<Eigen::Triplet<double>> triplets;
+  triplets.reserve(edges_.size() + nodes_);
+  for (const auto& [a, b] : edges_) {
+    degree_[a] += lambda;
+    degree_[b] += lambda;
+    triplets.emplace_back(b, a, -lambda);  // lower triangle: row > column
+  }
+  for (int i = 0; i < nodes_; ++i) triplets.emplace_back(i, i, degree_[i] + 1.0);
+  system_.resize(nodes_, nodes_);
+  system_.setFromTriplets(triplets.begin(), triplets.end());
+  system_.makeCompressed();
+  diagonal_.resize(nodes_);
+  for (int i = 0; i < nodes_; ++i) diagonal_[i] = &system_.coeffRef(i, i);
+  solver_.analyzePattern(system_);
+  analysed_ = solver_.info() == Eigen::Success;
 }
 
 bool MotionSmoother::smooth(const std::vector<cv::Point2f>& previous,
                             std::vector<cv::Point2f>& current,
                             const std::vector<float>& confidence) {
   const int n = static_cast<int>(previous.size());
-  if (n != nodes_ || current.size() != previous.size()) return false;
-  std::vector<cv::Point2f> from, to;
+  if (n != nodes_ || !analysed_ || current.size() != previous.size()) return false;
+  from_.clear();
+  to_.clear();
   for (int i = 0; i < n; ++i)
     if (confidence[i] > 0.f) {
-      from.push_back(previous[i]);
-      to.push_back(current[i]);
+      from_.push_back(previous[i]);
+      to_.push_back(current[i]);
     }
-  if (from.size() < 6) return false;
-  cv::Mat h = cv::findHomography(from, to, cv::RANSAC, options_.ransacThreshold);
-  if (h.empty()) {
+  if (from_.size() < 6) return false;
+  cv::Matx33d h;
+  if (!fitHomography(from_, to_, options_.ransacThreshold, h)) {
     const cv::Mat a =
-        cv::estimateAffine2D(from, to, cv::noArray(), cv::RANSAC, options_.ransacThreshold);
+        cv::estimateAffine2D(from_, to_, cv::noArray(), cv::RANSAC, options_.ransacThreshold);
     if (a.empty()) return false;
-    h = cv::Mat::eye(3, 3, CV_64F);
-    a.copyTo(h.rowRange(0, 2));
+    h = cv::Matx33d::eye();
+    for (int r = 0; r < 2; ++r)
+      for (int c = 0; c < 3; ++c) h(r, c) = a.at<double>(r, c);
   }
-  const cv::Matx33d H(h);
 
-  triplets_.clear();
-  Eigen::VectorXd bx = Eigen::VectorXd::Zero(n), by = Eigen::VectorXd::Zero(n);
-  std::vector<cv::Point2f> model(n);
+  rhs_.setZero(n, 2);
+  model_.resize(n);
   for (int i = 0; i < n; ++i) {
-    model[i] = apply(H, previous[i]);
+    model_[i] = apply(h, previous[i]);
     const double c = confidence[i];
     // A tiny ridge keeps the system definite where a whole patch has no confident node.
-    triplets_.emplace_back(i, i, c + 1e-6);
+    *diagonal_[i] = degree_[i] + c + 1e-6;
     if (c > 0.0) {
-      bx[i] = c * (current[i].x - model[i].x);
-      by[i] = c * (current[i].y - model[i].y);
+      rhs_(i, 0) = c * (current[i].x - model_[i].x);
+      rhs_(i, 1) = c * (current[i].y - model_[i].y);
     }
   }
-  const double lambda = options_.stiffness;
-  for (const auto& [a, b] : edges_) {
-    triplets_.emplace_back(a, a, lambda);
-    triplets_.emplace_back(b, b, lambda);
-    triplets_.emplace_back(a, b, -lambda);
-    triplets_.emplace_back(b, a, -lambda);
-  }
-  Eigen::SparseMatrix<double> A(n, n);
-  A.setFromTriplets(triplets_.begin(), triplets_.end());
-  solver_.compute(A);
+  solver_.factorize(system_);
   if (solver_.info() != Eigen::Success) return false;
-  const Eigen::VectorXd rx = solver_.solve(bx), ry = solver_.solve(by);
+  residual_ = solver_.solve(rhs_);
   for (int i = 0; i < n; ++i)
-    current[i] = model[i] + cv::Point2f(static_cast<float>(rx[i]), static_cast<float>(ry[i]));
+    current[i] = model_[i] + cv::Point2f(static_cast<float>(residual_(i, 0)),
+                                         static_cast<float>(residual_(i, 1)));
   return true;
 }
 

@@ -24,20 +24,36 @@ class MotionSmoother {
  public:
   explicit MotionSmoother(const SmootherOptions& options = {}) : options_(options) {}
 
+  // The system's sparsity pattern and fill-reducing ordering depend on the topology only: they are
+  // computed here, once per mesh, and each frame only refactorises with new confidences.
   void setMesh(const std::vector<cv::Vec3i>& triangles, int nodes);
-  void setOptions(const SmootherOptions& options) { options_ = options; }
+  void setOptions(const SmootherOptions& options);
 
   // previous -> current for every node; confidence per node in [0, 1]. current is replaced.
   // Returns false (current untouched) when there are too few reliable nodes to fit a model.
   bool smooth(const std::vector<cv::Point2f>& previous, std::vector<cv::Point2f>& current,
               const std::vector<float>& confidence);
 
+  // RANSAC homography from -> to: 4-point hypotheses scored by reprojection error < threshold,
+  // then least squares on the inliers, twice. Deterministic. False when no model has 4+ inliers.
+  static bool fitHomography(const std::vector<cv::Point2f>& from,
+                            const std::vector<cv::Point2f>& to, double threshold, cv::Matx33d& h);
+
  private:
+  void buildSystem();
+
   SmootherOptions options_;
   std::vector<std::pair<int, int>> edges_;
   int nodes_ = 0;
-  std::vector<Eigen::Triplet<double>> triplets_;
+  // Lower triangle of lambda * L + diag(ridge); only the diagonal changes per frame.
+  Eigen::SparseMatrix<double> system_;
+  std::vector<double> degree_;     // lambda * node degree
+  std::vector<double*> diagonal_;  // into system_'s values
+  bool analysed_ = false;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver_;
+  // Per-frame scratch, kept to avoid reallocating.
+  std::vector<cv::Point2f> from_, to_, model_;
+  Eigen::MatrixX2d rhs_, residual_;
 };
 
 }  // namespace retexture

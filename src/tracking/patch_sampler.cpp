@@ -18,34 +18,47 @@ Ycc fromRgb(int r, int g, int b) {
   return {y, 128 + (((b - y) * 144 + 128) >> 8), 128 + (((r - y) * 183 + 128) >> 8)};
 }
 
-Ycc at(const FrameView& f, int x, int y) {
-  const uint8_t* row = f.data[0] + static_cast<size_t>(y) * f.stride[0];
-  switch (f.format) {
-    case PixelFormat::I420:
-      return {row[x], f.data[1][(y / 2) * f.stride[1] + x / 2],
-              f.data[2][(y / 2) * f.stride[2] + x / 2]};
-    case PixelFormat::NV12: {
-      const uint8_t* uv = f.data[1] + (y / 2) * f.stride[1] + (x / 2) * 2;
-      return {row[x], uv[0], uv[1]};
-    }
-    case PixelFormat::YUY2: {
-      const uint8_t* px = row + (x / 2) * 4;
-      return {px[(x & 1) * 2], px[1], px[3]};
-    }
-    case PixelFormat::GRAY8:
-      return {row[x], 128, 128};
-    case PixelFormat::BGR:
-      return fromRgb(row[3 * x + 2], row[3 * x + 1], row[3 * x]);
-    case PixelFormat::RGB:
-      return fromRgb(row[3 * x], row[3 * x + 1], row[3 * x + 2]);
-    case PixelFormat::BGRx:
-    case PixelFormat::BGRA:
-      return fromRgb(row[4 * x + 2], row[4 * x + 1], row[4 * x]);
-    case PixelFormat::RGBx:
-    case PixelFormat::RGBA:
-      return fromRgb(row[4 * x], row[4 * x + 1], row[4 * x + 2]);
+// One pixel of a frame whose layout is known at compile time, so that the per-pixel switch goes.
+template <PixelFormat F>
+inline Ycc at(const FrameView& f, const uint8_t* row, int x, int y) {
+  if constexpr (F == PixelFormat::I420) {
+    return {row[x], f.data[1][(y / 2) * f.stride[1] + x / 2],
+            f.data[2][(y / 2) * f.stride[2] + x / 2]};
+  } else if constexpr (F == PixelFormat::NV12) {
+    const uint8_t* uv = f.data[1] + (y / 2) * f.stride[1] + (x / 2) * 2;
+    return {row[x], uv[0], uv[1]};
+  } else if constexpr (F == PixelFormat::YUY2) {
+    const uint8_t* px = row + (x / 2) * 4;
+    return {px[(x & 1) * 2], px[1], px[3]};
+  } else if constexpr (F == PixelFormat::GRAY8) {
+    return {row[x], 128, 128};
+  } else if constexpr (F == PixelFormat::BGR) {
+    return fromRgb(row[3 * x + 2], row[3 * x + 1], row[3 * x]);
+  } else if constexpr (F == PixelFormat::RGB) {
+    return fromRgb(row[3 * x], row[3 * x + 1], row[3 * x + 2]);
+  } else if constexpr (F == PixelFormat::BGRx || F == PixelFormat::BGRA) {
+    return fromRgb(row[4 * x + 2], row[4 * x + 1], row[4 * x]);
+  } else {
+    return fromRgb(row[4 * x], row[4 * x + 1], row[4 * x + 2]);
   }
-  return {0, 128, 128};
+}
+
+template <PixelFormat F>
+void fill(const FrameView& f, int cx, int cy, PatchSampler::Patch& patch) {
+  constexpr int r = PatchSampler::kRadius;
+  int k = 0, cb = 0, cr = 0;
+  for (int y = cy - r; y <= cy + r; ++y) {
+    const uint8_t* row = f.data[0] + static_cast<size_t>(y) * f.stride[0];
+    for (int x = cx - r; x <= cx + r; ++x, ++k) {
+      const Ycc c = at<F>(f, row, x, y);
+      patch.y[k] = static_cast<uint8_t>(c.y);
+      cb += c.cb;
+      cr += c.cr;
+    }
+  }
+  patch.cb = static_cast<float>(cb) / PatchSampler::kSamples;
+  patch.cr = static_cast<float>(cr) / PatchSampler::kSamples;
+  patch.valid = true;
 }
 
 }  // namespace
@@ -56,17 +69,34 @@ PatchSampler::Patch PatchSampler::sample(const FrameView& frame, cv::Point2f p) 
   const int cx = cvRound(p.x), cy = cvRound(p.y);
   if (cx < kRadius || cy < kRadius || cx >= frame.width - kRadius || cy >= frame.height - kRadius)
     return patch;
-  int k = 0, cb = 0, cr = 0;
-  for (int dy = -kRadius; dy <= kRadius; ++dy)
-    for (int dx = -kRadius; dx <= kRadius; ++dx, ++k) {
-      const Ycc c = at(frame, cx + dx, cy + dy);
-      patch.y[k] = static_cast<uint8_t>(c.y);
-      cb += c.cb;
-      cr += c.cr;
-    }
-  patch.cb = static_cast<float>(cb) / kSamples;
-  patch.cr = static_cast<float>(cr) / kSamples;
-  patch.valid = true;
+  switch (frame.format) {
+    case PixelFormat::I420:
+      fill<PixelFormat::I420>(frame, cx, cy, patch);
+      break;
+    case PixelFormat::NV12:
+      fill<PixelFormat::NV12>(frame, cx, cy, patch);
+      break;
+    case PixelFormat::YUY2:
+      fill<PixelFormat::YUY2>(frame, cx, cy, patch);
+      break;
+    case PixelFormat::GRAY8:
+      fill<PixelFormat::GRAY8>(frame, cx, cy, patch);
+      break;
+    case PixelFormat::BGR:
+      fill<PixelFormat::BGR>(frame, cx, cy, patch);
+      break;
+    case PixelFormat::RGB:
+      fill<PixelFormat::RGB>(frame, cx, cy, patch);
+      break;
+    case PixelFormat::BGRx:
+    case PixelFormat::BGRA:
+      fill<PixelFormat::BGRx>(frame, cx, cy, patch);
+      break;
+    case PixelFormat::RGBx:
+    case PixelFormat::RGBA:
+      fill<PixelFormat::RGBx>(frame, cx, cy, patch);
+      break;
+  }
   return patch;
 }
 

@@ -30,6 +30,22 @@ int UnstableDetector::orientation(const std::vector<cv::Point2f>& current,
   return bad;
 }
 
+namespace {
+
+// The upper median (element size/2 of the sorted values), as std::nth_element would give, by
+// insertion sort: rings hold a handful of values and this runs for every node every frame.
+float upperMedian(float* v, size_t size) {
+  for (size_t i = 1; i < size; ++i) {
+    const float x = v[i];
+    size_t j = i;
+    for (; j > 0 && v[j - 1] > x; --j) v[j] = v[j - 1];
+    v[j] = x;
+  }
+  return v[size / 2];
+}
+
+}  // namespace
+
 void UnstableDetector::relativeMotion(const std::vector<cv::Point2f>& previous,
                                       const std::vector<cv::Point2f>& current,
                                       const std::vector<std::vector<int>>& rings,
@@ -44,17 +60,14 @@ void UnstableDetector::relativeMotion(const std::vector<cv::Point2f>& previous,
     }
     const std::vector<int>& ring = rings[i];
     if (ring.size() < 2) continue;
-    xs.clear();
-    ys.clear();
-    for (int j : ring) {
-      const cv::Point2f tj = current[j] - previous[j];
-      xs.push_back(tj.x);
-      ys.push_back(tj.y);
+    xs.resize(ring.size());
+    ys.resize(ring.size());
+    for (size_t k = 0; k < ring.size(); ++k) {
+      const cv::Point2f tj = current[ring[k]] - previous[ring[k]];
+      xs[k] = tj.x;
+      ys[k] = tj.y;
     }
-    const size_t mid = xs.size() / 2;
-    std::nth_element(xs.begin(), xs.begin() + mid, xs.end());
-    std::nth_element(ys.begin(), ys.begin() + mid, ys.end());
-    const cv::Point2f median(xs[mid], ys[mid]);
+    const cv::Point2f median(upperMedian(xs.data(), xs.size()), upperMedian(ys.data(), ys.size()));
     const cv::Point2f d = t - median;
     const double dev = std::sqrt(d.dot(d));
     const double scale = std::sqrt(median.dot(median));

@@ -1,0 +1,231 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Tests of the stabiliser's fast parts: the RANSAC homography and the refactorised smoother.
+#include <gtest/gtest.h>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+#include <set>
+
+#include "tracking/motion_smoother.hpp"
+#include "tracking/patch_sampler.hpp"
+
+namespace retexture {
+namespace {
+
+cv::Point2f map(const cv::Matx33d& h, cv::Point2f p) {
+  const cv::Vec3d q = h * cv::Vec3d(p.x, p.y, 1.0);
+  return cv::Point2f(static_cast<float>(q[0] / q[2]), static_cast<float>(q[1] / q[2]));
+}
+
+struct Grid {
+  std::vector<cv::Point2f> pos;
+  std::vector<cv::Vec3i> tris;
+};
+
+Grid grid(int w, int h, float step) {
+  Grid g;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) g.pos.emplace_back(60 + step * x, 40 + step * y);
+  for (int y = 0; y + 1 < h; ++y)
+    for (int x = 0; x + 1 < w; ++x) {
+      const int a = y * w + x;
+      g.tris.emplace_back(a, a + 1, a + w);
+      g.tris.emplace_back(a + 1, a + w + 1, a + w);
+    }
+  return g;
+}
+
+TEST(FitHomography, RecoversTheModelDespiteOutliers) {
+  const Grid g = grid(20, 20, 25.f);
+  const cv::Matx33d truth(1.03, 0.04, 5.0, -0.03, 0.98, -4.0, 6e-5, -4e-5, 1.0);
+  std::vector<cv::Point2f> to(g.pos.size());
+  cv::RNG rng(7);
+  int outliers = 0;
+  for (size_t i = 0; i < g.pos.size(); ++i) {
+    to[i] = map(truth, g.pos[i]) + cv::Point2f(rng.gaussian(0.2), rng.gaussian(0.2));
+    if (rng.uniform(0.0, 1.0) < 0.3) {  // 30% gross outliers
+      to[i] += cv::Point2f(rng.uniform(-30.f, 30.f), rng.uniform(-30.f, 30.f));
+      ++outliers;
+    }
+  }
+  ASSERT_GT(outliers, 80);
+  cv::Matx33d h;
+  ASSERT_TRUE(MotionSmoother::fitHomography(g.pos, to, 1.5, h));
+  double worst = 0.0;
+  for (const cv::Point2f& p : g.pos) worst = std::max(worst, cv::norm(map(h, p) - map(truth, p)));
+  EXPECT_LT(worst, 0.15);
+  // Deterministic: the same input gives the same model.
+  cv::Matx33d again;
+  ASSERT_TRUE(MotionSmoother::fitHomography(g.pos, to, 1.5, again));
+  EXPECT_EQ(cv::norm(h - again), 0.0);
+  // As good as OpenCV's own fit, measured against the truth.
+  const cv::Matx33d cvH(cv::findHomography(g.pos, to, cv::RANSAC, 1.5));
+  double cvWorst = 0.0;
+  for (const cv::Point2f& p : g.pos)
+    cvWorst = std::max(cvWorst, cv::norm(map(cvH, p) - map(truth, p)));
+  EXPECT_LT(worst, 1.5 * cvWorst + 0.02);
+}
+
+TEST(FitHomography, FailsWithoutEnoughPoints) {
+  const std::vector<cv::Point2f> three = {{0, 0}, {10, 0}, {0, 10}};
+  cv::Matx33d h;
+  EXPECT_FALSE(MotionSmoother::fitHomography(three, three, 1.5, h));
+}
+
+// The exact minimiser of sum c_i |r_i - m_i|^2 + lambda sum_edges |r_i - r_j|^2, from a dense
+// solve, for comparison with the smoother's sparse one.
+std::vector<cv::Point2f> denseSolution(const Grid& g, const std::vector<cv::Point2f>& model,
+                                       const std::vector<cv::Point2f>& measured,
+                                       const std::vector<float>& c, double lambda) {
+  const int n = static_cast<int>(g.pos.size());
+  cv::Mat1d a = cv::Mat1d::zeros(n, n), b = cv::Mat1d::zeros(n, 2);
+  std::set<std::pair<int, int>> edges;
+  for (const cv::Vec3i& t : g.tris)
+    for (int k = 0; k < 3; ++k)
+      edges.emplace(std::min(t[k], t[(k + 1) % 3]), std::max(t[k], t[(k + 1) % 3]));
+  for (const auto& [i, j] : edges) {
+    a(i, i) += lambda;
+    a(j, j) += lambda;
+    a(i, j) -= lambda;
+    a(j, i) -= lambda;
+  }
+  for (int i = 0; i < n; ++i) {
+    a(i, i) += c[i] + 1e-6;
+    b(i, 0) = c[i] * (measured[i].x - model[i].x);
+    b(i, 1) = c[i] * (measured[i].y - model[i].y);
+  }
+  cv::Mat1d r;
+  cv::solve(a, b, r, cv::DECOMP_CHOLESKY);
+  std::vector<cv::Point2f> out(n);
+  for (int i = 0; i < n; ++i)
+    out[i] = model[i] + cv::Point2f(static_cast<float>(r(i, 0)), static_cast<float>(r(i, 1)));
+  return out;
+}
+
+TEST(MotionSmoother, RefactorisingPerFrameMatchesADenseSolve) {
+  // The pattern is analysed once in setMesh; frames with different confidences must each give
+  // the exact minimiser. A pure translation makes the homography exact, so only the solve is
+  // compared.
+  const Grid g = grid(9, 8, 30.f);
+  const int n = static_cast<int>(g.pos.size());
+  MotionSmoother smoother;
+  smoother.setMesh(g.tris, n);
+  cv::RNG rng(11);
+  for (int frame = 0; frame < 3; ++frame) {
+    const cv::Point2f shift(2.f + frame, -1.f);
+    std::vector<cv::Point2f> model(n), measured(n);
+    std::vector<float> c(n);
+    for (int i = 0; i < n; ++i) {
+      model[i] = g.pos[i] + shift;
+      // A smooth bulge on most nodes, garbage on a few unreliable ones.
+      const float bulge = 2.f * std::sin(0.02f * g.pos[i].x + frame);
+      measured[i] = model[i] + cv::Point2f(bulge, 0.f);
+      c[i] = rng.uniform(0.0, 1.0) < 0.15 ? 0.f : (i % 9 == 0 ? 0.05f : 1.f);
+      if (c[i] == 0.f) measured[i] += cv::Point2f(rng.uniform(-9.f, 9.f), rng.uniform(-9.f, 9.f));
+    }
+    std::vector<cv::Point2f> current = measured;
+    // RANSAC may absorb part of the bulge into the homography: compare against the dense solve
+    // about the homography the smoother itself fits.
+    std::vector<cv::Point2f> rf, rt;
+    for (int i = 0; i < n; ++i)
+      if (c[i] > 0.f) rf.push_back(g.pos[i]), rt.push_back(measured[i]);
+    cv::Matx33d h;
+    ASSERT_TRUE(MotionSmoother::fitHomography(rf, rt, SmootherOptions().ransacThreshold, h));
+    std::vector<cv::Point2f> fitted(n);
+    for (int i = 0; i < n; ++i) fitted[i] = map(h, g.pos[i]);
+    const std::vector<cv::Point2f> expected =
+        denseSolution(g, fitted, measured, c, SmootherOptions().stiffness);
+    ASSERT_TRUE(smoother.smooth(g.pos, current, c));
+    for (int i = 0; i < n; ++i) EXPECT_LT(cv::norm(current[i] - expected[i]), 1e-3) << i;
+  }
+}
+
+TEST(PatchSampler, EveryLayoutGivesTheSamePatch) {
+  // One Y'CbCr picture, chroma constant over 2x2 blocks, written in each YUV layout.
+  const int w = 16, h = 12;
+  auto Y = [](int x, int y) { return static_cast<uint8_t>(20 + 7 * x + 11 * y); };
+  auto U = [](int x, int y) { return static_cast<uint8_t>(100 + 5 * (x / 2) - 3 * (y / 2)); };
+  auto V = [](int x, int y) { return static_cast<uint8_t>(140 - 4 * (x / 2) + 6 * (y / 2)); };
+  std::vector<uint8_t> luma(w * h), u(w * h / 4), v(w * h / 4), uv(w * h / 2), yuy2(w * h * 2);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      luma[y * w + x] = Y(x, y);
+      u[(y / 2) * (w / 2) + x / 2] = U(x, y);
+      v[(y / 2) * (w / 2) + x / 2] = V(x, y);
+      uv[(y / 2) * w + (x / 2) * 2] = U(x, y);
+      uv[(y / 2) * w + (x / 2) * 2 + 1] = V(x, y);
+      yuy2[y * w * 2 + x * 2] = Y(x, y);
+      yuy2[y * w * 2 + (x / 2) * 4 + 1] = U(x, y);
+      yuy2[y * w * 2 + (x / 2) * 4 + 3] = V(x, y);
+    }
+  FrameView i420;
+  i420.format = PixelFormat::I420;
+  i420.width = w;
+  i420.height = h;
+  i420.data[0] = luma.data();
+  i420.data[1] = u.data();
+  i420.data[2] = v.data();
+  i420.stride[0] = w;
+  i420.stride[1] = i420.stride[2] = w / 2;
+  FrameView nv12 = i420;
+  nv12.format = PixelFormat::NV12;
+  nv12.data[1] = uv.data();
+  nv12.stride[1] = w;
+  FrameView packed = i420;
+  packed.format = PixelFormat::YUY2;
+  packed.data[0] = yuy2.data();
+  packed.stride[0] = 2 * w;
+  FrameView gray = i420;
+  gray.format = PixelFormat::GRAY8;
+
+  const cv::Point2f at(7.2f, 5.9f);  // centre pixel (7, 6)
+  const PatchSampler::Patch ref = PatchSampler::sample(i420, at);
+  ASSERT_TRUE(ref.valid);
+  double cb = 0, cr = 0;
+  for (int dy = -2, k = 0; dy <= 2; ++dy)
+    for (int dx = -2; dx <= 2; ++dx, ++k) {
+      EXPECT_EQ(ref.y[k], Y(7 + dx, 6 + dy));
+      cb += U(7 + dx, 6 + dy);
+      cr += V(7 + dx, 6 + dy);
+    }
+  EXPECT_FLOAT_EQ(ref.cb, static_cast<float>(cb / 25));
+  EXPECT_FLOAT_EQ(ref.cr, static_cast<float>(cr / 25));
+  EXPECT_EQ(PatchSampler::difference(ref, PatchSampler::sample(nv12, at)), 0.f);
+  EXPECT_EQ(PatchSampler::difference(ref, PatchSampler::sample(packed, at)), 0.f);
+  const PatchSampler::Patch g = PatchSampler::sample(gray, at);
+  EXPECT_EQ(g.y, ref.y);
+  EXPECT_EQ(g.cb, 128.f);
+
+  // The RGB layouts of one picture agree with each other.
+  cv::Mat3b bgr(h, w);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) bgr(y, x) = cv::Vec3b(Y(x, y), U(x, y), V(x, y));
+  cv::Mat3b rgb;
+  cv::Mat4b bgra, rgba;
+  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+  cv::cvtColor(bgr, bgra, cv::COLOR_BGR2BGRA);
+  cv::cvtColor(bgr, rgba, cv::COLOR_BGR2RGBA);
+  auto view = [&](cv::Mat& m, PixelFormat f) {
+    FrameView fv;
+    fv.format = f;
+    fv.width = w;
+    fv.height = h;
+    fv.data[0] = m.data;
+    fv.stride[0] = static_cast<int>(m.step[0]);
+    return fv;
+  };
+  cv::Mat mb = bgr, mr = rgb, mba = bgra, mra = rgba;
+  const PatchSampler::Patch pb = PatchSampler::sample(view(mb, PixelFormat::BGR), at);
+  ASSERT_TRUE(pb.valid);
+  EXPECT_NE(pb.cb, 128.f);
+  EXPECT_EQ(PatchSampler::difference(pb, PatchSampler::sample(view(mr, PixelFormat::RGB), at)),
+            0.f);
+  EXPECT_EQ(PatchSampler::difference(pb, PatchSampler::sample(view(mba, PixelFormat::BGRA), at)),
+            0.f);
+  EXPECT_EQ(PatchSampler::difference(pb, PatchSampler::sample(view(mra, PixelFormat::RGBx), at)),
+            0.f);
+  EXPECT_FALSE(PatchSampler::sample(i420, {1.f, 6.f}).valid);  // too close to the edge
+}
+
+}  // namespace
+}  // namespace retexture
