@@ -661,7 +661,9 @@ Status MeshEditor::edit(const cv::Mat1b& regionMask, cv::Point regionOrigin, Mes
                     [&](int x, int y) { owned(y - roi.y, x - roi.x) = 255; });
         }
         hole = deep & ~owned;
-        if (cv::countNonZero(hole) == 0) break;
+        // A few stray pixels are not worth another round of re-making triangles (each costs
+        // a rasterisation of the whole result): the warp extrapolates uv there.
+        if (cv::countNonZero(hole) <= options_.spacing) break;
         if (round > 0) {
           // Drop the triangles within 2 px of a hole pixel; their nodes are affected now.
           std::vector<uint8_t> drop(result.size(), 0);

@@ -22,9 +22,10 @@ struct BandCutOptions {
   // A trimap at scale > 1 is cut there first; the outline is then refined by a second cut at
   // full resolution over the pixels within refineRadius px of the coarse outline.
   int refineRadius = 2;
-  // Slack px around the full-resolution band: the coarse outline moves by whole cells, and the
-  // fine graph is reused only while its band stays inside the last one's nodes.
-  int fineMargin = 2;
+  // Slack px around the full-resolution band, so that its graph can be reused. The coarse
+  // outline moves by whole cells somewhere nearly every frame, so on the rig slack only made the
+  // fine graph larger (720p: 1.13 ms CPU per cut without, 1.44 ms with 2 px).
+  int fineMargin = 0;
 };
 
 struct BandCutReport {
