@@ -36,6 +36,7 @@ struct Options {
   int frames = 90;
   int speedFrames = 30;
   uint64_t seed = 1;
+  double sceneSpeed = 1.0;  // 0: a still subject (only the sensor noise changes)
   std::string out = "bench-out";
   std::vector<synth::SceneKind> scenes = synth::allScenes();
   std::string palindrome, mask, texture;  // real-clip mode
@@ -44,9 +45,10 @@ struct Options {
 void usage() {
   std::printf(
       "usage: retexture-bench [--quick] [--out DIR] [--frames N] [--scenes a,b] [--seed S]\n"
-      "                       [--no-speed] [--speed-frames N] [--no-loop]\n"
+      "                       [--no-speed] [--speed-frames N] [--no-loop] [--scene-speed X]\n"
       "       retexture-bench --palindrome DIR --mask MASK.png [--texture TEX.png] [--frames N]\n"
       "--quick: panel, cloth-plain and cylinder at 640x480, 60 frames, no speed rows or loop.\n"
+      "--scene-speed: scene time per frame (default 1; 0 = a still subject, e.g. for cut reuse).\n"
       "--palindrome: plays DIR's frame_%%04d.png (or its sorted PNGs) 0..N-1..0 and reports how\n"
       "  far frame 0's texture moved by the end (loop closure, no ground truth needed).\n");
 }
@@ -67,6 +69,8 @@ bool parse(int argc, char** argv, Options& o) {
       o.frames = std::atoi(argv[++i]);
     } else if (a == "--speed-frames" && more) {
       o.speedFrames = std::atoi(argv[++i]);
+    } else if (a == "--scene-speed" && more) {
+      o.sceneSpeed = std::atof(argv[++i]);
     } else if (a == "--seed" && more) {
       o.seed = std::strtoull(argv[++i], nullptr, 10);
     } else if (a == "--palindrome" && more) {
@@ -186,6 +190,7 @@ int main(int argc, char** argv) {
       c.width = res.w;
       c.height = res.h;
       c.seed = o.seed;
+      c.speed = o.sceneSpeed;
       c.frames = accuracy ? o.frames : o.speedFrames;
       // Speed rows only time the engine: no supersampling needed for them.
       if (!accuracy) c.supersample = 1;
