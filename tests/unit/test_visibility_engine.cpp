@@ -139,6 +139,12 @@ class VisibilityEngineTest : public ::testing::Test {
       const FrameStats st = e.process(v);
       ASSERT_EQ(st.state, EngineState::Tracking) << "frame " << t << ": " << st.message;
       added_ += st.nodesAdded;
+      // Tracked frames report the band and the cut; with visibility off both stay 0.
+      if (t > 0) {
+        bandFrames_ += st.bandPixels > 0;
+        cutFrames_ += st.cutUs > 0;
+        EXPECT_EQ(st.flippedTriangles, 0) << "frame " << t;
+      }
       if (t == 0) key_ = f;
       if (t == kFrames - 1) last_ = f;
     }
@@ -149,6 +155,7 @@ class VisibilityEngineTest : public ::testing::Test {
   EngineConfig config_;
   cv::Mat3b key_, last_;
   int added_ = 0;
+  int bandFrames_ = 0, cutFrames_ = 0;
 };
 
 // Fraction of revealed sheet pixels (not visible at frame 0, > kMargin px from every outline)
@@ -233,6 +240,8 @@ TEST_F(VisibilityEngineTest, RevealedSurfaceIsTexturedContinuously) {
   run(s, true);
   ASSERT_FALSE(HasFatalFailure());
   EXPECT_GT(added_, 0);
+  EXPECT_EQ(bandFrames_, kFrames - 1);
+  EXPECT_EQ(cutFrames_, kFrames - 1);
   EXPECT_GE(revealedTextured(s, last_), 0.95);
   // Nothing moves but the occluder: the nodes stay where they were and the extrapolated
   // coordinates are exact, up to the 8-bit decoding.
@@ -244,6 +253,8 @@ TEST_F(VisibilityEngineTest, WithoutVisibilityTheRevealedSurfaceStaysUntextured)
   run(s, false);
   ASSERT_FALSE(HasFatalFailure());
   EXPECT_EQ(added_, 0);
+  EXPECT_EQ(bandFrames_, 0);
+  EXPECT_EQ(cutFrames_, 0);
   EXPECT_LT(revealedTextured(s, last_), 0.2);  // the check above can fail
 }
 
