@@ -3,6 +3,8 @@
 // Fig. 4).
 #include "visibility/visibility_stage.hpp"
 
+#include <cmath>
+#include <cstdio>
 #include <opencv2/imgproc.hpp>
 
 #include "visibility/frame_colour.hpp"
@@ -42,13 +44,46 @@ Status VisibilityStage::learn(const FrameView& keyFrame, const cv::Mat1b& region
   if (!st) return st;
   st = model_.learn(colour_, region(box), modelOptions);
   if (!st) return st;
+  st = separable(region(box), band);
+  if (!st) return st;
   st = cut_.setModel(model_);
   if (!st) return st;
   ready_ = true;
   return Status::success();
 }
 
-bool VisibilityStage::needsEdit(const Mesh& mesh, const std::vector<cv::Point2f>& positions) {
+Status VisibilityStage::separable(const cv::Mat1b& region, int band) const {
+  // A cut between colour models that cannot tell the region from its surroundings wanders off
+  // the object; the tracked mesh's own outline is the better guess then.
+  cv::Mat1b near;
+  cv::dilate(region, near, cv::getStructuringElement(cv::MORPH_RECT, {2 * band + 1, 2 * band + 1}));
+  int64_t fg = 0, fgRight = 0, bg = 0, bgRight = 0;
+  for (int y = 0; y < colour_.rows; y += 2) {
+    const cv::Vec3b* c = colour_[y];
+    for (int x = 0; x < colour_.cols; x += 2) {
+      const int bin = ColorModel::binOf(c[x].val);
+      const bool saysForeground = model_.foregroundCost(bin) < model_.backgroundCost(bin);
+      if (region(y, x)) {
+        ++fg;
+        fgRight += saysForeground;
+      } else if (near(y, x)) {
+        ++bg;
+        bgRight += !saysForeground;
+      }
+    }
+  }
+  const double f = fg ? double(fgRight) / double(fg) : 0.0;
+  const double b = bg ? double(bgRight) / double(bg) : 0.0;
+  if (f >= options_.minSeparation && b >= options_.minSeparation) return Status::success();
+  char text[200];
+  std::snprintf(text, sizeof text,
+                "the region's colours are too close to its surroundings' (%.0f%% / %.0f%% "
+                "told apart, %.0f%% needed): the outline follows the tracked mesh",
+                100 * f, 100 * b, 100 * options_.minSeparation);
+  return Status::error(text);
+}
+
+void VisibilityStage::rasterizeMesh(const Mesh& mesh, const std::vector<cv::Point2f>& positions) {
   const cv::Rect& box = trimap_.box;
   meshMask_.create(box.size());
   meshMask_.setTo(0);
@@ -62,6 +97,9 @@ bool VisibilityStage::needsEdit(const Mesh& mesh, const std::vector<cv::Point2f>
     }
     cv::fillConvexPoly(meshMask_, p, 3, 255, cv::LINE_8, kShift);
   }
+}
+
+bool VisibilityStage::needsEdit() {
   const int k = 2 * slack() + 1;
   const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, {k, k});
   // Region the mesh does not reach, and mesh the region left.
@@ -90,7 +128,18 @@ Status VisibilityStage::update(const FrameView& frame, Mesh& mesh,
   report.bandPixels = cut.bandPixels;
   report.cutUs = cut.us;
 
-  if (needsEdit(mesh, positions)) {
+  rasterizeMesh(mesh, positions);
+  const double meshPixels = cv::countNonZero(meshMask_);
+  const double cutPixels = cv::countNonZero(region_);
+  if (std::abs(cutPixels - meshPixels) > options_.maxAreaChange * meshPixels) {
+    char text[160];
+    std::snprintf(text, sizeof text,
+                  "visibility: the cut differs from the tracked mesh by %.0f%% of its area; "
+                  "not used this frame",
+                  100 * std::abs(cutPixels - meshPixels) / std::max(meshPixels, 1.0));
+    return Status::error(text);
+  }
+  if (needsEdit()) {
     Mesh current = mesh;
     current.positions = positions;
     std::vector<cv::Point2f> keys = mesh.positions;

@@ -31,6 +31,12 @@ struct VisibilityOptions {
   // the outline moves 2 px replaces them with fresh nodes on the cut before that adds up.
   int editSlack = 2;
   int editPixels = 24;
+  // At the key frame, the colour models must tell this fraction of the region's pixels and of
+  // its surroundings' apart, or the stage stays off for that key frame.
+  double minSeparation = 0.8;
+  // A cut whose area differs from the tracked mesh's by more than this fraction is not trusted
+  // for that frame (a lighting flash, or an occluder of the region's colour).
+  double maxAreaChange = 0.25;
 };
 
 struct VisibilityReport {
@@ -65,7 +71,9 @@ class VisibilityStage {
   const Trimap& trimap() const { return trimap_; }
 
  private:
-  bool needsEdit(const Mesh& mesh, const std::vector<cv::Point2f>& positions);
+  void rasterizeMesh(const Mesh& mesh, const std::vector<cv::Point2f>& positions);
+  bool needsEdit();  // after rasterizeMesh()
+  Status separable(const cv::Mat1b& region, int band) const;
   int slack() const { return std::max(options_.editSlack, 0); }
 
   VisibilityOptions options_;
