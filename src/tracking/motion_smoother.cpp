@@ -2,6 +2,7 @@
 // MotionSmoother: a robust global homography plus a smooth, confidence-weighted local residual.
 #include "tracking/motion_smoother.hpp"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <opencv2/calib3d.hpp>
@@ -59,20 +60,23 @@ class NormalEquations {
     b_[3] += kx * bv, b_[4] += ky * bv, b_[5] += k * bv;
     b_[6] -= kx * c, b_[7] -= ky * c;
   }
-  bool solve(cv::Matx<double, 8, 1>& x) const {
+  bool solve(Eigen::Matrix<double, 8, 1>& x) const {
     const double* s = s_;
+    Eigen::Matrix<double, 8, 8> a;
     // clang-format off
-    const double a[64] = {
-        s[0],   s[1],   s[3],  0,      0,      0,      -s[6],  -s[7],
-        s[1],   s[2],   s[4],  0,      0,      0,      -s[7],  -s[8],
-        s[3],   s[4],   s[5],  0,      0,      0,      -s[9],  -s[10],
-        0,      0,      0,     s[0],   s[1],   s[3],   -s[11], -s[12],
-        0,      0,      0,     s[1],   s[2],   s[4],   -s[12], -s[13],
-        0,      0,      0,     s[3],   s[4],   s[5],   -s[14], -s[15],
-        -s[6],  -s[7],  -s[9], -s[11], -s[12], -s[14], s[16],  s[17],
-        -s[7],  -s[8], -s[10], -s[12], -s[13], -s[15], s[17],  s[18]};
+    a << s[0],   s[1],   s[3],  0,      0,      0,      -s[6],  -s[7],
+         s[1],   s[2],   s[4],  0,      0,      0,      -s[7],  -s[8],
+         s[3],   s[4],   s[5],  0,      0,      0,      -s[9],  -s[10],
+         0,      0,      0,     s[0],   s[1],   s[3],   -s[11], -s[12],
+         0,      0,      0,     s[1],   s[2],   s[4],   -s[12], -s[13],
+         0,      0,      0,     s[3],   s[4],   s[5],   -s[14], -s[15],
+         -s[6],  -s[7],  -s[9], -s[11], -s[12], -s[14], s[16],  s[17],
+         -s[7],  -s[8], -s[10], -s[12], -s[13], -s[15], s[17],  s[18];
     // clang-format on
-    return cv::solve(cv::Matx<double, 8, 8>(a), cv::Matx<double, 8, 1>(b_), x, cv::DECOMP_CHOLESKY);
+    const Eigen::LLT<Eigen::Matrix<double, 8, 8>> llt(a);
+    if (llt.info() != Eigen::Success) return false;
+    x = llt.solve(Eigen::Map<const Eigen::Matrix<double, 8, 1>>(b_));
+    return x.allFinite();
   }
 
  private:
@@ -80,30 +84,34 @@ class NormalEquations {
   double b_[8] = {};
 };
 
-// Least squares over the points in `use`: the algebraic fit, then a few Gauss-Newton steps on the
-// reprojection error (what cv::findHomography's Levenberg-Marquardt polish minimises), all in
-// normalised coordinates.
+// Least squares over the points in `use` in normalised coordinates: the algebraic fit, then, if
+// `polishSteps` > 0, Gauss-Newton steps on the reprojection error (what cv::findHomography's
+// Levenberg-Marquardt polish minimises; from the algebraic fit of a near-rigid motion two
+// converge).
 bool leastSquares(const std::vector<cv::Point2f>& from, const std::vector<cv::Point2f>& to,
-                  const std::vector<int>& use, cv::Matx33d& h) {
+                  const std::vector<int>& use, int polishSteps, cv::Matx33d& h) {
   const cv::Matx33d t1 = normaliser(from, use), t2 = normaliser(to, use);
-  auto px = [&](int i) { return t1(0, 0) * from[i].x + t1(0, 2); };
-  auto py = [&](int i) { return t1(1, 1) * from[i].y + t1(1, 2); };
-  auto qx = [&](int i) { return t2(0, 0) * to[i].x + t2(0, 2); };
-  auto qy = [&](int i) { return t2(1, 1) * to[i].y + t2(1, 2); };
+  std::vector<cv::Vec4d> pq(use.size());  // normalised (x, y) -> (u, v)
   NormalEquations algebraic;
-  for (int i : use) algebraic.add(px(i), py(i), qx(i), qy(i), 1.0, qx(i), qy(i));
-  cv::Matx<double, 8, 1> x;
+  for (size_t k = 0; k < use.size(); ++k) {
+    const cv::Point2f p = from[use[k]], q = to[use[k]];
+    pq[k] = cv::Vec4d(t1(0, 0) * p.x + t1(0, 2), t1(1, 1) * p.y + t1(1, 2),
+                      t2(0, 0) * q.x + t2(0, 2), t2(1, 1) * q.y + t2(1, 2));
+    algebraic.add(pq[k][0], pq[k][1], pq[k][2], pq[k][3], 1.0, pq[k][2], pq[k][3]);
+  }
+  Eigen::Matrix<double, 8, 1> x;
   if (!algebraic.solve(x)) return false;
-  for (int step = 0; step < 3; ++step) {
+  for (int step = 0; step < polishSteps; ++step) {
     NormalEquations gn;
-    for (int i : use) {
-      const double a = px(i), b = py(i);
-      const double w = x(6) * a + x(7) * b + 1.0;
+    for (const cv::Vec4d& e : pq) {
+      const double w = x(6) * e[0] + x(7) * e[1] + 1.0;
       if (!(std::abs(w) > 1e-9)) continue;
-      const double u = (x(0) * a + x(1) * b + x(2)) / w, v = (x(3) * a + x(4) * b + x(5)) / w;
-      gn.add(a, b, u, v, 1.0 / (w * w), w * (qx(i) - u), w * (qy(i) - v));
+      const double u = (x(0) * e[0] + x(1) * e[1] + x(2)) / w;
+      const double v = (x(3) * e[0] + x(4) * e[1] + x(5)) / w;
+      // Rows scaled by 1/w: weight 1/w^2, and right-hand sides w * error give J^T e.
+      gn.add(e[0], e[1], u, v, 1.0 / (w * w), w * (e[2] - u), w * (e[3] - v));
     }
-    cv::Matx<double, 8, 1> dx;
+    Eigen::Matrix<double, 8, 1> dx;
     if (!gn.solve(dx)) break;
     x += dx;
   }
@@ -159,14 +167,15 @@ bool MotionSmoother::fitHomography(const std::vector<cv::Point2f>& from,
         p <= 1e-12 ? 0 : std::min(maxRounds, static_cast<int>(std::ceil(logFail / std::log(p))));
   }
   if (bestCount < 4) return false;
-  // Refit on the inliers, then once more on the refit's inliers.
+  // Refit on the inliers, then once more, polished, on the refit's inliers.
   std::vector<int> use;
+  use.reserve(n);
   for (int pass = 0; pass < 2; ++pass) {
     use.clear();
     for (int i = 0; i < n; ++i)
       if (isInlier(best, from[i], to[i], threshold2)) use.push_back(i);
     cv::Matx33d refit;
-    if (use.size() < 4 || !leastSquares(from, to, use, refit)) break;
+    if (use.size() < 4 || !leastSquares(from, to, use, pass == 1 ? 2 : 0, refit)) break;
     best = refit;
   }
   h = best;
@@ -198,19 +207,36 @@ void MotionSmoother::buildSystem() {
   if (nodes_ <= 0) return;
   const double lambda = options_.stiffness;
   degree_.assign(nodes_, 0.0);
-  std::vector<Eigen::Triplet<double>> triplets;
-  triplets.reserve(edges_.size() + nodes_);
   for (const auto& [a, b] : edges_) {
     degree_[a] += lambda;
     degree_[b] += lambda;
-    triplets.emplace_back(b, a, -lambda);  // lower triangle: row > column
   }
-  for (int i = 0; i < nodes_; ++i) triplets.emplace_back(i, i, degree_[i] + 1.0);
+  // The fill-reducing (AMD) ordering of the full pattern, applied to the stored system itself:
+  // the solver then factorises it in place with the natural ordering, without a permuted copy.
+  std::vector<Eigen::Triplet<double>> triplets;
+  triplets.reserve(2 * edges_.size() + nodes_);
+  for (const auto& [a, b] : edges_) {
+    triplets.emplace_back(a, b, 1.0);
+    triplets.emplace_back(b, a, 1.0);
+  }
+  for (int i = 0; i < nodes_; ++i) triplets.emplace_back(i, i, 1.0);
+  Eigen::SparseMatrix<double> pattern(nodes_, nodes_);
+  pattern.setFromTriplets(triplets.begin(), triplets.end());
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> inverse;
+  Eigen::AMDOrdering<int>()(pattern, inverse);
+  order_.resize(nodes_);
+  for (int i = 0; i < nodes_; ++i) order_[inverse.indices()[i]] = i;  // node -> row
+
+  // Upper triangle of lambda * L + diag(degree + 1) in that order.
+  triplets.clear();
+  for (const auto& [a, b] : edges_)
+    triplets.emplace_back(std::min(order_[a], order_[b]), std::max(order_[a], order_[b]), -lambda);
+  for (int i = 0; i < nodes_; ++i) triplets.emplace_back(order_[i], order_[i], degree_[i] + 1.0);
   system_.resize(nodes_, nodes_);
   system_.setFromTriplets(triplets.begin(), triplets.end());
   system_.makeCompressed();
   diagonal_.resize(nodes_);
-  for (int i = 0; i < nodes_; ++i) diagonal_[i] = &system_.coeffRef(i, i);
+  for (int i = 0; i < nodes_; ++i) diagonal_[i] = &system_.coeffRef(order_[i], order_[i]);
   solver_.analyzePattern(system_);
   analysed_ = solver_.info() == Eigen::Success;
 }
@@ -246,16 +272,16 @@ bool MotionSmoother::smooth(const std::vector<cv::Point2f>& previous,
     // A tiny ridge keeps the system definite where a whole patch has no confident node.
     *diagonal_[i] = degree_[i] + c + 1e-6;
     if (c > 0.0) {
-      rhs_(i, 0) = c * (current[i].x - model_[i].x);
-      rhs_(i, 1) = c * (current[i].y - model_[i].y);
+      rhs_(order_[i], 0) = c * (current[i].x - model_[i].x);
+      rhs_(order_[i], 1) = c * (current[i].y - model_[i].y);
     }
   }
   solver_.factorize(system_);
   if (solver_.info() != Eigen::Success) return false;
   residual_ = solver_.solve(rhs_);
   for (int i = 0; i < n; ++i)
-    current[i] = model_[i] + cv::Point2f(static_cast<float>(residual_(i, 0)),
-                                         static_cast<float>(residual_(i, 1)));
+    current[i] = model_[i] + cv::Point2f(static_cast<float>(residual_(order_[i], 0)),
+                                         static_cast<float>(residual_(order_[i], 1)));
   return true;
 }
 

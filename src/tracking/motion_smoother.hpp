@@ -45,12 +45,15 @@ class MotionSmoother {
   SmootherOptions options_;
   std::vector<std::pair<int, int>> edges_;
   int nodes_ = 0;
-  // Lower triangle of lambda * L + diag(ridge); only the diagonal changes per frame.
+  // Upper triangle of lambda * L + diag(confidence + ridge), rows in a fill-reducing order; only
+  // the diagonal changes per frame.
   Eigen::SparseMatrix<double> system_;
+  std::vector<int> order_;         // node -> row of system_
   std::vector<double> degree_;     // lambda * node degree
-  std::vector<double*> diagonal_;  // into system_'s values
+  std::vector<double*> diagonal_;  // per node, into system_'s values
   bool analysed_ = false;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver_;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>>
+      solver_;
   // Per-frame scratch, kept to avoid reallocating.
   std::vector<cv::Point2f> from_, to_, model_;
   Eigen::MatrixX2d rhs_, residual_;

@@ -5,8 +5,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "mesh/mesh.hpp"
-
 namespace retexture {
 
 void UnstableDetector::matching(const std::vector<float>& patchDifference,
@@ -22,7 +20,10 @@ int UnstableDetector::orientation(const std::vector<cv::Point2f>& current,
                                   std::vector<uint8_t>& flags) const {
   int bad = 0;
   for (size_t t = 0; t < triangles.size(); ++t) {
-    const double area = Mesh::signedArea(current, triangles[t]);
+    // Mesh::signedArea, inlined: this runs over every triangle several times a frame.
+    const cv::Vec3i& tri = triangles[t];
+    const cv::Point2d a = current[tri[0]], b = current[tri[1]], c = current[tri[2]];
+    const double area = 0.5 * ((b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x));
     if (area > std::max(0.25, options_.minAreaRatio * keyAreas[t])) continue;
     ++bad;
     for (int k = 0; k < 3; ++k) flags[triangles[t][k]] |= kFlipped;
@@ -51,9 +52,11 @@ void UnstableDetector::relativeMotion(const std::vector<cv::Point2f>& previous,
                                       const std::vector<std::vector<int>>& rings,
                                       std::vector<uint8_t>& flags) const {
   std::vector<float> xs, ys;
+  std::vector<cv::Point2f> motion(previous.size());
+  for (size_t i = 0; i < previous.size(); ++i) motion[i] = current[i] - previous[i];
   const double maxMotion2 = options_.maxMotion * options_.maxMotion;
   for (size_t i = 0; i < previous.size(); ++i) {
-    const cv::Point2f t = current[i] - previous[i];
+    const cv::Point2f t = motion[i];
     if (!(t.dot(t) <= maxMotion2)) {
       flags[i] |= kOddMotion;
       continue;
@@ -63,7 +66,7 @@ void UnstableDetector::relativeMotion(const std::vector<cv::Point2f>& previous,
     xs.resize(ring.size());
     ys.resize(ring.size());
     for (size_t k = 0; k < ring.size(); ++k) {
-      const cv::Point2f tj = current[ring[k]] - previous[ring[k]];
+      const cv::Point2f tj = motion[ring[k]];
       xs[k] = tj.x;
       ys[k] = tj.y;
     }
