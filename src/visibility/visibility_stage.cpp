@@ -83,6 +83,28 @@ Status VisibilityStage::separable(const cv::Mat1b& region, int band) const {
   return Status::error(text);
 }
 
+void VisibilityStage::keepAttached() {
+  // Patches of region colour in the band (a brown chair behind a brown box) cut as foreground
+  // but are not the object: keep only the pieces that contain certain foreground (T_F).
+  const int count = cv::connectedComponents(region_, components_, 8, CV_32S);
+  if (count <= 2) return;  // background and one piece
+  attached_.assign(count, 0);
+  const int s = trimap_.scale;
+  for (int cy = 0; cy < trimap_.labels.rows; ++cy) {
+    const uint8_t* cell = trimap_.labels[cy];
+    const int y = std::min(cy * s + s / 2, components_.rows - 1);
+    for (int cx = 0; cx < trimap_.labels.cols; ++cx)
+      if (cell[cx] == Trimap::kForeground)
+        attached_[components_(y, std::min(cx * s + s / 2, components_.cols - 1))] = 1;
+  }
+  attached_[0] = 0;
+  for (int y = 0; y < region_.rows; ++y) {
+    const int* label = components_[y];
+    uint8_t* r = region_[y];
+    for (int x = 0; x < region_.cols; ++x) r[x] = attached_[label[x]] ? 255 : 0;
+  }
+}
+
 void VisibilityStage::rasterizeMesh(const Mesh& mesh, const std::vector<cv::Point2f>& positions) {
   const cv::Rect& box = trimap_.box;
   meshMask_.create(box.size());
@@ -127,6 +149,7 @@ Status VisibilityStage::update(const FrameView& frame, Mesh& mesh,
   if (!st) return st;
   report.bandPixels = cut.bandPixels;
   report.cutUs = cut.us;
+  keepAttached();
 
   rasterizeMesh(mesh, positions);
   const double meshPixels = cv::countNonZero(meshMask_);

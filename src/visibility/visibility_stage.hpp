@@ -71,6 +71,7 @@ class VisibilityStage {
   const Trimap& trimap() const { return trimap_; }
 
  private:
+  void keepAttached();
   void rasterizeMesh(const Mesh& mesh, const std::vector<cv::Point2f>& positions);
   bool needsEdit();  // after rasterizeMesh()
   Status separable(const cv::Mat1b& region, int band) const;
@@ -86,6 +87,8 @@ class VisibilityStage {
   cv::Mat1b region_, coverage_;  // trimap box sized, full resolution
   cv::Rect coverageBox_;
   cv::Mat1b meshMask_, grown_, scratch_;
+  cv::Mat1i components_;
+  std::vector<uint8_t> attached_;
 };
 
 }  // namespace retexture
