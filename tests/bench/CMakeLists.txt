@@ -25,3 +25,6 @@ target_link_libraries(retexture-image-bench PRIVATE retexture ${OpenCV_LIBS})
 add_custom_target(bench-element
   COMMAND ${PROJECT_SOURCE_DIR}/tests/bench/element_cost.sh ${PROJECT_BINARY_DIR}
   DEPENDS gstretexture USES_TERMINAL)
+add_executable(test_no_flips test_no_flips.cpp)
+target_link_libraries(test_no_flips PRIVATE retexture_bench_support GTest::gtest_main)
+gtest_discover_tests(test_no_flips DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gate TIMEOUT 300)
