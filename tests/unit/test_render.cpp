@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "render/compositor.hpp"
+#include "render/debug_overlay.hpp"
 #include "render/frame_luma.hpp"
 #include "render/texture.hpp"
 #include "render/uv_warper.hpp"
@@ -690,6 +691,37 @@ TEST(FrameLuma, PlaneHeaders) {
   OwnedFrame bgrx(PixelFormat::BGRx, 37, 29, 1);
   EXPECT_EQ(FrameLuma::plane(bgrx.view(), 0).type(), CV_8UC4);
   EXPECT_TRUE(FrameLuma::plane(bgrx.view(), 1).empty());
+}
+
+// The overlay draws the visibility band's outline in yellow, only along the band, in frame
+// coordinates (box offset and cell scale applied).
+TEST(DebugOverlay, DrawsTheBandOutline) {
+  cv::Mat3b image(120, 160, cv::Vec3b(40, 40, 40));
+  FrameView frame;
+  frame.format = PixelFormat::BGR;
+  frame.width = image.cols;
+  frame.height = image.rows;
+  frame.data[0] = image.data;
+  frame.stride[0] = static_cast<int>(image.step[0]);
+  // 4 px cells from frame pixel (20, 10): a band of cells 3..12 x 3..12 with a T_F hole 5..10.
+  cv::Mat1b labels(20, 25, uint8_t{0});
+  labels(cv::Rect(3, 3, 10, 10)).setTo(128);
+  labels(cv::Rect(5, 5, 6, 6)).setTo(255);
+  DebugOverlay::drawBand(frame, labels, cv::Rect(20, 10, 100, 80), 4);
+  const cv::Vec3b yellow(0, 255, 255);
+  int drawn = 0, stray = 0;
+  for (int y = 0; y < image.rows; ++y)
+    for (int x = 0; x < image.cols; ++x) {
+      if (image(y, x) != yellow) continue;
+      ++drawn;
+      // The band spans frame pixels 32..83 x 22..73 (cells 3..12 at 4 px from (20, 10)).
+      stray += x < 31 || x > 84 || y < 21 || y > 74;
+    }
+  EXPECT_GT(drawn, 4 * 40);  // the outer and the inner outline, ~40 px per side
+  EXPECT_EQ(stray, 0);
+  // Nothing is drawn in the middle of the T_F hole or far outside.
+  EXPECT_NE(image(48, 58), yellow);
+  EXPECT_NE(image(5, 5), yellow);
 }
 
 }  // namespace
