@@ -2,6 +2,9 @@
 // MeshStabilizer: flags unstable nodes and repairs them until no triangle is flipped.
 #include "tracking/mesh_stabilizer.hpp"
 
+#include <opencv2/calib3d.hpp>
+
+#include "mesh/mesh.hpp"
 #include "tracking/node_repair.hpp"
 
 namespace retexture {
@@ -79,7 +82,65 @@ StabilizeReport MeshStabilizer::run(const FrameView& frame,
         track.positions = repaired_;  // the smooth field folded somewhere: keep the repair
     }
   }
+  // Out of repair rounds, a fold may be left; it must not reach the output.
+  if (unfold(previous, track.positions, triangles_, flags) > 0) ++report.iterations;
   return report;
+}
+
+namespace {
+
+// Marks the nodes of triangles with signed area <= 0 (as FrameStats::flippedTriangles counts
+// them) in `ok` with 0. Returns the number of such triangles.
+int markFolded(const std::vector<cv::Point2f>& p, const std::vector<cv::Vec3i>& triangles,
+               std::vector<uint8_t>& ok) {
+  int folded = 0;
+  for (const cv::Vec3i& t : triangles) {
+    if (Mesh::signedArea(p, t) > 0.0) continue;
+    ++folded;
+    for (int k = 0; k < 3; ++k) ok[t[k]] = 0;
+  }
+  return folded;
+}
+
+}  // namespace
+
+int MeshStabilizer::unfold(const std::vector<cv::Point2f>& previous,
+                           std::vector<cv::Point2f>& current,
+                           const std::vector<cv::Vec3i>& triangles, std::vector<uint8_t>& flags) {
+  const size_t n = current.size();
+  std::vector<uint8_t> ok(n, 1);
+  const int folded = markFolded(current, triangles, ok);
+  if (folded == 0) return 0;
+  for (size_t i = 0; i < n && i < flags.size(); ++i)
+    if (!ok[i]) flags[i] |= kFlipped;
+  NodeRepair::followGlobalModel(previous, current, ok);
+  const std::vector<uint8_t> first = ok;
+  std::fill(ok.begin(), ok.end(), 1);
+  if (markFolded(current, triangles, ok) == 0) return folded;
+
+  // Still folded: one similarity for all, fitted to the nodes that were never folded. Its
+  // determinant a^2 + b^2 is positive, so the previous frame's orientation survives.
+  std::vector<cv::Point2f> from, to;
+  for (size_t i = 0; i < n; ++i)
+    if (first[i]) {
+      from.push_back(previous[i]);
+      to.push_back(current[i]);
+    }
+  cv::Mat m;
+  if (from.size() >= 3) m = cv::estimateAffinePartial2D(from, to, cv::noArray(), cv::RANSAC);
+  const bool usable =
+      !m.empty() &&
+      m.at<double>(0, 0) * m.at<double>(1, 1) - m.at<double>(0, 1) * m.at<double>(1, 0) > 1e-6;
+  for (size_t i = 0; i < n; ++i) {
+    const cv::Point2f p = previous[i];
+    current[i] =
+        !usable ? p
+                : cv::Point2f(static_cast<float>(m.at<double>(0, 0) * p.x +
+                                                 m.at<double>(0, 1) * p.y + m.at<double>(0, 2)),
+                              static_cast<float>(m.at<double>(1, 0) * p.x +
+                                                 m.at<double>(1, 1) * p.y + m.at<double>(1, 2)));
+  }
+  return folded;
 }
 
 }  // namespace retexture

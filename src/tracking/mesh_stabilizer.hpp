@@ -47,6 +47,13 @@ class MeshStabilizer {
                       const std::vector<PatchSampler::Patch>& previousPatches, TrackResult& track,
                       std::vector<uint8_t>& flags);
 
+  // The guarantee behind run(): no triangle leaves with signed area <= 0. The nodes of folded
+  // triangles follow the robust global model of the others; if that still folds something, the
+  // whole mesh moves by one similarity from `previous`, which keeps its orientation. flags gets
+  // kFlipped on the nodes of folded triangles. Returns how many triangles were folded.
+  static int unfold(const std::vector<cv::Point2f>& previous, std::vector<cv::Point2f>& current,
+                    const std::vector<cv::Vec3i>& triangles, std::vector<uint8_t>& flags);
+
  private:
   UnstableDetector detector_;
   int maxIterations_;

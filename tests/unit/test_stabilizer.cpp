@@ -6,6 +6,8 @@
 #include <opencv2/imgproc.hpp>
 #include <set>
 
+#include "mesh/mesh.hpp"
+#include "tracking/mesh_stabilizer.hpp"
 #include "tracking/motion_smoother.hpp"
 #include "tracking/patch_sampler.hpp"
 
@@ -225,6 +227,42 @@ TEST(PatchSampler, EveryLayoutGivesTheSamePatch) {
   EXPECT_EQ(PatchSampler::difference(pb, PatchSampler::sample(view(mra, PixelFormat::RGBx), at)),
             0.f);
   EXPECT_FALSE(PatchSampler::sample(i420, {1.f, 6.f}).valid);  // too close to the edge
+}
+
+int folded(const std::vector<cv::Point2f>& p, const std::vector<cv::Vec3i>& tris) {
+  int n = 0;
+  for (const cv::Vec3i& t : tris) n += !(Mesh::signedArea(p, t) > 0.0);
+  return n;
+}
+
+TEST(MeshStabilizer, UnfoldLeavesNoFoldedTriangle) {
+  const Grid g = grid(6, 6, 20.f);
+  ASSERT_EQ(folded(g.pos, g.tris), 0);
+  const cv::Point2f shift(3.f, -2.f);
+  std::vector<cv::Point2f> current(g.pos.size());
+  for (size_t i = 0; i < current.size(); ++i) current[i] = g.pos[i] + shift;
+  // Node 14 (interior) jumps over its right-hand neighbour.
+  current[14] += cv::Point2f(45.f, 0.f);
+  ASSERT_GT(folded(current, g.tris), 0);
+  std::vector<uint8_t> flags(current.size(), kStable);
+  EXPECT_GT(MeshStabilizer::unfold(g.pos, current, g.tris, flags), 0);
+  EXPECT_EQ(folded(current, g.tris), 0);
+  EXPECT_LT(cv::norm(current[14] - (g.pos[14] + shift)), 0.1);  // follows the others
+  EXPECT_TRUE(flags[14] & kFlipped);
+  EXPECT_EQ(flags[0], kStable);
+  EXPECT_EQ(current[0], g.pos[0] + shift);  // away from the fold: untouched
+
+  // The whole mesh mirrored: nothing to follow, and still no fold leaves.
+  for (size_t i = 0; i < current.size(); ++i)
+    current[i] = cv::Point2f(400.f - g.pos[i].x, g.pos[i].y);
+  ASSERT_EQ(folded(current, g.tris), static_cast<int>(g.tris.size()));
+  EXPECT_EQ(MeshStabilizer::unfold(g.pos, current, g.tris, flags), static_cast<int>(g.tris.size()));
+  EXPECT_EQ(folded(current, g.tris), 0);
+
+  // Nothing folded: nothing moves.
+  std::vector<cv::Point2f> fine = g.pos;
+  EXPECT_EQ(MeshStabilizer::unfold(g.pos, fine, g.tris, flags), 0);
+  EXPECT_EQ(fine, g.pos);
 }
 
 }  // namespace
