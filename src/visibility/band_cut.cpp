@@ -27,6 +27,8 @@ Status BandCut::setModel(const ColorModel& model) {
 
 void BandCut::setOptions(const BandCutOptions& options) {
   options_ = options;
+  coarse_.setColourHysteresis(options.colourHysteresis);
+  fine_.setColourHysteresis(options.colourHysteresis);
   if (!model_.empty()) tabulate();
 }
 

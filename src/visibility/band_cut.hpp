@@ -26,6 +26,8 @@ struct BandCutOptions {
   // outline moves by whole cells somewhere nearly every frame, so on the rig slack only made the
   // fine graph larger (720p: 1.13 ms CPU per cut without, 1.44 ms with 2 px).
   int fineMargin = 0;
+  // Levels of cell-colour change ignored while a graph is reused (see BandGraph); 0 = off.
+  int colourHysteresis = 0;
 };
 
 struct BandCutReport {
@@ -39,7 +41,7 @@ struct BandCutReport {
 
 class BandCut {
  public:
-  explicit BandCut(const BandCutOptions& options = {}) : options_(options) {}
+  explicit BandCut(const BandCutOptions& options = {}) : options_(options) { setOptions(options); }
 
   // Tabulates the integer capacities; call once per key frame (and after setOptions).
   Status setModel(const ColorModel& model);

@@ -2,6 +2,8 @@
 // BandGraph: pixel graph over the band, capacity updates by reparametrisation, canonical labels.
 #include "visibility/band_graph.hpp"
 
+#include <cstdlib>
+
 #include <maxflow/graph.h>
 
 #include <algorithm>
@@ -67,7 +69,7 @@ struct BandGraph::State {
   void rebuildDomain(int margin);
   bool fits() const;
   cv::Vec3b cellColour(cv::Point cell) const;
-  void classify();  // status and colour of every node
+  void classify(int hysteresis);  // status and colour of every node
   int smooth(const cv::Vec3b& a, const cv::Vec3b& b, bool diagonal, const CutCosts& costs) const;
   int edgeCapacity(int e, const CutCosts& costs) const;
   int tlink(int node, const CutCosts& costs) const;
@@ -180,15 +182,20 @@ int BandGraph::State::smooth(const cv::Vec3b& a, const cv::Vec3b& b, bool diag,
   return table[std::min(k, static_cast<int>(table.size()) - 1)];
 }
 
-void BandGraph::State::classify() {
+void BandGraph::State::classify(int hysteresis) {
   const size_t n = nodes();
   const cv::Mat1b& labels = trimap->labels;
+  const bool hold = hysteresis > 0 && colour.size() == n;
   status.resize(n);
   colour.resize(n);
   for (size_t i = 0; i < n; ++i) {
     const cv::Point p = pixel[i];
     status[i] = inside(p) ? labels(p) : Trimap::kBackground;
-    colour[i] = cellColour(p);
+    const cv::Vec3b c = cellColour(p);
+    if (hold && std::abs(c[0] - colour[i][0]) <= hysteresis &&
+        std::abs(c[1] - colour[i][1]) <= hysteresis && std::abs(c[2] - colour[i][2]) <= hysteresis)
+      continue;
+    colour[i] = c;
   }
 }
 
@@ -363,7 +370,8 @@ Status BandGraph::solve(const Trimap& trimap, const cv::Mat3b& colour, cv::Point
       s.reuses = reuse ? s.reuses + 1 : 0;
 
       if (!reuse) s.rebuildDomain(std::max(margin, 0));
-      s.classify();
+      if (!reuse) s.colour.clear();  // nodes changed: nothing to hold
+      s.classify(reuse ? hysteresis_ : 0);
       if (reuse) {
         report.marked = s.update(costs);
       } else {

@@ -57,8 +57,13 @@ class BandGraph {
                BandSolveReport& report);
 
   void clear();
+  // On reuse, a cell whose mean colour moved by at most this many levels in every channel keeps
+  // last frame's colour, so that sensor noise changes no capacity: a still outline then costs
+  // almost no augmentation and cannot flicker. 0 = off (reuse then equals a rebuild exactly).
+  void setColourHysteresis(int levels) { hysteresis_ = levels; }
 
  private:
+  int hysteresis_ = 0;
   struct State;
   std::unique_ptr<State> state_;
 };

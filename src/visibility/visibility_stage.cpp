@@ -15,6 +15,8 @@ namespace {
 BandCutOptions cutOptions(const VisibilityOptions& o) {
   BandCutOptions c;
   c.forceRebuild = !o.reuse;
+  // Noise of a still webcam image moves a 4x4 cell's mean by about a level; 2 holds it.
+  c.colourHysteresis = 2;
   return c;
 }
 
