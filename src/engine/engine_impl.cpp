@@ -266,7 +266,9 @@ void EngineImpl::initialise(FrameView& frame, FrameStats& stats, const cv::Mat1b
   visibility_.setOptions(visibilityOptions(config_));
   if (config_.visibility) {
     const Status learnt = visibility_.learn(frame, region);
-    if (!learnt) stats.warning = "visibility off for this key frame: " + learnt.message();
+    if (!learnt)
+      stats.warning += (stats.warning.empty() ? "" : "; ") +
+                       std::string("visibility off for this key frame: ") + learnt.message();
   }
   PatchSampler::sampleAll(frame, positions_, patches_);
   lastBox_ = cv::boundingRect(region);

@@ -145,7 +145,10 @@ class VisibilityEngineTest : public ::testing::Test {
         cutFrames_ += st.cutUs > 0;
         EXPECT_EQ(st.flippedTriangles, 0) << "frame " << t;
       }
-      if (t == 0) key_ = f;
+      if (t == 0) {
+        key_ = f;
+        keyWarning_ = st.warning;
+      }
       if (t == kFrames - 1) last_ = f;
     }
   }
@@ -156,6 +159,7 @@ class VisibilityEngineTest : public ::testing::Test {
   cv::Mat3b key_, last_;
   int added_ = 0;
   int bandFrames_ = 0, cutFrames_ = 0;
+  std::string keyWarning_;
 };
 
 // Fraction of revealed sheet pixels (not visible at frame 0, > kMargin px from every outline)
@@ -271,6 +275,18 @@ TEST_F(VisibilityEngineTest, MovingSheetRevealedIsTexturedContinuously) {
   // seam is still caught by the neighbour check, and a map that stops (replicated) beyond some
   // column falls behind by 1 px per px.
   checkContinuity(s, key_, last_, 3.0, 0.05);
+}
+
+// A sheet of the background's own colours: the colour models cannot tell them apart, so the
+// stage says so at the key frame and stays off instead of cutting an outline at random.
+TEST_F(VisibilityEngineTest, CamouflagedRegionTurnsVisibilityOffWithAWarning) {
+  sheet_ = paint(pattern({kSheetWidth, kSheetHeight}, 13), cv::Scalar(175, 150, 40), 22.0);
+  const Scene s;
+  run(s, true);
+  ASSERT_FALSE(HasFatalFailure());
+  EXPECT_NE(keyWarning_.find("visibility off"), std::string::npos) << keyWarning_;
+  EXPECT_EQ(bandFrames_, 0);
+  EXPECT_EQ(added_, 0);
 }
 
 }  // namespace
