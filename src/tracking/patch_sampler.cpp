@@ -102,8 +102,50 @@ PatchSampler::Patch PatchSampler::sample(const FrameView& frame, cv::Point2f p) 
 
 void PatchSampler::sampleAll(const FrameView& frame, const std::vector<cv::Point2f>& points,
                              std::vector<Patch>& patches) {
+  // Patches are scattered over a frame that no longer sits in the cache: the reads are cache
+  // misses, so the rows of the patches a few nodes ahead are requested before they are needed.
+  constexpr size_t kAhead = 6;
   patches.resize(points.size());
-  for (size_t i = 0; i < points.size(); ++i) patches[i] = sample(frame, points[i]);
+  for (size_t i = 0; i < points.size(); ++i) {
+    if (i + kAhead < points.size()) prefetch(frame, points[i + kAhead]);
+    patches[i] = sample(frame, points[i]);
+  }
+}
+
+void PatchSampler::prefetch(const FrameView& frame, cv::Point2f p) {
+  if (!std::isfinite(p.x) || !std::isfinite(p.y)) return;
+  const int cx = cvRound(p.x), cy = cvRound(p.y);
+  if (cx < kRadius || cy < kRadius || cx >= frame.width - kRadius || cy >= frame.height - kRadius)
+    return;
+  int bytes = 1;  // per pixel of plane 0
+  switch (frame.format) {
+    case PixelFormat::YUY2:
+      bytes = 2;
+      break;
+    case PixelFormat::BGR:
+    case PixelFormat::RGB:
+      bytes = 3;
+      break;
+    case PixelFormat::BGRx:
+    case PixelFormat::BGRA:
+    case PixelFormat::RGBx:
+    case PixelFormat::RGBA:
+      bytes = 4;
+      break;
+    default:
+      break;
+  }
+  const bool chroma = frame.format == PixelFormat::I420 || frame.format == PixelFormat::NV12;
+  for (int y = cy - kRadius; y <= cy + kRadius; ++y) {
+    const uint8_t* row = frame.data[0] + static_cast<size_t>(y) * frame.stride[0];
+    __builtin_prefetch(row + (cx - kRadius) * bytes);
+    __builtin_prefetch(row + (cx + kRadius) * bytes + bytes - 1);
+    if (chroma && (y & 1) == 0) {
+      __builtin_prefetch(frame.data[1] + (y / 2) * frame.stride[1] + cx);
+      if (frame.format == PixelFormat::I420)
+        __builtin_prefetch(frame.data[2] + (y / 2) * frame.stride[2] + cx / 2);
+    }
+  }
 }
 
 float PatchSampler::difference(const Patch& a, const Patch& b) {

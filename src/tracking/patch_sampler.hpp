@@ -24,6 +24,8 @@ class PatchSampler {
   static Patch sample(const FrameView& frame, cv::Point2f p);
   static void sampleAll(const FrameView& frame, const std::vector<cv::Point2f>& points,
                         std::vector<Patch>& patches);
+  // Asks the cache for the rows `sample(frame, p)` will read; reads nothing itself.
+  static void prefetch(const FrameView& frame, cv::Point2f p);
   // Mean |dY| over the patch plus |dCb| + |dCr| of the means: 0..765. Invalid patches: infinity.
   static float difference(const Patch& a, const Patch& b);
 };
