@@ -68,9 +68,11 @@ struct EngineConfig {
   int lkWindow = 21;         // odd, 5-101
   int lkLevels = 3;          // 0-8
   double fbThreshold = 1.0;  // px of forward-backward error before a node is flagged
-  // Gaussian sigma (px) of the high-pass LK tracks on; 0 tracks the raw luma. Shading on smooth
-  // material is low-frequency: removing it stops it from dragging the nodes.
-  double trackHighPass = 0.0;
+  // Gaussian sigma (px of each pyramid level) of the high-pass LK tracks on; 0 tracks the raw
+  // luma. Shading on smooth material is low-frequency: removing it stops it from dragging the
+  // nodes (ground-truth rig, 90 frames: turning cylinder drift 28.9 -> 3.3 px median; 2, 3, 6 and
+  // 8 px were each worse overall than 4).
+  double trackHighPass = 4.0;
   double minTrackedFraction = 0.3;  // below this fraction of good nodes the engine is Lost
   int reacquireInterval = 15;       // frames between region re-acquisition attempts while Lost
 

@@ -42,7 +42,13 @@ bool KeyAnchor::solve(int n, Eigen::VectorXd& cx, Eigen::VectorXd& cy) {
   for (int i = 0; i < n; ++i) triplets_.emplace_back(i, i, mu);
   Eigen::SparseMatrix<double> A(n, n);
   A.setFromTriplets(triplets_.begin(), triplets_.end());
-  solver_.compute(A);
+  // Every entry lies on the mesh's edges or diagonal, so the pattern (and its ordering) only
+  // changes with the mesh.
+  if (!patternReady_) {
+    solver_.analyzePattern(A);
+    patternReady_ = true;
+  }
+  solver_.factorize(A);
   if (solver_.info() != Eigen::Success) return false;
   cx = solver_.solve(bx);
   cy = solver_.solve(by);
@@ -50,13 +56,10 @@ bool KeyAnchor::solve(int n, Eigen::VectorXd& cx, Eigen::VectorXd& cy) {
 }
 
 cv::Mat1b KeyAnchor::highPass(const cv::Mat1b& luma) const {
-  cv::Mat1f f, blur;
-  luma.convertTo(f, CV_32F);
-  cv::GaussianBlur(f, blur, cv::Size(0, 0), options_.highPassSigma);
-  cv::Mat1b out;
+  cv::Mat1b blur, out;
+  cv::GaussianBlur(luma, blur, cv::Size(0, 0), options_.highPassSigma);
   // Gain 3 spreads low-contrast weave over more levels before the 8-bit LK sees it.
-  cv::Mat1f d = f - blur;
-  d.convertTo(out, CV_8U, 3.0, 128.0);
+  cv::addWeighted(luma, 3.0, blur, -3.0, 128.0, out);
   return out;
 }
 
@@ -81,9 +84,16 @@ void KeyAnchor::setMesh(const std::vector<cv::Point2f>& keyPositions,
                         const std::vector<uint8_t>& onBoundary,
                         const std::vector<cv::Vec3i>& triangles) {
   triangles_ = triangles;
+  patternReady_ = false;
   nodeProbes_.clear();
   for (size_t i = 0; i < keyPositions.size(); ++i)
     if (i >= onBoundary.size() || !onBoundary[i]) nodeProbes_.push_back(static_cast<int>(i));
+  touchesBoundary_.assign(triangles.size(), 0);
+  for (size_t t = 0; t < triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      const size_t i = static_cast<size_t>(triangles[t][k]);
+      if (i < onBoundary.size() && onBoundary[i]) touchesBoundary_[t] = 1;
+    }
   const float s = 1.f / static_cast<float>(1 << options_.level);
   keyPositions_.resize(keyPositions.size());
   for (size_t i = 0; i < keyPositions.size(); ++i) keyPositions_[i] = keyPositions[i] * s;
@@ -118,18 +128,25 @@ int KeyAnchor::refine(const cv::Mat1b& currentLuma, std::vector<cv::Point2f>& po
       p[x] = static_cast<uint8_t>((k[x] * c[x] + p[x] * (255 - c[x]) + 127) / 255);
   }
 
-  // Probes: interior nodes, then every triangle's centroid.
+  // Probes: interior nodes, then the centroids of the triangles on the outline. Interior
+  // centroids would only repeat their nodes' windows (and cost 2/3 of the LK time).
   const size_t nodeCount = nodeProbes_.size();
   probes_.clear();
   for (int i : nodeProbes_) probes_.push_back(scaled_[i] - cv::Point2f(box.tl()));
-  for (const cv::Vec3i& t : triangles_)
-    probes_.push_back((scaled_[t[0]] + scaled_[t[1]] + scaled_[t[2]]) * (1.f / 3.f) -
+  probeTriangles_.clear();
+  for (size_t t = 0; t < triangles_.size(); ++t) {
+    const cv::Vec3i& tri = triangles_[t];
+    if (!touchesBoundary_[t]) continue;
+    probeTriangles_.push_back(static_cast<int>(t));
+    probes_.push_back((scaled_[tri[0]] + scaled_[tri[1]] + scaled_[tri[2]]) * (1.f / 3.f) -
                       cv::Point2f(box.tl()));
+  }
   found_ = probes_;
   const cv::Size window(options_.window, options_.window);
+  // One level: what is left to correct is small (maxCorrection) at the working level already.
   const cv::TermCriteria criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 20, 0.005);
   cv::calcOpticalFlowPyrLK(predicted_, currentHighPass_, probes_, found_, status_, error_, window,
-                           1, criteria, cv::OPTFLOW_USE_INITIAL_FLOW, options_.minEigen);
+                           0, criteria, cv::OPTFLOW_USE_INITIAL_FLOW, options_.minEigen);
 
   // Least squares: sum over probes w_p |B_p c - d_p|^2 + lambda sum over edges |c_i - c_j|^2
   // + mu |c|^2, solved twice: the second time with Tukey weights from the first residuals, so that
@@ -147,7 +164,7 @@ int KeyAnchor::refine(const cv::Mat1b& currentLuma, std::vector<cv::Point2f>& po
       o.nodes = cv::Vec3i(nodeProbes_[p], nodeProbes_[p], nodeProbes_[p]);
       o.count = 1;
     } else {
-      o.nodes = triangles_[p - nodeCount];
+      o.nodes = triangles_[probeTriangles_[p - nodeCount]];
       o.count = 3;
     }
     observations_.push_back(o);

@@ -46,8 +46,9 @@ class KeyAnchor {
   bool ready() const { return !keyHighPass_.empty(); }
 
   // Refines positions in place; returns how many probes measured a usable residual.
-  // The residual is measured by LK at probes (interior nodes and triangle centroids); the node
-  // corrections are the smooth least-squares fit to them through the mesh's barycentric weights.
+  // The residual is measured by LK at probes (interior nodes, and the centroids of triangles with
+  // an outline node, which carry those nodes); the node corrections are the smooth least-squares
+  // fit to them through the mesh's barycentric weights.
   int refine(const cv::Mat1b& currentLuma, std::vector<cv::Point2f>& positions);
 
  private:
@@ -66,7 +67,10 @@ class KeyAnchor {
   UvMap keyIdentity_;                      // uv = key position at that level, coverage = key region
   std::vector<cv::Point2f> keyPositions_;  // at that level
   std::vector<cv::Vec3i> triangles_;
-  std::vector<int> nodeProbes_;  // interior nodes measured directly
+  std::vector<int> nodeProbes_;           // interior nodes measured directly
+  std::vector<uint8_t> touchesBoundary_;  // per triangle: has an outline node
+  std::vector<int> probeTriangles_;       // triangles measured at their centroid
+  bool patternReady_ = false;             // solver_ has analysed the mesh's sparsity pattern
   std::vector<std::vector<std::pair<int, int>>> edges_;
   UvWarper warper_;
   UvMap warped_;

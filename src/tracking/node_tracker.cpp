@@ -3,20 +3,84 @@
 #include "tracking/node_tracker.hpp"
 
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
 namespace retexture {
+namespace {
+
+// Gain of the band-pass images: low-contrast weave spreads over more of LK's 8 bits.
+constexpr double kBandGain = 3.0;
+
+// Whether a level's low-pass can be blurred one pyramid level down (pyrDown has variance 1 px^2)
+// and brought back with pyrUp: 4x fewer pixels to blur. Only when the blur left to do there is
+// wide (>= 1.9 px), since it must also remove what pyrDown aliased; deeper levels alias visibly.
+bool blurBelow(double sigma) {
+  return sigma * sigma - 1.0 >= 3.8 * 3.8;
+}
+
+}  // namespace
+
+void NodeTracker::bandPass(int level, bool below, const cv::Rect& box, cv::Mat1b& band) {
+  const cv::Mat1b image = raw_[level];
+  const double sigma = options_.highPassSigma;
+  band.create(image.size());
+  if (box.size() != image.size()) band.setTo(128);
+  if (!below) {
+    cv::GaussianBlur(image(box), low_, cv::Size(0, 0), sigma);  // reads the pixels around box
+  } else {
+    // Blur one level down on the box's footprint plus a margin for pyrUp's border, then bring it
+    // back: pixel j of the result is pixel 2 * lower.x + j of this level.
+    const cv::Mat1b next = raw_[level + 1];
+    const int m = 4;
+    const cv::Rect lower = cv::Rect(box.x / 2 - m, box.y / 2 - m, box.width / 2 + 2 * m + 1,
+                                    box.height / 2 + 2 * m + 1) &
+                           cv::Rect(cv::Point(), next.size());
+    cv::GaussianBlur(next(lower), lowBelow_, cv::Size(0, 0), std::sqrt(sigma * sigma - 1.0) / 2);
+    cv::pyrUp(lowBelow_, low_, lowBelow_.size() * 2);
+    low_ = low_(cv::Rect(box.tl() - 2 * lower.tl(), box.size()));
+  }
+  cv::Mat1b out = band(box);
+  cv::addWeighted(image(box), kBandGain, low_, -kBandGain, 128.0, out);
+}
 
 void NodeTracker::pushFrame(const cv::Mat1b& luma) {
   std::swap(previous_, current_);
-  // The pyramid references no caller memory, so the frame buffer may be reused afterwards.
-  cv::buildOpticalFlowPyramid(luma.clone(), current_, cv::Size(options_.window, options_.window),
-                              options_.levels, true);
+  const cv::Size window(options_.window, options_.window);
+  const double sigma = options_.highPassSigma;
+  if (sigma <= 0.0) {
+    // The pyramid references no caller memory, so the frame buffer may be reused afterwards.
+    cv::buildOpticalFlowPyramid(luma.clone(), current_, window, options_.levels, true);
+    return;
+  }
+  // A band-pass pyramid: every level minus its own low-pass (sigma in that level's px), so each
+  // level keeps the detail of its scale and loses the shading. Only the box around the last
+  // tracked nodes is filtered; the rest is flat (128), which LK never reaches.
+  const bool below = blurBelow(sigma);
+  cv::buildPyramid(luma, raw_, options_.levels + (below ? 1 : 0));
+  const cv::Rect frame(cv::Point(), luma.size());
+  cv::Rect box = roi_ & frame;
+  if (box.area() * 10 >= frame.area() * 9 || box.empty()) box = frame;
+  current_.clear();
+  for (int level = 0; level <= options_.levels; ++level) {
+    const cv::Mat& image = raw_[level];
+    if (image.cols <= window.width || image.rows <= window.height) break;
+    const int f = 1 << level;
+    const cv::Rect levelBox =
+        cv::Rect(box.x / f, box.y / f, (box.width + f - 1) / f + 1, (box.height + f - 1) / f + 1) &
+        cv::Rect(cv::Point(), image.size());
+    bandPass(level, below, box == frame ? cv::Rect(cv::Point(), image.size()) : levelBox, band_);
+    one_.clear();  // its buffers must not be the previous level's
+    cv::buildOpticalFlowPyramid(band_, one_, window, 0, true);
+    current_.push_back(one_[0]);
+    current_.push_back(one_[1]);
+  }
 }
 
 void NodeTracker::reset() {
   previous_.clear();
   current_.clear();
+  roi_ = cv::Rect();
 }
 
 std::vector<uint8_t> NodeTracker::trackable(const std::vector<cv::Point2f>& points) {
@@ -46,6 +110,11 @@ void NodeTracker::track(const std::vector<cv::Point2f>& previous, TrackResult& r
   back_ = previous;
   cv::calcOpticalFlowPyrLK(current_, previous_, result.positions, back_, statusBackward_, errors_,
                            window, options_.levels, criteria, cv::OPTFLOW_USE_INITIAL_FLOW);
+  // Next frame's band-pass box: where these nodes are, plus what LK may travel and its window.
+  const int margin = options_.window + 32;
+  roi_ = cv::boundingRect(result.positions);
+  roi_ =
+      cv::Rect(roi_.x - margin, roi_.y - margin, roi_.width + 2 * margin, roi_.height + 2 * margin);
   const float limit = static_cast<float>(options_.fbThreshold);
   for (size_t i = 0; i < n; ++i) {
     if (!statusForward_[i] || !statusBackward_[i]) continue;

@@ -11,7 +11,7 @@ struct TrackerOptions {
   int window = 21;
   int levels = 3;
   double fbThreshold = 1.0;    // px
-  double highPassSigma = 0.0;  // > 0: track on luma minus its Gaussian blur of this sigma
+  double highPassSigma = 0.0;  // > 0: track on each level minus its Gaussian blur (sigma, level px)
 };
 
 struct TrackResult {
@@ -42,7 +42,14 @@ class NodeTracker {
   const std::vector<cv::Mat>& currentPyramid() const { return current_; }
 
  private:
+  // Level `level` of raw_ minus its low-pass, inside box (level px); 128 elsewhere. below: blur
+  // one level down and pyrUp the result.
+  void bandPass(int level, bool below, const cv::Rect& box, cv::Mat1b& band);
+
   TrackerOptions options_;
+  std::vector<cv::Mat> raw_, one_;  // the plain pyramid; one level of LK's pyramid
+  cv::Mat1b low_, lowBelow_, band_;
+  cv::Rect roi_;  // where the last tracked nodes are, with a margin; empty = whole frame
   std::vector<cv::Mat> previous_, current_;
   std::vector<uint8_t> statusForward_, statusBackward_;
   std::vector<float> errors_;

@@ -24,20 +24,21 @@ struct Limit {
 };
 
 // 40 frames at 640x480, scene time as in the bench (the first 40 frames of its clips). Limits are
-// the engine's measured values (LK, repair, motion smoothing, key anchor every 5th frame, no
-// visibility stage yet) with a margin of about 1.5x on drift and 0.05 on IoU; re-baseline them
-// when the engine improves. The gate is deterministic: the same build gives the same numbers.
+// the engine's measured values (LK on a band-pass pyramid, repair, motion smoothing, key anchor
+// every 5th frame, visibility stage) with a margin of about 1.5x on drift and 0.05 on IoU;
+// re-baseline them when the engine improves. The gate is deterministic: the same build gives the
+// same numbers.
 //                measured:  median  p90   iou.min
-//   panel                   0.52   1.82  0.963
-//   cloth-fabric            0.94   2.28  0.990
-//   cloth-plain             1.20   2.94  0.991
-//   cylinder               15.83  21.96  0.797
-//   arm                     6.15   8.35  0.822
-//   fast                    0.62   1.90  0.960
+//   panel                   0.35   1.04  0.997
+//   cloth-fabric            0.85   1.75  0.999
+//   cloth-plain             0.89   1.91  1.000
+//   cylinder                2.02   5.91  0.999
+//   arm                     3.91   6.83  0.994
+//   fast                    0.58   1.46  0.984
 const Limit kLimits[] = {
-    {SceneKind::Panel, 0.9, 3.0, 0.92},      {SceneKind::ClothFabric, 1.5, 3.5, 0.94},
-    {SceneKind::ClothPlain, 1.8, 4.1, 0.94}, {SceneKind::Cylinder, 24.0, 33.0, 0.75},
-    {SceneKind::Arm, 9.2, 12.5, 0.77},       {SceneKind::Fast, 1.1, 3.0, 0.91},
+    {SceneKind::Panel, 0.55, 1.6, 0.95},      {SceneKind::ClothFabric, 1.3, 2.6, 0.95},
+    {SceneKind::ClothPlain, 1.35, 2.9, 0.95}, {SceneKind::Cylinder, 3.0, 8.9, 0.95},
+    {SceneKind::Arm, 5.9, 10.3, 0.94},        {SceneKind::Fast, 0.9, 2.2, 0.93},
 };
 
 // Names the parameter in test output instead of dumping its bytes.

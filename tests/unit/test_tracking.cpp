@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <opencv2/imgproc.hpp>
 
 #include "mesh/mesh.hpp"
@@ -67,6 +69,77 @@ TEST(NodeTracker, FlagsPointsWhoseContentVanished) {
   EXPECT_TRUE(r.good[1]);
   EXPECT_FALSE(r.good[2]);
   EXPECT_FALSE(r.good[3]);
+}
+
+// A low-contrast texture slides under fixed, strong shading (a spot light on a turning surface):
+// LK on raw luma is dragged by the shading, LK on the high-passed luma follows the texture.
+cv::Mat1b shadedFrame(const cv::Mat1f& albedo, cv::Point2f d) {
+  cv::Mat1f moved;
+  const cv::Matx23d m(1, 0, d.x, 0, 1, d.y);
+  cv::warpAffine(albedo, moved, m, albedo.size(), cv::INTER_LINEAR, cv::BORDER_REFLECT);
+  cv::Mat1b out(albedo.size());
+  for (int y = 0; y < out.rows; ++y)
+    for (int x = 0; x < out.cols; ++x) {
+      const double r2 = ((x - 150.0) * (x - 150.0) + (y - 110.0) * (y - 110.0)) / (70.0 * 70.0);
+      out(y, x) = cv::saturate_cast<uint8_t>(moved(y, x) * (0.25 + 0.9 * std::exp(-r2)));
+    }
+  return out;
+}
+
+TEST(NodeTracker, HighPassFollowsTextureUnderStaticShading) {
+  cv::Mat1f albedo;
+  texturedImage({320, 240}, 21).convertTo(albedo, CV_32F, 0.15, 180.0 - 0.15 * 128.0);
+  const cv::Point2f d(1.6f, -0.9f);
+  std::vector<cv::Point2f> pts;
+  for (int y = 50; y <= 170; y += 30)
+    for (int x = 70; x <= 250; x += 30) pts.emplace_back(x, y);
+  auto meanError = [&](double sigma) {
+    NodeTracker tracker({21, 3, 1.0, sigma});
+    tracker.pushFrame(shadedFrame(albedo, {0.f, 0.f}));
+    tracker.pushFrame(shadedFrame(albedo, d));
+    TrackResult r;
+    tracker.track(pts, r);
+    double sum = 0.0;
+    for (size_t i = 0; i < pts.size(); ++i) {
+      const cv::Point2f e = r.positions[i] - (pts[i] + d);
+      sum += std::sqrt(static_cast<double>(e.dot(e)));
+    }
+    return sum / static_cast<double>(pts.size());
+  };
+  const double raw = meanError(0.0), highPassed = meanError(4.0);
+  std::printf("static shading: mean error raw %.3f px, high-passed %.3f px\n", raw, highPassed);
+  EXPECT_LT(highPassed, 0.3);
+  EXPECT_LT(highPassed, 0.5 * raw);
+}
+
+TEST(NodeTracker, BandPassPyramidTracksAcrossFramesInItsBox) {
+  // From the second track() on, only the box around the nodes is band-passed; points keep
+  // tracking a steady translation there, and whatever moves far outside it is not followed.
+  const cv::Mat1b a = texturedImage({400, 300}, 4);
+  NodeTracker tracker({21, 3, 1.0, 4.0});
+  std::vector<cv::Point2f> pts;
+  for (int y = 120; y <= 180; y += 30)
+    for (int x = 150; x <= 250; x += 50) pts.emplace_back(x, y);
+  const cv::Point2f step(1.3f, -0.7f);
+  tracker.pushFrame(a);
+  std::vector<cv::Point2f> cur = pts;
+  for (int f = 1; f <= 4; ++f) {
+    tracker.pushFrame(shifted(a, step * static_cast<float>(f)));
+    TrackResult r;
+    tracker.track(cur, r);
+    EXPECT_EQ(r.goodCount, static_cast<int>(pts.size())) << "frame " << f;
+    cur = r.positions;
+  }
+  for (size_t i = 0; i < pts.size(); ++i) {
+    EXPECT_NEAR(cur[i].x, pts[i].x + 4 * step.x, 0.1);
+    EXPECT_NEAR(cur[i].y, pts[i].y + 4 * step.y, 0.1);
+  }
+  // A point far from the box sees a flat band image: LK cannot track it.
+  TrackResult far;
+  tracker.pushFrame(shifted(a, step * 5.f));
+  tracker.track({{15.f, 15.f}, cur[0]}, far);
+  EXPECT_FALSE(far.good[0]);
+  EXPECT_TRUE(far.good[1]);
 }
 
 TEST(NodeTracker, NothingToTrackBeforeTwoFrames) {
@@ -270,7 +343,8 @@ TEST(KeyAnchor, RemovesAccumulatedDrift) {
     };
     std::vector<cv::Point2f> refined = pos;
     // One round per frame in the engine; each is referenced to the key frame, so they converge.
-    for (int round = 0; round < 4; ++round) EXPECT_GT(anchor.refine(cur, refined), 40);
+    // 40 probes: 12 interior nodes and the 28 triangles with an outline node; nearly all measure.
+    for (int round = 0; round < 4; ++round) EXPECT_GE(anchor.refine(cur, refined), 36);
     EXPECT_LT(meanError(refined), 0.35 * meanError(pos)) << "level " << level;
   }
 }
