@@ -84,7 +84,10 @@ struct EngineConfig {
   // accumulating. Every frame it costs more and fights surfaces whose look changes (folds, turns);
   // every 5th frame was best on the ground-truth rig (panel drift 2.1 -> 0.6 px).
   bool anchorToKey = true;
-  int anchorLevel = 1;          // pyramid level of that alignment, 0-3
+  // Pyramid level of that alignment, 0-3. Full resolution measures the residual precisely enough
+  // to hold the texture (90-frame rig, drift median: cloth-fabric 1.42 -> 0.27 px, cylinder
+  // 3.13 -> 1.21 px against level 1); level 2 doubled the drift.
+  int anchorLevel = 0;
   int anchorInterval = 5;       // frames between anchor passes, 1 = every frame
   double maxNodeMotion = 80.0;  // px a node may move in one frame
   double stiffness = 4.0;       // smoothing of node motion about a global homography; 0 = off

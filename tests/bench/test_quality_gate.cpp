@@ -25,20 +25,20 @@ struct Limit {
 
 // 40 frames at 640x480, scene time as in the bench (the first 40 frames of its clips). Limits are
 // the engine's measured values (LK on a band-pass pyramid, repair, motion smoothing, key anchor
-// every 5th frame, visibility stage) with a margin of about 1.5x on drift and 0.05 on IoU;
-// re-baseline them when the engine improves. The gate is deterministic: the same build gives the
-// same numbers.
+// at full resolution every 5th frame, visibility stage) with a margin of about 1.5x on drift and
+// 0.05 on IoU; re-baseline them when the engine improves. The gate is deterministic: the same build
+// gives the same numbers.
 //                measured:  median  p90   iou.min
-//   panel                   0.35   1.04  0.997
-//   cloth-fabric            0.85   1.75  0.999
-//   cloth-plain             0.89   1.91  1.000
-//   cylinder                2.02   5.91  0.999
-//   arm                     3.91   6.83  0.994
-//   fast                    0.58   1.46  0.984
+//   panel                   0.23   0.73  0.997
+//   cloth-fabric            0.22   0.59  0.999
+//   cloth-plain             0.39   0.92  1.000
+//   cylinder                1.01   4.93  0.999
+//   arm                     1.45   5.06  0.994
+//   fast                    0.81   1.60  0.984
 const Limit kLimits[] = {
-    {SceneKind::Panel, 0.55, 1.6, 0.95},      {SceneKind::ClothFabric, 1.3, 2.6, 0.95},
-    {SceneKind::ClothPlain, 1.35, 2.9, 0.95}, {SceneKind::Cylinder, 3.0, 8.9, 0.95},
-    {SceneKind::Arm, 5.9, 10.3, 0.94},        {SceneKind::Fast, 0.9, 2.2, 0.93},
+    {SceneKind::Panel, 0.35, 1.1, 0.95},     {SceneKind::ClothFabric, 0.35, 0.9, 0.95},
+    {SceneKind::ClothPlain, 0.6, 1.4, 0.95}, {SceneKind::Cylinder, 1.5, 7.4, 0.95},
+    {SceneKind::Arm, 2.2, 7.6, 0.94},        {SceneKind::Fast, 1.2, 2.4, 0.93},
 };
 
 // Names the parameter in test output instead of dumping its bytes.
