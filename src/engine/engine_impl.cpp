@@ -417,10 +417,18 @@ void EngineImpl::anchorNodes(const cv::Mat1b& luma, std::vector<cv::Point2f>& po
   const std::vector<cv::Point2f> before = positions;
   anchor_.refine(luma, positions);
   // A correction that folds a triangle is not trusted: its nodes keep the repaired position.
-  for (size_t t = 0; t < mesh_.triangles.size(); ++t) {
-    const cv::Vec3i& tri = mesh_.triangles[t];
-    if (Mesh::signedArea(positions, tri) > 0.1 * keyAreas_[t]) continue;
-    for (int k = 0; k < 3; ++k) positions[tri[k]] = before[tri[k]];
+  // Putting them back can fold a neighbour whose other nodes moved, so repeat until none folds
+  // (at worst every node is back where the stabiliser left it, which folded nothing).
+  for (bool undone = true; undone;) {
+    undone = false;
+    for (size_t t = 0; t < mesh_.triangles.size(); ++t) {
+      const cv::Vec3i& tri = mesh_.triangles[t];
+      if (Mesh::signedArea(positions, tri) > 0.1 * keyAreas_[t]) continue;
+      for (int k = 0; k < 3; ++k) {
+        undone = undone || positions[tri[k]] != before[tri[k]];
+        positions[tri[k]] = before[tri[k]];
+      }
+    }
   }
 }
 
