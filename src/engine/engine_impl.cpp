@@ -263,7 +263,6 @@ void EngineImpl::initialise(FrameView& frame, FrameStats& stats, const cv::Mat1b
   anchor_.setKey(luma, region, mesh_.positions, mesh_.onBoundary, mesh_.triangles);
   meshChanged();
   stabilizer_.setStiffness(config_.stiffness);
-  visibility_.setOptions(visibilityOptions(config_));
   if (config_.visibility) {
     const Status learnt = visibility_.learn(frame, region);
     if (!learnt)

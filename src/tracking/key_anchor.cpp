@@ -6,6 +6,8 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
+#include "tracking/band_pass.hpp"
+
 namespace retexture {
 namespace {
 
@@ -58,8 +60,7 @@ bool KeyAnchor::solve(int n, Eigen::VectorXd& cx, Eigen::VectorXd& cy) {
 cv::Mat1b KeyAnchor::highPass(const cv::Mat1b& luma) const {
   cv::Mat1b blur, out;
   cv::GaussianBlur(luma, blur, cv::Size(0, 0), options_.highPassSigma);
-  // Gain 3 spreads low-contrast weave over more levels before the 8-bit LK sees it.
-  cv::addWeighted(luma, 3.0, blur, -3.0, 128.0, out);
+  subtractLowPass(luma, blur, out);
   return out;
 }
 

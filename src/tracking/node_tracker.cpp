@@ -6,11 +6,10 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
+#include "tracking/band_pass.hpp"
+
 namespace retexture {
 namespace {
-
-// Gain of the band-pass images: low-contrast weave spreads over more of LK's 8 bits.
-constexpr double kBandGain = 3.0;
 
 // Whether a level's low-pass can be blurred one pyramid level down (pyrDown has variance 1 px^2)
 // and brought back with pyrUp: 4x fewer pixels to blur. Only when the blur left to do there is
@@ -41,7 +40,7 @@ void NodeTracker::bandPass(int level, bool below, const cv::Rect& box, cv::Mat1b
     low_ = low_(cv::Rect(box.tl() - 2 * lower.tl(), box.size()));
   }
   cv::Mat1b out = band(box);
-  cv::addWeighted(image(box), kBandGain, low_, -kBandGain, 128.0, out);
+  subtractLowPass(image(box), low_, out);
 }
 
 void NodeTracker::pushFrame(const cv::Mat1b& luma) {

@@ -370,7 +370,6 @@ Status BandGraph::solve(const Trimap& trimap, const cv::Mat3b& colour, cv::Point
       s.reuses = reuse ? s.reuses + 1 : 0;
 
       if (!reuse) s.rebuildDomain(std::max(margin, 0));
-      if (!reuse) s.colour.clear();  // nodes changed: nothing to hold
       s.classify(reuse ? hysteresis_ : 0);
       if (reuse) {
         report.marked = s.update(costs);

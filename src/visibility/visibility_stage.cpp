@@ -27,8 +27,7 @@ VisibilityStage::VisibilityStage(const VisibilityOptions& options)
 
 void VisibilityStage::setOptions(const VisibilityOptions& options) {
   options_ = options;
-  cut_.setOptions(cutOptions(options));
-  if (ready_) ready_ = static_cast<bool>(cut_.setModel(model_));
+  cut_.setOptions(cutOptions(options));  // re-tabulates the costs of a learnt model
 }
 
 Status VisibilityStage::learn(const FrameView& keyFrame, const cv::Mat1b& region) {
