@@ -33,6 +33,30 @@ int sign(int v) {
 
 constexpr int kMaxReuses = 240;
 
+// n-link capacity of two colours from the tabulated contrast term.
+struct SmoothTable {
+  explicit SmoothTable(const CutCosts& c)
+      : orthogonal(c.orthogonal.data()),
+        diagonal(c.diagonal.data()),
+        last(static_cast<int>(std::min(c.orthogonal.size(), c.diagonal.size())) - 1),
+        scale(c.smoothIndexScale) {}
+  int operator()(const cv::Vec3b& a, const cv::Vec3b& b, bool diag) const {
+    const int d0 = a[0] - b[0], d1 = a[1] - b[1], d2 = a[2] - b[2];
+    const int k = std::min(static_cast<int>((d0 * d0 + d1 * d1 + d2 * d2) * scale), last);
+    return (diag ? diagonal : orthogonal)[k];
+  }
+  const int* orthogonal;
+  const int* diagonal;
+  int last;
+  float scale;
+};
+
+// A fixed cell next to a node that is not a node itself: its n-link folds into the t-link.
+struct Fold {
+  cv::Point cell;
+  bool diagonal;
+};
+
 }  // namespace
 
 struct BandGraph::State {
@@ -42,9 +66,11 @@ struct BandGraph::State {
 
   bool built = false;
 
-  cv::Mat1i index;                // label coordinates: node, or -1 (cleared node by node)
-  std::vector<cv::Point> pixel;   // per node, label coordinates
-  std::vector<int> incident;      // 8 per node: edge in direction d, or -1
+  cv::Mat1i index;               // label coordinates: node, or -1 (cleared node by node)
+  std::vector<cv::Point> pixel;  // per node, label coordinates
+  std::vector<int> incident;     // 8 per node: edge in direction d, or -1
+  std::vector<Fold> folds;       // by node: foldBegin[n] .. foldBegin[n + 1]
+  std::vector<int> foldBegin;
   std::vector<cv::Vec2i> ends;    // per edge: owner (forward) node, other node
   std::vector<uint8_t> diagonal;  // per edge
   std::vector<int> edgeCap;       // per edge: capacity in the graph, both directions
@@ -53,9 +79,10 @@ struct BandGraph::State {
   const Trimap* trimap = nullptr;
   const cv::Mat3b* image = nullptr;
   cv::Point imageOffset;  // image pixel of label cell (0, 0)'s top-left
+  bool direct = false;    // scale 1 and the image covers every cell: no clamping
   std::vector<uint8_t> status, mark, reach;
   std::vector<cv::Vec3b> colour;
-  std::vector<int> residual, flowShift, queue, frontier, next;
+  std::vector<int> residual, flowShift, queue;
 
   size_t nodes() const { return pixel.size(); }
   FlowGraph::arc_id arc(int e, int from) const {
@@ -68,11 +95,19 @@ struct BandGraph::State {
 
   void rebuildDomain(int margin);
   bool fits() const;
-  cv::Vec3b cellColour(cv::Point cell) const;
+  cv::Vec3b cellColour(cv::Point cell) const {
+    if (direct) return image->ptr<cv::Vec3b>(imageOffset.y + cell.y)[imageOffset.x + cell.x];
+    return clampedColour(cell);
+  }
+  cv::Vec3b clampedColour(cv::Point cell) const;
   void classify(int hysteresis);  // status and colour of every node
-  int smooth(const cv::Vec3b& a, const cv::Vec3b& b, bool diagonal, const CutCosts& costs) const;
-  int edgeCapacity(int e, const CutCosts& costs) const;
-  int tlink(int node, const CutCosts& costs) const;
+  int edgeCapacity(int e, const SmoothTable& smooth) const {
+    const int i = ends[e][0], j = ends[e][1];
+    // Between two fixed cells the edge cannot change the cut: leave it empty.
+    if (status[i] != Trimap::kUnknown && status[j] != Trimap::kUnknown) return 0;
+    return smooth(colour[i], colour[j], diagonal[e]);
+  }
+  int tlink(int node, const SmoothTable& smooth, const CutCosts& costs) const;
   void build(const CutCosts& costs);
   int update(const CutCosts& costs);  // returns the marked node count
   void label();
@@ -80,46 +115,75 @@ struct BandGraph::State {
 
 void BandGraph::State::rebuildDomain(int margin) {
   built = false;
-  for (const cv::Point& p : pixel) index(p) = -1;
-  const cv::Size size = trimap->labels.size();
-  if (index.rows < size.height || index.cols < size.width) {
-    index.create(std::max(index.rows, size.height), std::max(index.cols, size.width));
+  const int cols = trimap->labels.cols, rows = trimap->labels.rows;
+  if (index.rows < rows || index.cols < cols) {
+    index.create(std::max(index.rows, rows), std::max(index.cols, cols));
     index.setTo(-1);
+  } else {
+    for (const cv::Point& p : pixel) index(p) = -1;
   }
+  int* const idx = index.ptr<int>(0);
+  const ptrdiff_t stride = static_cast<ptrdiff_t>(index.step1());
+  const ptrdiff_t offset[8] = {1,  stride - 1, stride,  stride + 1,
+                               -1, 1 - stride, -stride, -stride - 1};
+  // Which of the 8 neighbours of cell p lie inside the labels.
+  auto within = [&](cv::Point p, bool(&ok)[8]) {
+    const bool l = p.x > 0, r = p.x + 1 < cols, u = p.y > 0, b = p.y + 1 < rows;
+    ok[0] = r, ok[1] = b && l, ok[2] = b, ok[3] = b && r;
+    ok[4] = l, ok[5] = u && r, ok[6] = u, ok[7] = u && l;
+  };
   pixel.clear();
+  for (const cv::Point& p : trimap->unknown) {  // T_U cells are inside and distinct
+    idx[p.y * stride + p.x] = static_cast<int>(pixel.size());
+    pixel.push_back(p);
+  }
+  // `margin` rings of slack: ring k is the node range added by pass k.
+  for (size_t ring = 0, begin = 0; ring < static_cast<size_t>(margin); ++ring) {
+    const size_t end = pixel.size();
+    for (size_t n = begin; n < end; ++n) {
+      const cv::Point p = pixel[n];  // a copy: push_back may reallocate
+      int* const c = idx + p.y * stride + p.x;
+      bool ok[8];
+      within(p, ok);
+      for (int d = 0; d < 8; ++d) {
+        if (!ok[d] || c[offset[d]] >= 0) continue;
+        c[offset[d]] = static_cast<int>(pixel.size());
+        pixel.emplace_back(p.x + kDx[d], p.y + kDy[d]);
+      }
+    }
+    begin = end;
+  }
+  const int n = static_cast<int>(pixel.size());
+  incident.assign(8 * static_cast<size_t>(n), -1);
   ends.clear();
   diagonal.clear();
-  next.clear();
-  auto add = [&](cv::Point p) {
-    if (!inside(p) || index(p) >= 0) return;
-    index(p) = static_cast<int>(pixel.size());
-    next.push_back(index(p));
-    pixel.push_back(p);
-  };
-  // T_U, then `margin` rings of slack.
-  for (const cv::Point& p : trimap->unknown) add(p);
-  for (int ring = 0; ring < margin; ++ring) {
-    frontier.swap(next);
-    next.clear();
-    for (int n : frontier) {
-      for (int d = 0; d < 8; ++d) add(pixel[n] + cv::Point(kDx[d], kDy[d]));
+  folds.clear();
+  foldBegin.resize(n + 1);
+  ends.reserve(4 * static_cast<size_t>(n));
+  diagonal.reserve(4 * static_cast<size_t>(n));
+  folds.reserve(2 * static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const cv::Point p = pixel[i];
+    const int* const c = idx + p.y * stride + p.x;
+    bool ok[8];
+    within(p, ok);
+    foldBegin[i] = static_cast<int>(folds.size());
+    int* const own = &incident[8 * static_cast<size_t>(i)];
+    for (int d = 0; d < 8; ++d) {
+      if (!ok[d]) continue;
+      const int m = c[offset[d]];
+      if (m < 0) {
+        folds.push_back({cv::Point(p.x + kDx[d], p.y + kDy[d]), kDiagonal[d]});
+      } else if (d < 4) {
+        const int e = static_cast<int>(ends.size());
+        ends.emplace_back(i, m);
+        diagonal.push_back(kDiagonal[d]);
+        own[d] = e;
+        incident[8 * static_cast<size_t>(m) + d + 4] = e;
+      }
     }
   }
-  incident.assign(pixel.size() * 8, -1);
-  for (int n = 0; n < static_cast<int>(pixel.size()); ++n) {
-    const cv::Point p = pixel[n];
-    for (int d = 0; d < 4; ++d) {
-      const cv::Point q(p.x + kDx[d], p.y + kDy[d]);
-      if (!inside(q)) continue;
-      const int m = index(q);
-      if (m < 0) continue;
-      const int e = static_cast<int>(ends.size());
-      ends.emplace_back(n, m);
-      diagonal.push_back(kDiagonal[d]);
-      incident[8 * n + d] = e;
-      incident[8 * m + d + 4] = e;
-    }
-  }
+  foldBegin[n] = static_cast<int>(folds.size());
 }
 
 bool BandGraph::State::fits() const {
@@ -147,7 +211,7 @@ cv::Vec3b blockMean(const cv::Mat3b& image, int x0, int y0) {
 
 }  // namespace
 
-cv::Vec3b BandGraph::State::cellColour(cv::Point cell) const {
+cv::Vec3b BandGraph::State::clampedColour(cv::Point cell) const {
   const int s = trimap->scale;
   // Clamped: a cell outside the colour image is a fixed one and only its position matters.
   const int x0 = std::clamp(imageOffset.x + s * cell.x, 0, image->cols - 1);
@@ -174,14 +238,6 @@ cv::Vec3b BandGraph::State::cellColour(cv::Point cell) const {
                    static_cast<uint8_t>((r + half) / count));
 }
 
-int BandGraph::State::smooth(const cv::Vec3b& a, const cv::Vec3b& b, bool diag,
-                             const CutCosts& costs) const {
-  const int d0 = a[0] - b[0], d1 = a[1] - b[1], d2 = a[2] - b[2];
-  const std::vector<int>& table = diag ? costs.diagonal : costs.orthogonal;
-  const int k = static_cast<int>((d0 * d0 + d1 * d1 + d2 * d2) * costs.smoothIndexScale);
-  return table[std::min(k, static_cast<int>(table.size()) - 1)];
-}
-
 void BandGraph::State::classify(int hysteresis) {
   const size_t n = nodes();
   const cv::Mat1b& labels = trimap->labels;
@@ -199,26 +255,16 @@ void BandGraph::State::classify(int hysteresis) {
   }
 }
 
-int BandGraph::State::edgeCapacity(int e, const CutCosts& costs) const {
-  const int i = ends[e][0], j = ends[e][1];
-  // Between two fixed cells the edge cannot change the cut: leave it empty.
-  if (status[i] != Trimap::kUnknown && status[j] != Trimap::kUnknown) return 0;
-  return smooth(colour[i], colour[j], diagonal[e], costs);
-}
-
-int BandGraph::State::tlink(int node, const CutCosts& costs) const {
+int BandGraph::State::tlink(int node, const SmoothTable& smooth, const CutCosts& costs) const {
   switch (status[node]) {
     case Trimap::kUnknown: {
       int tr = trimap->scale * costs.data[ColorModel::binOf(colour[node].val)];
       // n-links to fixed cells that are not nodes: to the source (T_F) or the sink (T_B).
-      const cv::Point p = pixel[node];
-      for (int d = 0; d < 8; ++d) {
-        if (incident[8 * node + d] >= 0) continue;
-        const cv::Point q(p.x + kDx[d], p.y + kDy[d]);
-        if (!inside(q)) continue;
-        const uint8_t l = trimap->labels(q);
+      for (int f = foldBegin[node]; f < foldBegin[node + 1]; ++f) {
+        const Fold& x = folds[f];
+        const uint8_t l = trimap->labels(x.cell);
         if (l == Trimap::kUnknown) continue;  // cannot happen: T_U cells are nodes
-        const int w = smooth(colour[node], cellColour(q), kDiagonal[d], costs);
+        const int w = smooth(colour[node], cellColour(x.cell), x.diagonal);
         tr += l == Trimap::kForeground ? w : -w;
       }
       return tr;
@@ -244,14 +290,15 @@ void BandGraph::State::build(const CutCosts& costs) {
   }
 
   graph->add_node(n);
+  const SmoothTable smooth(costs);
   edgeCap.resize(m);
   for (int e = 0; e < m; ++e) {
-    edgeCap[e] = edgeCapacity(e, costs);
+    edgeCap[e] = edgeCapacity(e, smooth);
     graph->add_edge(ends[e][0], ends[e][1], edgeCap[e], edgeCap[e]);
   }
   nodeTr.resize(n);
   for (int i = 0; i < n; ++i) {
-    nodeTr[i] = tlink(i, costs);
+    nodeTr[i] = tlink(i, smooth, costs);
     graph->add_tweights(i, std::max(nodeTr[i], 0), std::max(-nodeTr[i], 0));
   }
   graph->maxflow(false);
@@ -265,9 +312,10 @@ int BandGraph::State::update(const CutCosts& costs) {
   flowShift.assign(n, 0);
   mark.assign(n, 0);
   for (int i = 0; i < n; ++i) residual[i] = g.get_trcap(i);
+  const SmoothTable smooth(costs);
   const FlowGraph::arc_id base = g.get_first_arc();
   for (int e = 0; e < m; ++e) {
-    const int cap = edgeCapacity(e, costs);
+    const int cap = edgeCapacity(e, smooth);
     if (cap == edgeCap[e]) continue;
     const FlowGraph::arc_id forward = base + 2 * e, backward = forward + 1;
     const int rf = g.get_rcap(forward), rb = g.get_rcap(backward);
@@ -286,7 +334,7 @@ int BandGraph::State::update(const CutCosts& costs) {
   }
   int marked = 0;
   for (int i = 0; i < n; ++i) {
-    const int tr = tlink(i, costs);
+    const int tr = tlink(i, smooth, costs);
     const int delta = tr - nodeTr[i] + flowShift[i];
     nodeTr[i] = tr;
     if (delta != 0) g.set_trcap(i, residual[i] + delta);
@@ -361,6 +409,9 @@ Status BandGraph::solve(const Trimap& trimap, const cv::Mat3b& colour, cv::Point
     s.trimap = &trimap;
     s.image = &colour;
     s.imageOffset = trimap.box.tl() - colourOrigin;
+    s.direct = trimap.scale == 1 && s.imageOffset.x >= 0 && s.imageOffset.y >= 0 &&
+               s.imageOffset.x + trimap.labels.cols <= colour.cols &&
+               s.imageOffset.y + trimap.labels.rows <= colour.rows;
     report.bandPixels = trimap.unknownPixels;
     cv::compare(trimap.labels, Trimap::kForeground, foreground, cv::CMP_EQ);
     if (trimap.unknownPixels > 0) {
