@@ -68,7 +68,7 @@ struct BandGraph::State {
 
   cv::Mat1i index;               // label coordinates: node, or -1 (cleared node by node)
   std::vector<cv::Point> pixel;  // per node, label coordinates
-  std::vector<int> incident;     // 8 per node: edge in direction d, or -1
+  std::vector<int> edgeBegin;    // by node: the edges it owns, edgeBegin[n] .. edgeBegin[n + 1]
   std::vector<Fold> folds;       // by node: foldBegin[n] .. foldBegin[n + 1]
   std::vector<int> foldBegin;
   std::vector<cv::Vec2i> ends;    // per edge: owner (forward) node, other node
@@ -88,7 +88,6 @@ struct BandGraph::State {
   FlowGraph::arc_id arc(int e, int from) const {
     return graph->get_first_arc() + 2 * e + (ends[e][0] == from ? 0 : 1);
   }
-  int other(int e, int node) const { return ends[e][0] == node ? ends[e][1] : ends[e][0]; }
   bool inside(cv::Point p) const {
     return p.x >= 0 && p.y >= 0 && p.x < trimap->labels.cols && p.y < trimap->labels.rows;
   }
@@ -111,6 +110,24 @@ struct BandGraph::State {
   void build(const CutCosts& costs);
   int update(const CutCosts& costs);  // returns the marked node count
   void label();
+  // Calls f(e, m) for every edge e of node i, m its other end: i's own edges, then those of the
+  // nodes before it (found through the index, which holds until the next rebuild).
+  template <class F>
+  void forEachEdge(int i, F&& f) const {
+    for (int e = edgeBegin[i]; e < edgeBegin[i + 1]; ++e) f(e, ends[e][1]);
+    const cv::Point p = pixel[i];
+    for (int d = 4; d < 8; ++d) {
+      const cv::Point q(p.x + kDx[d], p.y + kDy[d]);
+      if (!inside(q) || index(q) < 0) continue;
+      const int m = index(q);
+      for (int e = edgeBegin[m]; e < edgeBegin[m + 1]; ++e) {
+        if (ends[e][1] == i) {
+          f(e, m);
+          break;
+        }
+      }
+    }
+  }
 };
 
 void BandGraph::State::rebuildDomain(int margin) {
@@ -154,11 +171,11 @@ void BandGraph::State::rebuildDomain(int margin) {
     begin = end;
   }
   const int n = static_cast<int>(pixel.size());
-  incident.assign(8 * static_cast<size_t>(n), -1);
   ends.clear();
   diagonal.clear();
   folds.clear();
   foldBegin.resize(n + 1);
+  edgeBegin.resize(n + 1);
   ends.reserve(4 * static_cast<size_t>(n));
   diagonal.reserve(4 * static_cast<size_t>(n));
   folds.reserve(2 * static_cast<size_t>(n));
@@ -168,22 +185,20 @@ void BandGraph::State::rebuildDomain(int margin) {
     bool ok[8];
     within(p, ok);
     foldBegin[i] = static_cast<int>(folds.size());
-    int* const own = &incident[8 * static_cast<size_t>(i)];
+    edgeBegin[i] = static_cast<int>(ends.size());
     for (int d = 0; d < 8; ++d) {
       if (!ok[d]) continue;
       const int m = c[offset[d]];
       if (m < 0) {
         folds.push_back({cv::Point(p.x + kDx[d], p.y + kDy[d]), kDiagonal[d]});
       } else if (d < 4) {
-        const int e = static_cast<int>(ends.size());
         ends.emplace_back(i, m);
         diagonal.push_back(kDiagonal[d]);
-        own[d] = e;
-        incident[8 * static_cast<size_t>(m) + d + 4] = e;
       }
     }
   }
   foldBegin[n] = static_cast<int>(folds.size());
+  edgeBegin[n] = static_cast<int>(ends.size());
 }
 
 bool BandGraph::State::fits() const {
@@ -363,11 +378,9 @@ void BandGraph::State::label() {
   for (int i = 0; i < n; ++i) {
     if (!free(i)) continue;
     bool seeded = g.get_trcap(i) > 0;
-    for (int d = 0; d < 8 && !seeded; ++d) {
-      const int e = incident[8 * i + d];
-      if (e < 0) continue;
-      const int w = other(e, i);
-      seeded = reach[w] && g.get_rcap(arc(e, w)) > 0;
+    if (!seeded) {
+      forEachEdge(
+          i, [&](int e, int w) { seeded = seeded || (reach[w] && g.get_rcap(arc(e, w)) > 0); });
     }
     if (seeded) {
       reach[i] = 2;
@@ -376,15 +389,12 @@ void BandGraph::State::label() {
   }
   for (size_t head = 0; head < queue.size(); ++head) {
     const int x = queue[head];
-    for (int d = 0; d < 8; ++d) {
-      const int e = incident[8 * x + d];
-      if (e < 0) continue;
-      const int y = other(e, x);
+    forEachEdge(x, [&](int e, int y) {
       if (free(y) && g.get_rcap(arc(e, x)) > 0) {
         reach[y] = 2;
         queue.push_back(y);
       }
-    }
+    });
   }
 }
 
