@@ -32,6 +32,8 @@ int sign(int v) {
 }
 
 constexpr int kMaxReuses = 240;
+// A band with at most this many cells (+ 2 %) outside the last graph counts as still.
+constexpr int kStillCells = 4;
 
 // n-link capacity of two colours from the tabulated contrast term.
 struct SmoothTable {
@@ -80,9 +82,11 @@ struct BandGraph::State {
   const cv::Mat3b* image = nullptr;
   cv::Point imageOffset;  // image pixel of label cell (0, 0)'s top-left
   bool direct = false;    // scale 1 and the image covers every cell: no clamping
-  std::vector<uint8_t> status, mark, reach;
+  std::vector<uint8_t> status, mark, reach, dirty;
+  std::vector<uint8_t> foldLabel;  // per fold, as the t-links were last computed
+  std::vector<cv::Vec3b> foldColour;
   std::vector<cv::Vec3b> colour;
-  std::vector<int> residual, flowShift, queue;
+  std::vector<int> flowShift, queue;
 
   size_t nodes() const { return pixel.size(); }
   FlowGraph::arc_id arc(int e, int from) const {
@@ -93,13 +97,13 @@ struct BandGraph::State {
   }
 
   void rebuildDomain(int margin);
-  bool fits() const;
+  int outside() const;  // T_U cells that are not nodes of the last rebuild
   cv::Vec3b cellColour(cv::Point cell) const {
     if (direct) return image->ptr<cv::Vec3b>(imageOffset.y + cell.y)[imageOffset.x + cell.x];
     return clampedColour(cell);
   }
   cv::Vec3b clampedColour(cv::Point cell) const;
-  void classify(int hysteresis);  // status and colour of every node
+  void classify(int hysteresis, bool reuse);  // status and colour of every node and fold
   int edgeCapacity(int e, const SmoothTable& smooth) const {
     const int i = ends[e][0], j = ends[e][1];
     // Between two fixed cells the edge cannot change the cut: leave it empty.
@@ -201,11 +205,11 @@ void BandGraph::State::rebuildDomain(int margin) {
   edgeBegin[n] = static_cast<int>(ends.size());
 }
 
-bool BandGraph::State::fits() const {
-  for (const cv::Point& p : trimap->unknown) {
-    if (p.x >= index.cols || p.y >= index.rows || index(p) < 0) return false;
-  }
-  return true;
+int BandGraph::State::outside() const {
+  int count = 0;
+  for (const cv::Point& p : trimap->unknown)
+    count += p.x >= index.cols || p.y >= index.rows || index(p) < 0;
+  return count;
 }
 
 namespace {
@@ -253,20 +257,30 @@ cv::Vec3b BandGraph::State::clampedColour(cv::Point cell) const {
                    static_cast<uint8_t>((r + half) / count));
 }
 
-void BandGraph::State::classify(int hysteresis) {
+void BandGraph::State::classify(int hysteresis, bool reuse) {
   const size_t n = nodes();
   const cv::Mat1b& labels = trimap->labels;
-  const bool hold = hysteresis > 0 && colour.size() == n;
+  const int h = reuse ? hysteresis : 0;
+  auto differs = [h](const cv::Vec3b& a, const cv::Vec3b& b) {
+    return std::abs(a[0] - b[0]) > h || std::abs(a[1] - b[1]) > h || std::abs(a[2] - b[2]) > h;
+  };
   status.resize(n);
   colour.resize(n);
+  foldLabel.resize(folds.size());
+  foldColour.resize(folds.size());
+  dirty.assign(n, reuse ? 0 : 1);
+  // On reuse, remember which nodes changed: only their edges and t-links need new capacities.
   for (size_t i = 0; i < n; ++i) {
-    const cv::Point p = pixel[i];
-    status[i] = inside(p) ? labels(p) : Trimap::kBackground;
-    const cv::Vec3b c = cellColour(p);
-    if (hold && std::abs(c[0] - colour[i][0]) <= hysteresis &&
-        std::abs(c[1] - colour[i][1]) <= hysteresis && std::abs(c[2] - colour[i][2]) <= hysteresis)
-      continue;
-    colour[i] = c;
+    const uint8_t l = labels(pixel[i]);
+    const cv::Vec3b c = cellColour(pixel[i]);
+    if (!reuse || l != status[i]) status[i] = l, dirty[i] = 1;
+    if (!reuse || differs(c, colour[i])) colour[i] = c, dirty[i] = 1;
+    for (int f = foldBegin[i]; f < foldBegin[i + 1]; ++f) {
+      const uint8_t fl = labels(folds[f].cell);
+      const cv::Vec3b fc = cellColour(folds[f].cell);
+      if (!reuse || fl != foldLabel[f]) foldLabel[f] = fl, dirty[i] = 1;
+      if (!reuse || differs(fc, foldColour[f])) foldColour[f] = fc, dirty[i] = 1;
+    }
   }
 }
 
@@ -276,10 +290,9 @@ int BandGraph::State::tlink(int node, const SmoothTable& smooth, const CutCosts&
       int tr = trimap->scale * costs.data[ColorModel::binOf(colour[node].val)];
       // n-links to fixed cells that are not nodes: to the source (T_F) or the sink (T_B).
       for (int f = foldBegin[node]; f < foldBegin[node + 1]; ++f) {
-        const Fold& x = folds[f];
-        const uint8_t l = trimap->labels(x.cell);
+        const uint8_t l = foldLabel[f];
         if (l == Trimap::kUnknown) continue;  // cannot happen: T_U cells are nodes
-        const int w = smooth(colour[node], cellColour(x.cell), x.diagonal);
+        const int w = smooth(colour[node], foldColour[f], folds[f].diagonal);
         tr += l == Trimap::kForeground ? w : -w;
       }
       return tr;
@@ -323,13 +336,12 @@ void BandGraph::State::build(const CutCosts& costs) {
 int BandGraph::State::update(const CutCosts& costs) {
   FlowGraph& g = *graph;
   const int n = static_cast<int>(nodes()), m = static_cast<int>(ends.size());
-  residual.resize(n);
   flowShift.assign(n, 0);
   mark.assign(n, 0);
-  for (int i = 0; i < n; ++i) residual[i] = g.get_trcap(i);
   const SmoothTable smooth(costs);
   const FlowGraph::arc_id base = g.get_first_arc();
   for (int e = 0; e < m; ++e) {
+    if (!dirty[ends[e][0]] && !dirty[ends[e][1]]) continue;
     const int cap = edgeCapacity(e, smooth);
     if (cap == edgeCap[e]) continue;
     const FlowGraph::arc_id forward = base + 2 * e, backward = forward + 1;
@@ -349,12 +361,14 @@ int BandGraph::State::update(const CutCosts& costs) {
   }
   int marked = 0;
   for (int i = 0; i < n; ++i) {
-    const int tr = tlink(i, smooth, costs);
+    if (!dirty[i] && !mark[i] && flowShift[i] == 0) continue;
+    const int tr = dirty[i] ? tlink(i, smooth, costs) : nodeTr[i];
     const int delta = tr - nodeTr[i] + flowShift[i];
+    const int residual = g.get_trcap(i);
     nodeTr[i] = tr;
-    if (delta != 0) g.set_trcap(i, residual[i] + delta);
+    if (delta != 0) g.set_trcap(i, residual + delta);
     // Only a change of sign (or of zero-ness) can invalidate the search trees (graph.h).
-    if (mark[i] || sign(g.get_trcap(i)) != sign(residual[i])) {
+    if (mark[i] || sign(g.get_trcap(i)) != sign(residual)) {
       g.mark_node(i);
       ++marked;
     }
@@ -427,11 +441,17 @@ Status BandGraph::solve(const Trimap& trimap, const cv::Mat3b& colour, cv::Point
     if (trimap.unknownPixels > 0) {
       // libmaxflow's flow total only grows while the graph is reused; a periodic rebuild keeps it
       // (an int) far from overflow.
-      const bool reuse = s.built && !forceRebuild && s.reuses < kMaxReuses && s.fits();
+      const int moved = s.built ? s.outside() : 0;
+      const bool reuse = s.built && !forceRebuild && s.reuses < kMaxReuses && moved == 0;
       s.reuses = reuse ? s.reuses + 1 : 0;
-
-      if (!reuse) s.rebuildDomain(std::max(margin, 0));
-      s.classify(reuse ? hysteresis_ : 0);
+      if (!reuse) {
+        // Slack only pays while the band holds (nearly) still; for a moving band, or a graph
+        // rebuilt every call anyway, it would only add nodes.
+        const bool still =
+            !forceRebuild && (!s.built || moved <= kStillCells + trimap.unknownPixels / 50);
+        s.rebuildDomain(still ? std::max(margin, 0) : 0);
+      }
+      s.classify(hysteresis_, reuse);
       if (reuse) {
         report.marked = s.update(costs);
       } else {

@@ -40,14 +40,15 @@ class BandGraph {
 
   // trimap: labels and T_U cell list at any scale. colour: 3-channel 8-bit, colour(0, 0) is frame
   // pixel colourOrigin; a cell's colour is the mean of its scale x scale pixels (clipped to the
-  // image). Nodes are the T_U cells and the cells within `margin` of them (8-connected); a node
-  // outside T_U is tied to its terminal by costs.hard, and a T_U node's n-links to fixed cells
-  // outside the graph are folded into its t-links, so T_F / T_B act as hard constraints. When
-  // every T_U cell of this call is a node of the last rebuild (in label coordinates, which move
-  // with the trimap's box), the graph, its flow and its search trees are kept and only
-  // capacities change (Kohli-Torr dynamic cut); otherwise, and after 240 reuses in a row, it is
-  // rebuilt. The data term is weighted by the scale (a cell stands for scale^2 pixels but only
-  // scale px of outline).
+  // image). Nodes are the T_U cells and, while the band holds nearly still (all but a few
+  // cells of it were nodes of the last rebuild), the cells within `margin` of them (8-connected);
+  // a node outside T_U is tied to its terminal by costs.hard, and a T_U node's n-links to fixed
+  // cells outside the graph are folded into its t-links, so T_F / T_B act as hard constraints.
+  // When every T_U cell of this call is a node of the last rebuild (in label coordinates, which
+  // move with the trimap's box), the graph, its flow and its search trees are kept and only the
+  // capacities of cells whose label or colour changed are updated (Kohli-Torr dynamic cut);
+  // otherwise, and after 240 reuses in a row, it is rebuilt. The data term is weighted by the scale
+  // (a cell stands for scale^2 pixels but only scale px of outline).
 
   // foreground: labels-sized, 255 = T_F or T_U labelled foreground. Labels are the nodes
   // reachable from the source in the residual graph, the same for every maximum flow, so reuse
