@@ -57,21 +57,15 @@ bool KeyAnchor::solve(int n, Eigen::VectorXd& cx, Eigen::VectorXd& cy) {
   return true;
 }
 
-cv::Mat1b KeyAnchor::highPass(const cv::Mat1b& luma) const {
-  cv::Mat1b blur, out;
-  cv::GaussianBlur(luma, blur, cv::Size(0, 0), options_.highPassSigma);
-  subtractLowPass(luma, blur, out);
-  return out;
-}
-
 void KeyAnchor::setKey(const cv::Mat1b& keyLuma, const cv::Mat1b& region,
                        const std::vector<cv::Point2f>& keyPositions,
                        const std::vector<uint8_t>& onBoundary,
                        const std::vector<cv::Vec3i>& triangles) {
   const int level = options_.level;
-  keyHighPass_ = highPass(downTo(keyLuma, level));
+  const cv::Mat1b keySmall = downTo(keyLuma, level);
   cv::Mat1b regionSmall;
-  cv::resize(region, regionSmall, keyHighPass_.size(), 0, 0, cv::INTER_AREA);
+  cv::resize(region, regionSmall, keySmall.size(), 0, 0, cv::INTER_AREA);
+  maskedHighPass(keySmall, regionSmall, options_.highPassSigma, keyHighPass_);
   keyIdentity_.box = cv::Rect(cv::Point(), keyHighPass_.size());
   keyIdentity_.uv.create(keyHighPass_.size());
   for (int y = 0; y < keyIdentity_.uv.rows; ++y)
@@ -115,12 +109,17 @@ int KeyAnchor::refine(const cv::Mat1b& currentLuma, std::vector<cv::Point2f>& po
   const cv::Rect box = (cv::Rect(warped_.box.tl() - cv::Point(margin, margin),
                                  warped_.box.br() + cv::Point(margin, margin))) &
                        cv::Rect(cv::Point(), current_.size());
-  currentHighPass_ = highPass(current_(box));
+  // Both images are high-passed over the region where the mesh puts it, so that neither shows
+  // the outline's contrast with the background.
+  const cv::Point o = warped_.box.tl() - box.tl();
+  regionMask_.create(box.size());
+  regionMask_.setTo(0);
+  warped_.coverage.copyTo(regionMask_(cv::Rect(o, warped_.coverage.size())));
+  maskedHighPass(current_(box), regionMask_, options_.highPassSigma, currentHighPass_);
   predicted_ = currentHighPass_.clone();
   cv::Mat1b keyed;
   cv::remap(keyHighPass_, keyed, warped_.uv, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
   // Outside the key region the prediction is the current frame itself: no residual there.
-  const cv::Point o = warped_.box.tl() - box.tl();
   for (int y = 0; y < keyed.rows; ++y) {
     const uint8_t* k = keyed[y];
     const uint8_t* c = warped_.coverage[y];

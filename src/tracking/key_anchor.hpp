@@ -59,7 +59,6 @@ class KeyAnchor {
     double weight = 1.0;
   };
 
-  cv::Mat1b highPass(const cv::Mat1b& luma) const;
   bool solve(int n, Eigen::VectorXd& cx, Eigen::VectorXd& cy);
 
   AnchorOptions options_;
@@ -74,7 +73,7 @@ class KeyAnchor {
   std::vector<std::vector<std::pair<int, int>>> edges_;
   UvWarper warper_;
   UvMap warped_;
-  cv::Mat1b current_, currentHighPass_, predicted_;
+  cv::Mat1b current_, currentHighPass_, predicted_, regionMask_;
   std::vector<cv::Point2f> scaled_, probes_, found_;
   std::vector<Observation> observations_;
   std::vector<Eigen::Triplet<double>> triplets_;

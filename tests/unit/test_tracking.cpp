@@ -9,6 +9,7 @@
 
 #include "mesh/mesh.hpp"
 
+#include "tracking/band_pass.hpp"
 #include "tracking/key_anchor.hpp"
 #include "tracking/mesh_stabilizer.hpp"
 #include "tracking/motion_smoother.hpp"
@@ -301,6 +302,32 @@ TEST(MeshStabilizer, RepairsAFoldedNodeAndLeavesNoFlip) {
   EXPECT_NEAR(r.positions[4].x, 122.f, 1e-3);
   EXPECT_NEAR(r.positions[4].y, 119.f, 1e-3);
   for (size_t t = 0; t < m.tris.size(); ++t) EXPECT_GT(Mesh::signedArea(r.positions, m.tris[t]), 0);
+}
+
+TEST(BandPass, MaskedHighPassLeavesNoOutline) {
+  // A dim, shaded region on a bright background: the plain high-pass rings along the outline,
+  // the masked one keeps only the region's own detail (a small spot) and is flat outside.
+  cv::Mat1b image(80, 80, uint8_t{200}), mask(80, 80, uint8_t{0});
+  cv::rectangle(mask, cv::Rect(20, 20, 40, 40), cv::Scalar(255), cv::FILLED);
+  for (int y = 20; y < 60; ++y)
+    for (int x = 20; x < 60; ++x) image(y, x) = static_cast<uint8_t>(60 + x);
+  image(40, 40) = 140;
+  cv::Mat1b blur, plain, masked;
+  cv::GaussianBlur(image, blur, cv::Size(0, 0), 4.0);
+  subtractLowPass(image, blur, plain);
+  maskedHighPass(image, mask, 4.0, masked);
+  auto ring = [](const cv::Mat1b& m) {
+    int worst = 0;
+    for (int y = 16; y < 64; ++y)
+      for (int x = 16; x < 64; ++x)
+        if (std::abs(x - 40) + std::abs(y - 40) > 4)
+          worst = std::max(worst, std::abs(m(y, x) - 128));
+    return worst;
+  };
+  EXPECT_GT(ring(plain), 60);
+  EXPECT_LT(ring(masked), 8);
+  EXPECT_GT(masked(40, 40), 128 + 60);  // the spot survives
+  EXPECT_EQ(masked(5, 5), 128);
 }
 
 TEST(KeyAnchor, RemovesAccumulatedDrift) {

@@ -1,0 +1,34 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// maskedHighPass: a high-pass of the region only, by normalised convolution.
+#include "tracking/band_pass.hpp"
+
+#include <algorithm>
+#include <opencv2/imgproc.hpp>
+
+namespace retexture {
+
+void maskedHighPass(const cv::Mat1b& image, const cv::Mat1b& mask, double sigma, cv::Mat1b& out) {
+  CV_Assert(image.size() == mask.size());
+  cv::Mat1f weight, weighted, low, norm;
+  mask.convertTo(weight, CV_32F, 1.0 / 255.0);
+  image.convertTo(weighted, CV_32F);
+  weighted = weighted.mul(weight);
+  cv::GaussianBlur(weighted, low, cv::Size(0, 0), sigma);
+  cv::GaussianBlur(weight, norm, cv::Size(0, 0), sigma);
+  out.create(image.size());
+  const float gain = static_cast<float>(kBandPassGain);
+  for (int y = 0; y < image.rows; ++y) {
+    const uint8_t* i = image[y];
+    const float *w = weight[y], *l = low[y], *n = norm[y];
+    uint8_t* o = out[y];
+    for (int x = 0; x < image.cols; ++x) {
+      const float detail = n[x] > 1e-3f ? i[x] - l[x] / n[x] : 0.f;
+      // Within about sigma of the outline the one-sided mean is biased by the shading's slope
+      // (steep at a limb): that detail fades out instead of leaving a dark rim.
+      const float fade = w[x] * std::min(1.f, std::max(0.f, 2.f * n[x] - 1.f));
+      o[x] = cv::saturate_cast<uint8_t>(128.f + fade * gain * detail);
+    }
+  }
+}
+
+}  // namespace retexture
