@@ -113,6 +113,13 @@ void addMethods(metrics::ClipRunner& runner, bool accuracy) {
                                             [](EngineConfig& c) { c.visibilityReuse = false; }));
 }
 
+// What the incremental cut saves where it can reuse its graph: a still subject, reuse vs rebuild.
+void addReuseMethods(metrics::ClipRunner& runner) {
+  runner.add(std::make_unique<EngineMethod>("engine"));
+  runner.add(std::make_unique<EngineMethod>("cut-rebuild",
+                                            [](EngineConfig& c) { c.visibilityReuse = false; }));
+}
+
 int runPalindrome(const Options& o) {
   std::vector<std::string> files;
   for (int i = 0;; ++i) {
@@ -177,12 +184,14 @@ int main(int argc, char** argv) {
   }
   const auto start = std::chrono::steady_clock::now();
   std::vector<BenchRow> rows;
-  struct Res {
+  struct Pass {
     int w, h;
+    bool still;  // the scenes' subject holds still: the webcam case where the cut reuses its graph
   };
-  std::vector<Res> sizes = {{640, 480}};
-  if (o.speed) sizes.insert(sizes.end(), {{1280, 720}, {1920, 1080}});
-  for (const Res& res : sizes) {
+  std::vector<Pass> passes = {{640, 480, false}};
+  if (o.speed) passes.insert(passes.end(), {{1280, 720, false}, {1920, 1080, false}});
+  if (o.speed && o.sceneSpeed != 0.0) passes.push_back({1280, 720, true});
+  for (const Pass& res : passes) {
     const bool accuracy = res.w == 640;
     for (synth::SceneKind kind : o.scenes) {
       synth::SceneConfig c;
@@ -190,22 +199,25 @@ int main(int argc, char** argv) {
       c.width = res.w;
       c.height = res.h;
       c.seed = o.seed;
-      c.speed = o.sceneSpeed;
+      c.speed = res.still ? 0.0 : o.sceneSpeed;
       c.frames = accuracy ? o.frames : o.speedFrames;
       // Speed rows only time the engine: no supersampling needed for them.
       if (!accuracy) c.supersample = 1;
       metrics::ClipRunner runner(c, accuracy);
-      addMethods(runner, accuracy);
+      if (res.still)
+        addReuseMethods(runner);
+      else
+        addMethods(runner, accuracy);
       runner.keepImages(accuracy && o.loop);
-      std::fprintf(stderr, "%s %dx%d, %d frames ...\n", synth::sceneName(kind), res.w, res.h,
-                   c.frames);
+      std::fprintf(stderr, "%s%s %dx%d, %d frames ...\n", synth::sceneName(kind),
+                   res.still ? " (still)" : "", res.w, res.h, c.frames);
       if (Status st = runner.run(); !st) {
         std::fprintf(stderr, "%s: %s\n", synth::sceneName(kind), st.message().c_str());
         return 1;
       }
       for (const metrics::MethodResult& m : runner.results()) {
         BenchRow r;
-        r.scene = synth::sceneName(kind);
+        r.scene = std::string(synth::sceneName(kind)) + (res.still ? "-still" : "");
         r.width = res.w;
         r.height = res.h;
         r.frames = c.frames;

@@ -17,7 +17,7 @@ struct Column {
 
 // Every column, in order; value() fills them for a row ("-" where not applicable).
 const Column kColumns[] = {
-    {"scene", 12},    {"method", 13},  {"res", 9},      {"n", 3},       {"drift.med", 9},
+    {"scene", 18},    {"method", 13},  {"res", 9},      {"n", 3},       {"drift.med", 9},
     {"drift.p90", 9}, {"last.med", 8}, {"last.p90", 8}, {"iou.min", 7}, {"iou.mean", 8},
     {"jitter", 6},    {"meas%", 5},    {"ms.total", 8}, {"pyr", 6},     {"track", 6},
     {"stab", 6},      {"anchor", 6},   {"vis", 6},      {"warp", 6},    {"comp", 6},
