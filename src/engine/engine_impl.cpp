@@ -275,6 +275,7 @@ void EngineImpl::initialise(FrameView& frame, FrameStats& stats, const cv::Mat1b
   tracker_.reset();
   tracker_.pushFrame(luma);
   trackable_ = tracker_.trackable(positions_);
+  tracker_.restrictTo(positions_, mesh_.triangles);
   stats.us.init = since(start);
 
   render(frame, stats, keyMap_);
@@ -292,7 +293,7 @@ void EngineImpl::track(FrameView& frame, FrameStats& stats) {
 
   t = Clock::now();
   TrackResult result;
-  tracker_.track(positions_, result);
+  tracker_.track(positions_, result, &mesh_.triangles);
   stats.us.track = since(t);
   stats.nodes = static_cast<int>(positions_.size());
   stats.trackedNodes = result.goodCount;
@@ -344,6 +345,8 @@ void EngineImpl::track(FrameView& frame, FrameStats& stats) {
     return;
   }
   const bool cut = updateVisibility(frame, stats);
+  // Next frame's templates: the final mesh (edited or not) bounds what they may see.
+  tracker_.restrictTo(positions_, mesh_.triangles);
   for (const cv::Vec3i& tri : mesh_.triangles)
     stats.flippedTriangles += !(Mesh::signedArea(positions_, tri) > 0.0);
   stats.nodes = static_cast<int>(positions_.size());
@@ -393,7 +396,9 @@ void EngineImpl::remapNodes(const std::vector<int>& source) {
       freshIndex.push_back(i);
     }
   }
-  // New nodes: can LK track them at all, judged on this frame as at the key frame.
+  // New nodes: can LK track them at all, judged on this frame as at the key frame, over the new
+  // mesh.
+  tracker_.restrictTo(positions_, mesh_.triangles);
   const std::vector<uint8_t> freshTrackable = tracker_.trackable(fresh);
   for (size_t k = 0; k < freshIndex.size(); ++k) trackable[freshIndex[k]] = freshTrackable[k];
   stable_.swap(stable);

@@ -45,6 +45,7 @@ void NodeTracker::bandPass(int level, bool below, const cv::Rect& box, cv::Mat1b
 
 void NodeTracker::pushFrame(const cv::Mat1b& luma) {
   std::swap(previous_, current_);
+  unrestricted_.clear();
   const cv::Size window(options_.window, options_.window);
   const double sigma = options_.highPassSigma;
   if (sigma <= 0.0) {
@@ -76,7 +77,37 @@ void NodeTracker::pushFrame(const cv::Mat1b& luma) {
   }
 }
 
+void NodeTracker::restrictTo(const std::vector<cv::Point2f>& positions,
+                             const std::vector<cv::Vec3i>& triangles) {
+  if (current_.empty() || positions.empty()) return;
+  const cv::Size size = current_[0].size();
+  region_.create(size);
+  region_.setTo(0);
+  cv::Point corners[3];
+  for (const cv::Vec3i& t : triangles) {
+    // 1/16 px fixed point, as the texture's warp rasterises the same triangles.
+    for (int k = 0; k < 3; ++k)
+      corners[k] = cv::Point(cvRound(positions[t[k]].x * 16.f), cvRound(positions[t[k]].y * 16.f));
+    cv::fillConvexPoly(region_, corners, 3, cv::Scalar(255), cv::LINE_8, 4);
+  }
+  for (size_t level = 0; 2 * level + 1 < current_.size(); ++level) {
+    cv::Mat deriv = current_[2 * level + 1];
+    if (level == 0)
+      regionLevel_ = region_;
+    else
+      cv::resize(region_, regionLevel_, deriv.size(), 0, 0, cv::INTER_AREA);
+    outside_ = regionLevel_ == 0;
+    // The pyramid's derivatives own the level's buffer: writing them changes what LK reads. The
+    // first restriction keeps the originals, so that a later one (a grown mesh) can start over.
+    if (unrestricted_.size() <= level) unrestricted_.push_back(deriv.clone());
+    cv::Mat d = unrestricted_[level].clone();
+    d.setTo(cv::Scalar::all(0), outside_);
+    d.copyTo(deriv);
+  }
+}
+
 void NodeTracker::reset() {
+  unrestricted_.clear();
   previous_.clear();
   current_.clear();
   roi_ = cv::Rect();
@@ -94,7 +125,8 @@ std::vector<uint8_t> NodeTracker::trackable(const std::vector<cv::Point2f>& poin
   return status;
 }
 
-void NodeTracker::track(const std::vector<cv::Point2f>& previous, TrackResult& result) {
+void NodeTracker::track(const std::vector<cv::Point2f>& previous, TrackResult& result,
+                        const std::vector<cv::Vec3i>* triangles) {
   const size_t n = previous.size();
   result.positions = previous;  // also the initial guess
   result.good.assign(n, 0);
@@ -106,6 +138,13 @@ void NodeTracker::track(const std::vector<cv::Point2f>& previous, TrackResult& r
   const cv::TermCriteria criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 20, 0.03);
   cv::calcOpticalFlowPyrLK(previous_, current_, previous, result.positions, statusForward_, errors_,
                            window, options_.levels, criteria, cv::OPTFLOW_USE_INITIAL_FLOW);
+  if (triangles) {
+    // Points LK lost keep their old place, so that their triangles stay where the mesh was.
+    masked_ = result.positions;
+    for (size_t i = 0; i < n; ++i)
+      if (!statusForward_[i]) masked_[i] = previous[i];
+    restrictTo(masked_, *triangles);
+  }
   back_ = previous;
   cv::calcOpticalFlowPyrLK(current_, previous_, result.positions, back_, statusBackward_, errors_,
                            window, options_.levels, criteria, cv::OPTFLOW_USE_INITIAL_FLOW);

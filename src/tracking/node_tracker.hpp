@@ -32,8 +32,20 @@ class NodeTracker {
   void setFbThreshold(double px) { options_.fbThreshold = px; }
   bool canTrack() const { return !previous_.empty() && !current_.empty(); }
 
-  // Tracks points from the previous frame to the current one.
-  void track(const std::vector<cv::Point2f>& previous, TrackResult& result);
+  // Tracks points from the previous frame to the current one. With triangles (a mesh over the
+  // points), the current frame is then restricted to the mesh where LK put it (restrictTo), for
+  // the backward check and for the next frame.
+  void track(const std::vector<cv::Point2f>& previous, TrackResult& result,
+             const std::vector<cv::Vec3i>* triangles = nullptr);
+
+  // The region in the current frame is this mesh: LK templates taken from this frame see nothing
+  // outside it. OpenCV's LK weighs every pixel by the template's gradient, which is zeroed there,
+  // so the background around the region (static, often textured) cannot hold windows on the
+  // outline still while the surface slides past its own silhouette (a turning body's limbs).
+  // The outline's own edge, inside, still shows the region's gross motion at coarse levels.
+  // Each call starts from the pyramid as built, so a grown mesh can be restricted again.
+  void restrictTo(const std::vector<cv::Point2f>& positions,
+                  const std::vector<cv::Vec3i>& triangles);
 
   // Which points LK can track at all in the current frame (enough texture in their window):
   // LK run from the current frame onto itself. Flat areas fail here and are not a sign of loss.
@@ -48,12 +60,13 @@ class NodeTracker {
 
   TrackerOptions options_;
   std::vector<cv::Mat> raw_, one_;  // the plain pyramid; one level of LK's pyramid
-  cv::Mat1b low_, lowBelow_, band_;
+  cv::Mat1b low_, lowBelow_, band_, region_, regionLevel_, outside_;
   cv::Rect roi_;  // where the last tracked nodes are, with a margin; empty = whole frame
   std::vector<cv::Mat> previous_, current_;
+  std::vector<cv::Mat> unrestricted_;  // current_'s derivatives before restrictTo
   std::vector<uint8_t> statusForward_, statusBackward_;
   std::vector<float> errors_;
-  std::vector<cv::Point2f> back_;
+  std::vector<cv::Point2f> back_, masked_;
 };
 
 }  // namespace retexture

@@ -143,6 +143,44 @@ TEST(NodeTracker, BandPassPyramidTracksAcrossFramesInItsBox) {
   EXPECT_TRUE(far.good[1]);
 }
 
+// Frame f of a faint textured square sliding by f * step over a static, strongly textured
+// background; the square's texture moves with it.
+cv::Mat1b slidingSquare(const cv::Rect& square, cv::Point step, int f) {
+  cv::Mat1b frame = texturedImage({320, 240}, 5);
+  cv::Mat1b surface = texturedImage({320, 240}, 6);
+  surface = surface * 0.5 + 64;
+  const cv::Rect at = square + step * f;
+  shifted(surface, cv::Point2f(step * f))(at).copyTo(frame(at));
+  return frame;
+}
+
+TEST(NodeTracker, RestrictedTemplatesFollowTheRegionNotTheBackground) {
+  // The square's corners: three quarters of each window is background that does not move.
+  const cv::Rect square(100, 70, 120, 100);
+  const cv::Point step(2, 1);
+  const std::vector<cv::Point2f> corners = {{100, 70}, {219, 70}, {219, 169}, {100, 169}};
+  const std::vector<cv::Vec3i> triangles = {{0, 1, 2}, {0, 2, 3}};
+  auto run = [&](bool restrict) {
+    NodeTracker tracker({21, 3, 1.0, 4.0});
+    tracker.pushFrame(slidingSquare(square, step, 0));
+    if (restrict) tracker.restrictTo(corners, triangles);
+    std::vector<cv::Point2f> cur = corners;
+    for (int f = 1; f <= 3; ++f) {
+      tracker.pushFrame(slidingSquare(square, step, f));
+      TrackResult r;
+      tracker.track(cur, r, restrict ? &triangles : nullptr);
+      cur = r.positions;
+      if (restrict) tracker.restrictTo(cur, triangles);
+    }
+    double worst = 0.0;
+    for (size_t i = 0; i < corners.size(); ++i)
+      worst = std::max(worst, cv::norm(cur[i] - corners[i] - cv::Point2f(step * 3)));
+    return worst;
+  };
+  EXPECT_GT(run(false), 3.0);  // held back by the background (the truth moved 6.7 px)
+  EXPECT_LT(run(true), 1.0);
+}
+
 TEST(NodeTracker, NothingToTrackBeforeTwoFrames) {
   NodeTracker tracker({21, 3, 1.0});
   tracker.pushFrame(texturedImage({64, 64}, 3));
