@@ -32,13 +32,15 @@ struct Limit {
 //   panel                   0.23   0.73  0.997
 //   cloth-fabric            0.22   0.59  0.999
 //   cloth-plain             0.39   0.92  1.000
-//   cylinder                1.01   4.93  0.999
-//   arm                     1.45   5.06  0.994
-//   fast                    0.81   1.60  0.984
+//   cylinder                0.78   2.69  0.999
+//   arm                     0.70   4.02  0.994
+//   fast                    0.87   1.87  0.982
+// Cylinder and arm re-baselined when the key anchor's high-pass and the LK templates were
+// restricted to the region (they were 1.01 / 4.93 and 1.45 / 5.06; fast was 0.81 / 1.60).
 const Limit kLimits[] = {
     {SceneKind::Panel, 0.35, 1.1, 0.95},     {SceneKind::ClothFabric, 0.35, 0.9, 0.95},
-    {SceneKind::ClothPlain, 0.6, 1.4, 0.95}, {SceneKind::Cylinder, 1.5, 7.4, 0.95},
-    {SceneKind::Arm, 2.2, 7.6, 0.94},        {SceneKind::Fast, 1.2, 2.4, 0.93},
+    {SceneKind::ClothPlain, 0.6, 1.4, 0.95}, {SceneKind::Cylinder, 1.2, 4.0, 0.95},
+    {SceneKind::Arm, 1.1, 6.0, 0.94},        {SceneKind::Fast, 1.2, 2.4, 0.93},
 };
 
 // Names the parameter in test output instead of dumping its bytes.
