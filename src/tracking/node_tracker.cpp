@@ -2,6 +2,7 @@
 // NodeTracker: pyramidal Lucas-Kanade on stored pyramids, with a forward-backward check.
 #include "tracking/node_tracker.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
@@ -48,6 +49,7 @@ void NodeTracker::pushFrame(const cv::Mat1b& luma) {
   unrestricted_.clear();
   const cv::Size window(options_.window, options_.window);
   const double sigma = options_.highPassSigma;
+  box_ = cv::Rect(cv::Point(), luma.size());
   if (sigma <= 0.0) {
     // The pyramid references no caller memory, so the frame buffer may be reused afterwards.
     cv::buildOpticalFlowPyramid(luma.clone(), current_, window, options_.levels, true);
@@ -61,6 +63,7 @@ void NodeTracker::pushFrame(const cv::Mat1b& luma) {
   const cv::Rect frame(cv::Point(), luma.size());
   cv::Rect box = roi_ & frame;
   if (box.area() * 10 >= frame.area() * 9 || box.empty()) box = frame;
+  box_ = box;
   current_.clear();
   for (int level = 0; level <= options_.levels; ++level) {
     const cv::Mat& image = raw_[level];
@@ -80,29 +83,46 @@ void NodeTracker::pushFrame(const cv::Mat1b& luma) {
 void NodeTracker::restrictTo(const std::vector<cv::Point2f>& positions,
                              const std::vector<cv::Vec3i>& triangles) {
   if (current_.empty() || positions.empty()) return;
-  const cv::Size size = current_[0].size();
-  region_.create(size);
+  const int levels = static_cast<int>(current_.size() / 2);
+  const cv::Rect frame(cv::Point(), current_[0].size());
+  // Derivatives are zero already outside the band-passed box but for a 1 px rim: work on that box
+  // with a margin, aligned to the coarsest level so that each level's part is one resize away.
+  const int a = 1 << (levels - 1), m = 2 * a;
+  const int x0 = std::max(0, (box_.x - m) / a * a), y0 = std::max(0, (box_.y - m) / a * a);
+  const int x1 = (box_.br().x + m + a - 1) / a * a, y1 = (box_.br().y + m + a - 1) / a * a;
+  const cv::Rect box = cv::Rect(x0, y0, x1 - x0, y1 - y0) & frame;
+  region_.create(box.size());
   region_.setTo(0);
   cv::Point corners[3];
+  const cv::Point2f origin(box.tl());
   for (const cv::Vec3i& t : triangles) {
     // 1/16 px fixed point, as the texture's warp rasterises the same triangles.
-    for (int k = 0; k < 3; ++k)
-      corners[k] = cv::Point(cvRound(positions[t[k]].x * 16.f), cvRound(positions[t[k]].y * 16.f));
+    for (int k = 0; k < 3; ++k) {
+      const cv::Point2f p = positions[t[k]] - origin;
+      corners[k] = cv::Point(cvRound(p.x * 16.f), cvRound(p.y * 16.f));
+    }
     cv::fillConvexPoly(region_, corners, 3, cv::Scalar(255), cv::LINE_8, 4);
   }
-  for (size_t level = 0; 2 * level + 1 < current_.size(); ++level) {
+  for (int level = 0; level < levels; ++level) {
     cv::Mat deriv = current_[2 * level + 1];
+    const int f = 1 << level;
+    const cv::Rect part =
+        cv::Rect(box.x / f, box.y / f, (box.width + f - 1) / f, (box.height + f - 1) / f) &
+        cv::Rect(cv::Point(), deriv.size());
+    if (part.empty()) continue;
     if (level == 0)
-      regionLevel_ = region_;
+      regionLevel_ = region_(cv::Rect(cv::Point(), part.size()));
     else
-      cv::resize(region_, regionLevel_, deriv.size(), 0, 0, cv::INTER_AREA);
+      cv::resize(region_, regionLevel_, part.size(), 0, 0, cv::INTER_AREA);
     outside_ = regionLevel_ == 0;
-    // The pyramid's derivatives own the level's buffer: writing them changes what LK reads. The
-    // first restriction keeps the originals, so that a later one (a grown mesh) can start over.
-    if (unrestricted_.size() <= level) unrestricted_.push_back(deriv.clone());
-    cv::Mat d = unrestricted_[level].clone();
-    d.setTo(cv::Scalar::all(0), outside_);
-    d.copyTo(deriv);
+    // The pyramid owns these buffers: writing the view changes what LK reads. The first
+    // restriction keeps the originals, so that a later one (a grown mesh) can start over.
+    cv::Mat view = deriv(part);
+    if (unrestricted_.size() <= static_cast<size_t>(level))
+      unrestricted_.push_back(view.clone());
+    else
+      unrestricted_[level].copyTo(view);
+    view.setTo(cv::Scalar::all(0), outside_);
   }
 }
 
