@@ -186,12 +186,9 @@ void BandGraph::State::rebuildDomain(int margin) {
   for (int i = 0; i < n; ++i) {
     const cv::Point p = pixel[i];
     const int* const c = idx + p.y * stride + p.x;
-    bool ok[8];
-    within(p, ok);
     foldBegin[i] = static_cast<int>(folds.size());
     edgeBegin[i] = static_cast<int>(ends.size());
-    for (int d = 0; d < 8; ++d) {
-      if (!ok[d]) continue;
+    auto visit = [&](int d) {
       const int m = c[offset[d]];
       if (m < 0) {
         folds.push_back({cv::Point(p.x + kDx[d], p.y + kDy[d]), kDiagonal[d]});
@@ -199,6 +196,15 @@ void BandGraph::State::rebuildDomain(int margin) {
         ends.emplace_back(i, m);
         diagonal.push_back(kDiagonal[d]);
       }
+    };
+    if (p.x > 0 && p.y > 0 && p.x + 1 < cols && p.y + 1 < rows) {
+#pragma GCC unroll 8
+      for (int d = 0; d < 8; ++d) visit(d);  // most cells: no bounds to check
+    } else {
+      bool ok[8];
+      within(p, ok);
+      for (int d = 0; d < 8; ++d)
+        if (ok[d]) visit(d);
     }
   }
   foldBegin[n] = static_cast<int>(folds.size());
