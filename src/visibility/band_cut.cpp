@@ -21,6 +21,7 @@ Status BandCut::setModel(const ColorModel& model) {
   model_ = model;
   tabulate();
   coarse_.clear();
+  mid_.clear();
   fine_.clear();
   return Status::success();
 }
@@ -28,6 +29,7 @@ Status BandCut::setModel(const ColorModel& model) {
 void BandCut::setOptions(const BandCutOptions& options) {
   options_ = options;
   coarse_.setColourHysteresis(options.colourHysteresis);
+  mid_.setColourHysteresis(options.colourHysteresis);
   fine_.setColourHysteresis(options.colourHysteresis);
   if (!model_.empty()) tabulate();
 }
@@ -57,18 +59,21 @@ void BandCut::tabulate() {
   costs_.hard = 8 * std::max(costs_.orthogonal[0], 1) + 1;
 }
 
-// Fine T_U: full-resolution pixels within refineRadius of a boundary between two coarse cells
-// of different labels, where the coarse trimap was unknown; elsewhere the coarse labels.
-void BandCut::refineProblem(const Trimap& coarse, const cv::Mat1b& coarseForeground) {
-  const int s = coarse.scale, r = std::max(options_.refineRadius, 1);
-  const cv::Size size = coarse.box.size();
-  fineTrimap_.box = coarse.box;
-  fineTrimap_.scale = 1;
-  fineTrimap_.unknown.clear();
-  cv::Mat1b& labels = fineTrimap_.labels;
+// The next level's T_U: its cells (scale `scale`) within `radius` cells of a boundary between two
+// coarse cells of different labels, where the coarse trimap was unknown; elsewhere the coarse
+// labels.
+void BandCut::refineProblem(const Trimap& coarse, const cv::Mat1b& coarseForeground, int scale,
+                            int radius, Trimap& out) {
+  const int s = coarse.scale / scale, r = std::max(radius, 1);  // s: cells per coarse cell, 2 or 4
+  const cv::Size size((coarse.box.width + scale - 1) / scale,
+                      (coarse.box.height + scale - 1) / scale);
+  out.box = coarse.box;
+  out.scale = scale;
+  out.unknown.clear();
+  cv::Mat1b& labels = out.labels;
   // Nearest-neighbour upsampling, a row of cells at a time (cv::resize is slower for this).
   labels.create(size);
-  const int shift = s == 4 ? 2 : 1;  // scale is 2 or 4 here
+  const int shift = s == 4 ? 2 : 1;
   for (int y = 0; y < size.height; y += s) {
     const uint8_t* cell = coarseForeground[y >> shift];
     uint8_t* row = labels[y];
@@ -87,7 +92,7 @@ void BandCut::refineProblem(const Trimap& coarse, const cv::Mat1b& coarseForegro
       for (int x = x0; x < x1; ++x) {
         if (row[x] == Trimap::kUnknown || cell[x / s] != Trimap::kUnknown) continue;
         row[x] = Trimap::kUnknown;
-        fineTrimap_.unknown.emplace_back(x, y);
+        out.unknown.emplace_back(x, y);
       }
     }
   };
@@ -115,14 +120,14 @@ void BandCut::refineProblem(const Trimap& coarse, const cv::Mat1b& coarseForegro
     }
   }
   // Row order (a counting sort) keeps the fine graph's node numbering local.
-  std::vector<cv::Point>& cells = fineTrimap_.unknown;
+  std::vector<cv::Point>& cells = out.unknown;
   rowStart_.assign(size.height + 1, 0);
   for (const cv::Point& p : cells) ++rowStart_[p.y + 1];
   for (int y = 0; y < size.height; ++y) rowStart_[y + 1] += rowStart_[y];
   sorted_.resize(cells.size());
   for (const cv::Point& p : cells) sorted_[rowStart_[p.y]++] = p;
   cells.swap(sorted_);
-  fineTrimap_.unknownPixels = static_cast<int>(cells.size());
+  out.unknownPixels = static_cast<int>(cells.size());
 }
 
 Status BandCut::solve(const Trimap& trimap, const cv::Mat3b& colour, cv::Point colourOrigin,
@@ -144,17 +149,30 @@ Status BandCut::solve(const Trimap& trimap, const cv::Mat3b& colour, cv::Point c
     } else {
       st = coarse_.solve(trimap, colour, colourOrigin, costs_, options_.margin,
                          options_.forceRebuild, coarseForeground_, report.coarse);
+      const Trimap* last = &trimap;
+      const cv::Mat1b* lastForeground = &coarseForeground_;
+      int radius = options_.refineRadius;
+      if (st && trimap.scale == 4 && options_.midRadius > 0) {
+        // 4 -> 2 -> 1: each band is narrower, and a narrow band is what keeps the max flow cheap.
+        refineProblem(trimap, coarseForeground_, 2, options_.midRadius, midTrimap_);
+        st = mid_.solve(midTrimap_, colour, colourOrigin, costs_, options_.fineMargin,
+                        options_.forceRebuild, midForeground_, report.mid);
+        last = &midTrimap_;
+        lastForeground = &midForeground_;
+        radius = options_.midRadius;
+      }
       if (st) {
-        refineProblem(trimap, coarseForeground_);
+        refineProblem(*last, *lastForeground, 1, radius, fineTrimap_);
         st = fine_.solve(fineTrimap_, colour, colourOrigin, costs_, options_.fineMargin,
                          options_.forceRebuild, region, report.fine);
       }
-      report.reused = report.coarse.reused && report.fine.reused;
+      report.reused = report.coarse.reused && report.fine.reused &&
+                      (report.mid.nodes == 0 || report.mid.reused);
     }
   } catch (const std::exception& e) {  // cv::Exception or bad_alloc
     st = Status::error(std::string("graph cut: ") + e.what());
   }
-  report.nodes = report.coarse.nodes + report.fine.nodes;
+  report.nodes = report.coarse.nodes + report.mid.nodes + report.fine.nodes;
   report.us = std::chrono::duration_cast<std::chrono::microseconds>(
                   std::chrono::steady_clock::now() - start)
                   .count();

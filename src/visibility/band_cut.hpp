@@ -22,6 +22,11 @@ struct BandCutOptions {
   // A trimap at scale > 1 is cut there first; the outline is then refined by a second cut at
   // full resolution over the pixels within refineRadius px of the coarse outline.
   int refineRadius = 2;
+  // > 0: a scale-4 trimap is cut at 4, then at 2 over the cells within midRadius cells of that
+  // outline, then at 1 over the pixels within midRadius px of the scale-2 outline. Each level
+  // places the outline to within a cell of the next, so radius 1 suffices and the bands are
+  // half as wide as the one refineRadius 2 px needs after scale 4.
+  int midRadius = 1;
   // Slack px around the full-resolution band, so that its graph can be reused. The coarse
   // outline moves by whole cells somewhere nearly every frame, so on the rig slack only made the
   // fine graph larger (720p: 1.13 ms CPU per cut without, 1.44 ms with 2 px).
@@ -33,10 +38,10 @@ struct BandCutOptions {
 struct BandCutReport {
   int bandPixels = 0;  // T_U area in frame pixels (cells * scale^2)
 
-  int nodes = 0;                 // graph nodes of every level together
-  bool reused = false;           // every level reused its graph
-  int64_t us = 0;                // the whole call
-  BandSolveReport coarse, fine;  // coarse is empty for a trimap at scale 1
+  int nodes = 0;                      // graph nodes of every level together
+  bool reused = false;                // every level reused its graph
+  int64_t us = 0;                     // the whole call
+  BandSolveReport coarse, mid, fine;  // coarse is empty at scale 1, mid unless 4 -> 2 -> 1
 };
 
 class BandCut {
@@ -59,14 +64,16 @@ class BandCut {
  private:
   void tabulate();
   // The full-resolution problem along the coarse outline: fineTrimap_ from coarse_ result.
-  void refineProblem(const Trimap& coarse, const cv::Mat1b& coarseForeground);
+  // The next level's trimap (at `scale`, band `radius` cells) from a coarser level's result.
+  void refineProblem(const Trimap& coarse, const cv::Mat1b& coarseForeground, int scale, int radius,
+                     Trimap& out);
 
   BandCutOptions options_;
   ColorModel model_;
   CutCosts costs_;
-  BandGraph coarse_, fine_;
-  Trimap fineTrimap_;
-  cv::Mat1b coarseForeground_;
+  BandGraph coarse_, mid_, fine_;
+  Trimap midTrimap_, fineTrimap_;
+  cv::Mat1b coarseForeground_, midForeground_;
   std::vector<int> rowStart_;
   std::vector<cv::Point> sorted_;
 };
