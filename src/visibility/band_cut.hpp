@@ -16,11 +16,13 @@ struct BandCutOptions {
   double lambda = 1.0;        // weight of the colour data term (nats)
   double gamma = 50.0;        // weight of the contrast-sensitive smoothness (GrabCut's value)
   double maxDataCost = 20.0;  // clamp of D_bg - D_fg, nats
-  // Cells of slack kept around T_U so that small motions reuse the graph (at the trimap's scale).
+  // Cells of slack kept around T_U while the band holds still, so that the jitter of a still
+  // subject reuses the graph (at the trimap's scale; see BandGraph).
   int margin = 1;
   bool forceRebuild = false;  // rebuild the graph every call (to measure what reuse saves)
   // A trimap at scale > 1 is cut there first; the outline is then refined by a second cut at
-  // full resolution over the pixels within refineRadius px of the coarse outline.
+  // full resolution over the pixels within refineRadius px of the coarse outline (scale 2, or
+  // scale 4 with midRadius 0).
   int refineRadius = 2;
   // > 0: a scale-4 trimap is cut at 4, then at 2 over the cells within midRadius cells of that
   // outline, then at 1 over the pixels within midRadius px of the scale-2 outline. Each level
