@@ -83,6 +83,12 @@ void NodeTracker::pushFrame(const cv::Mat1b& luma) {
 void NodeTracker::restrictTo(const std::vector<cv::Point2f>& positions,
                              const std::vector<cv::Vec3i>& triangles) {
   if (current_.empty() || positions.empty()) return;
+  // The engine restricts again at the end of a frame whose mesh an edit already restricted to.
+  if (!unrestricted_.empty() && positions == restrictedPositions_ &&
+      triangles == restrictedTriangles_)
+    return;
+  restrictedPositions_ = positions;
+  restrictedTriangles_ = triangles;
   const int levels = static_cast<int>(current_.size() / 2);
   const cv::Rect frame(cv::Point(), current_[0].size());
   // Derivatives are zero already outside the band-passed box but for a 1 px rim: work on that box

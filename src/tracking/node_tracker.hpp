@@ -64,7 +64,9 @@ class NodeTracker {
   cv::Rect roi_;  // where the last tracked nodes are, with a margin; empty = whole frame
   std::vector<cv::Mat> previous_, current_;
   std::vector<cv::Mat> unrestricted_;  // current_'s derivatives before restrictTo, in its box
-  cv::Rect box_;                       // level 0 px: where the current pyramid is band-passed
+  std::vector<cv::Point2f> restrictedPositions_;  // the last restrictTo's mesh
+  std::vector<cv::Vec3i> restrictedTriangles_;
+  cv::Rect box_;  // level 0 px: where the current pyramid is band-passed
   std::vector<uint8_t> statusForward_, statusBackward_;
   std::vector<float> errors_;
   std::vector<cv::Point2f> back_, masked_;
