@@ -99,6 +99,12 @@ bool parse(int argc, char** argv, Options& o) {
   return o.frames >= 2 && o.speedFrames >= 2;
 }
 
+// What the incremental cut saves: the same engine rebuilding the cut's graph every frame.
+std::unique_ptr<EngineMethod> cutRebuild() {
+  return std::make_unique<EngineMethod>("cut-rebuild",
+                                        [](EngineConfig& c) { c.visibilityReuse = false; });
+}
+
 void addMethods(metrics::ClipRunner& runner, bool accuracy) {
   if (accuracy) runner.add(std::make_unique<metrics::PerfectTracker>());
   runner.add(std::make_unique<EngineMethod>("engine"));
@@ -108,16 +114,13 @@ void addMethods(metrics::ClipRunner& runner, bool accuracy) {
       std::make_unique<EngineMethod>("no-stabilize", [](EngineConfig& c) { c.stabilize = false; }));
   runner.add(std::make_unique<EngineMethod>("no-visibility",
                                             [](EngineConfig& c) { c.visibility = false; }));
-  // What the incremental cut saves: the same engine rebuilding the cut's graph every frame.
-  runner.add(std::make_unique<EngineMethod>("cut-rebuild",
-                                            [](EngineConfig& c) { c.visibilityReuse = false; }));
+  runner.add(cutRebuild());
 }
 
 // What the incremental cut saves where it can reuse its graph: a still subject, reuse vs rebuild.
 void addReuseMethods(metrics::ClipRunner& runner) {
   runner.add(std::make_unique<EngineMethod>("engine"));
-  runner.add(std::make_unique<EngineMethod>("cut-rebuild",
-                                            [](EngineConfig& c) { c.visibilityReuse = false; }));
+  runner.add(cutRebuild());
 }
 
 int runPalindrome(const Options& o) {
