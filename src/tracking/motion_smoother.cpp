@@ -86,8 +86,8 @@ class NormalEquations {
 
 // Least squares over the points in `use` in normalised coordinates: the algebraic fit, then, if
 // `polishSteps` > 0, Gauss-Newton steps on the reprojection error (what cv::findHomography's
-// Levenberg-Marquardt polish minimises; from the algebraic fit of a near-rigid motion two
-// converge).
+// Levenberg-Marquardt polish minimises; from the algebraic fit of a near-rigid motion one
+// step gets within noise of the minimum).
 bool leastSquares(const std::vector<cv::Point2f>& from, const std::vector<cv::Point2f>& to,
                   const std::vector<int>& use, int polishSteps, cv::Matx33d& h) {
   const cv::Matx33d t1 = normaliser(from, use), t2 = normaliser(to, use);
@@ -167,17 +167,20 @@ bool MotionSmoother::fitHomography(const std::vector<cv::Point2f>& from,
         p <= 1e-12 ? 0 : std::min(maxRounds, static_cast<int>(std::ceil(logFail / std::log(p))));
   }
   if (bestCount < 4) return false;
-  // Refit on the inliers, then once more, polished, on the refit's inliers.
+  // The 4-point model is noisy far from its points: refit it on its inliers among the scored
+  // subset, then fit once more, polished, on all the refit's inliers.
   std::vector<int> use;
   use.reserve(n);
-  for (int pass = 0; pass < 2; ++pass) {
-    use.clear();
-    for (int i = 0; i < n; ++i)
-      if (isInlier(best, from[i], to[i], threshold2)) use.push_back(i);
-    cv::Matx33d refit;
-    if (use.size() < 4 || !leastSquares(from, to, use, pass == 1 ? 2 : 0, refit)) break;
-    best = refit;
+  for (int k = 0; k < scored; ++k) {
+    const int i = k * n / scored;
+    if (isInlier(best, from[i], to[i], threshold2)) use.push_back(i);
   }
+  cv::Matx33d refit;
+  if (use.size() >= 4 && leastSquares(from, to, use, 0, refit)) best = refit;
+  use.clear();
+  for (int i = 0; i < n; ++i)
+    if (isInlier(best, from[i], to[i], threshold2)) use.push_back(i);
+  if (use.size() >= 4 && leastSquares(from, to, use, 1, refit)) best = refit;
   h = best;
   return true;
 }
@@ -185,7 +188,7 @@ bool MotionSmoother::fitHomography(const std::vector<cv::Point2f>& from,
 void MotionSmoother::setOptions(const SmootherOptions& options) {
   const bool rebuild = options.stiffness != options_.stiffness;
   options_ = options;
-  if (rebuild) buildSystem();
+  if (rebuild) solver_.setGraph(edges_, nodes_, options_.stiffness);
 }
 
 void MotionSmoother::setMesh(const std::vector<cv::Vec3i>& triangles, int nodes) {
@@ -198,54 +201,15 @@ void MotionSmoother::setMesh(const std::vector<cv::Vec3i>& triangles, int nodes)
     }
   std::sort(edges_.begin(), edges_.end());
   edges_.erase(std::unique(edges_.begin(), edges_.end()), edges_.end());
-  buildSystem();
-}
-
-void MotionSmoother::buildSystem() {
-  analysed_ = false;
-  diagonal_.clear();
-  if (nodes_ <= 0) return;
-  const double lambda = options_.stiffness;
-  degree_.assign(nodes_, 0.0);
-  for (const auto& [a, b] : edges_) {
-    degree_[a] += lambda;
-    degree_[b] += lambda;
-  }
-  // The fill-reducing (AMD) ordering of the full pattern, applied to the stored system itself:
-  // the solver then factorises it in place with the natural ordering, without a permuted copy.
-  std::vector<Eigen::Triplet<double>> triplets;
-  triplets.reserve(2 * edges_.size() + nodes_);
-  for (const auto& [a, b] : edges_) {
-    triplets.emplace_back(a, b, 1.0);
-    triplets.emplace_back(b, a, 1.0);
-  }
-  for (int i = 0; i < nodes_; ++i) triplets.emplace_back(i, i, 1.0);
-  Eigen::SparseMatrix<double> pattern(nodes_, nodes_);
-  pattern.setFromTriplets(triplets.begin(), triplets.end());
-  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> inverse;
-  Eigen::AMDOrdering<int>()(pattern, inverse);
-  order_.resize(nodes_);
-  for (int i = 0; i < nodes_; ++i) order_[inverse.indices()[i]] = i;  // node -> row
-
-  // Upper triangle of lambda * L + diag(degree + 1) in that order.
-  triplets.clear();
-  for (const auto& [a, b] : edges_)
-    triplets.emplace_back(std::min(order_[a], order_[b]), std::max(order_[a], order_[b]), -lambda);
-  for (int i = 0; i < nodes_; ++i) triplets.emplace_back(order_[i], order_[i], degree_[i] + 1.0);
-  system_.resize(nodes_, nodes_);
-  system_.setFromTriplets(triplets.begin(), triplets.end());
-  system_.makeCompressed();
-  diagonal_.resize(nodes_);
-  for (int i = 0; i < nodes_; ++i) diagonal_[i] = &system_.coeffRef(order_[i], order_[i]);
-  solver_.analyzePattern(system_);
-  analysed_ = solver_.info() == Eigen::Success;
+  solver_.setGraph(edges_, nodes_, options_.stiffness);
 }
 
 bool MotionSmoother::smooth(const std::vector<cv::Point2f>& previous,
                             std::vector<cv::Point2f>& current,
                             const std::vector<float>& confidence) {
   const int n = static_cast<int>(previous.size());
-  if (n != nodes_ || !analysed_ || current.size() != previous.size()) return false;
+  if (n != nodes_ || current.size() != previous.size() || confidence.size() != previous.size())
+    return false;
   from_.clear();
   to_.clear();
   for (int i = 0; i < n; ++i)
@@ -264,24 +228,15 @@ bool MotionSmoother::smooth(const std::vector<cv::Point2f>& previous,
       for (int c = 0; c < 3; ++c) h(r, c) = a.at<double>(r, c);
   }
 
-  rhs_.setZero(n, 2);
+  rhs_.resize(n);
   model_.resize(n);
   for (int i = 0; i < n; ++i) {
     model_[i] = apply(h, previous[i]);
     const double c = confidence[i];
-    // A tiny ridge keeps the system definite where a whole patch has no confident node.
-    *diagonal_[i] = degree_[i] + c + 1e-6;
-    if (c > 0.0) {
-      rhs_(order_[i], 0) = c * (current[i].x - model_[i].x);
-      rhs_(order_[i], 1) = c * (current[i].y - model_[i].y);
-    }
+    rhs_[i] = c > 0.0 ? c * cv::Point2d(current[i] - model_[i]) : cv::Point2d(0, 0);
   }
-  solver_.factorize(system_);
-  if (solver_.info() != Eigen::Success) return false;
-  residual_ = solver_.solve(rhs_);
-  for (int i = 0; i < n; ++i)
-    current[i] = model_[i] + cv::Point2f(static_cast<float>(residual_(order_[i], 0)),
-                                         static_cast<float>(residual_(order_[i], 1)));
+  if (!solver_.solve(confidence, rhs_, residual_, &lastSolve_)) return false;
+  for (int i = 0; i < n; ++i) current[i] = model_[i] + cv::Point2f(residual_[i]);
   return true;
 }
 

@@ -2,9 +2,11 @@
 // MotionSmoother: a robust global homography plus a smooth, confidence-weighted local residual.
 #pragma once
 
-#include <Eigen/Sparse>
 #include <opencv2/core.hpp>
+#include <utility>
 #include <vector>
+
+#include "tracking/screened_solver.hpp"
 
 namespace retexture {
 
@@ -25,7 +27,7 @@ class MotionSmoother {
   explicit MotionSmoother(const SmootherOptions& options = {}) : options_(options) {}
 
   // The system's sparsity pattern and fill-reducing ordering depend on the topology only: they are
-  // computed here, once per mesh, and each frame only refactorises with new confidences.
+  // computed here, once per mesh (see ScreenedSolver for what each frame costs).
   void setMesh(const std::vector<cv::Vec3i>& triangles, int nodes);
   void setOptions(const SmootherOptions& options);
 
@@ -35,28 +37,23 @@ class MotionSmoother {
               const std::vector<float>& confidence);
 
   // RANSAC homography from -> to: 4-point hypotheses scored by reprojection error < threshold,
-  // then least squares on the inliers, twice. Deterministic. False when no model has 4+ inliers.
+  // then least squares on the inliers of a subset, then on all inliers with one Gauss-Newton step
+  // on the reprojection error. Deterministic. False when no model has 4+ inliers.
   static bool fitHomography(const std::vector<cv::Point2f>& from,
                             const std::vector<cv::Point2f>& to, double threshold, cv::Matx33d& h);
 
- private:
-  void buildSystem();
+  // How the last smooth() solved its system.
+  const ScreenedSolverStats& lastSolve() const { return lastSolve_; }
 
+ private:
   SmootherOptions options_;
   std::vector<std::pair<int, int>> edges_;
   int nodes_ = 0;
-  // Upper triangle of lambda * L + diag(confidence + ridge), rows in a fill-reducing order; only
-  // the diagonal changes per frame.
-  Eigen::SparseMatrix<double> system_;
-  std::vector<int> order_;         // node -> row of system_
-  std::vector<double> degree_;     // lambda * node degree
-  std::vector<double*> diagonal_;  // per node, into system_'s values
-  bool analysed_ = false;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>>
-      solver_;
+  ScreenedSolver solver_;
+  ScreenedSolverStats lastSolve_;
   // Per-frame scratch, kept to avoid reallocating.
   std::vector<cv::Point2f> from_, to_, model_;
-  Eigen::MatrixX2d rhs_, residual_;
+  std::vector<cv::Point2d> rhs_, residual_;
 };
 
 }  // namespace retexture

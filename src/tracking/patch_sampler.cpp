@@ -13,12 +13,12 @@ struct Ycc {
 };
 
 // BT.601 full range, integer; chroma quality is enough for a consistency check.
-Ycc fromRgb(int r, int g, int b) {
-  const int y = (77 * r + 150 * g + 29 * b + 128) >> 8;
-  return {y, 128 + (((b - y) * 144 + 128) >> 8), 128 + (((r - y) * 183 + 128) >> 8)};
+inline int lumaOf(int r, int g, int b) {
+  return (77 * r + 150 * g + 29 * b + 128) >> 8;
 }
 
-// One pixel of a frame whose layout is known at compile time, so that the per-pixel switch goes.
+// One pixel of a YUV frame whose layout is known at compile time, so that the per-pixel switch
+// goes.
 template <PixelFormat F>
 inline Ycc at(const FrameView& f, const uint8_t* row, int x, int y) {
   if constexpr (F == PixelFormat::I420) {
@@ -30,16 +30,8 @@ inline Ycc at(const FrameView& f, const uint8_t* row, int x, int y) {
   } else if constexpr (F == PixelFormat::YUY2) {
     const uint8_t* px = row + (x / 2) * 4;
     return {px[(x & 1) * 2], px[1], px[3]};
-  } else if constexpr (F == PixelFormat::GRAY8) {
-    return {row[x], 128, 128};
-  } else if constexpr (F == PixelFormat::BGR) {
-    return fromRgb(row[3 * x + 2], row[3 * x + 1], row[3 * x]);
-  } else if constexpr (F == PixelFormat::RGB) {
-    return fromRgb(row[3 * x], row[3 * x + 1], row[3 * x + 2]);
-  } else if constexpr (F == PixelFormat::BGRx || F == PixelFormat::BGRA) {
-    return fromRgb(row[4 * x + 2], row[4 * x + 1], row[4 * x]);
   } else {
-    return fromRgb(row[4 * x], row[4 * x + 1], row[4 * x + 2]);
+    return {row[x], 128, 128};
   }
 }
 
@@ -58,6 +50,28 @@ void fill(const FrameView& f, int cx, int cy, PatchSampler::Patch& patch) {
   }
   patch.cb = static_cast<float>(cb) / PatchSampler::kSamples;
   patch.cr = static_cast<float>(cr) / PatchSampler::kSamples;
+  patch.valid = true;
+}
+
+// RGB layouts: kBytes per pixel, red and blue at kR and kB, green at 1. Chroma is linear in R, B
+// and Y, so its patch means follow from the channel sums rather than from per-pixel chroma.
+template <int kBytes, int kR, int kB>
+void fillRgb(const FrameView& f, int cx, int cy, PatchSampler::Patch& patch) {
+  constexpr int r = PatchSampler::kRadius;
+  int k = 0, sumY = 0, sumR = 0, sumB = 0;
+  for (int y = cy - r; y <= cy + r; ++y) {
+    const uint8_t* px = f.data[0] + static_cast<size_t>(y) * f.stride[0] + (cx - r) * kBytes;
+    for (int x = -r; x <= r; ++x, ++k, px += kBytes) {
+      const int luma = lumaOf(px[kR], px[1], px[kB]);
+      patch.y[k] = static_cast<uint8_t>(luma);
+      sumY += luma;
+      sumR += px[kR];
+      sumB += px[kB];
+    }
+  }
+  constexpr float kScale = 1.f / (256.f * PatchSampler::kSamples);
+  patch.cb = 128.f + static_cast<float>(144 * (sumB - sumY)) * kScale;
+  patch.cr = 128.f + static_cast<float>(183 * (sumR - sumY)) * kScale;
   patch.valid = true;
 }
 
@@ -83,18 +97,18 @@ PatchSampler::Patch PatchSampler::sample(const FrameView& frame, cv::Point2f p) 
       fill<PixelFormat::GRAY8>(frame, cx, cy, patch);
       break;
     case PixelFormat::BGR:
-      fill<PixelFormat::BGR>(frame, cx, cy, patch);
+      fillRgb<3, 2, 0>(frame, cx, cy, patch);
       break;
     case PixelFormat::RGB:
-      fill<PixelFormat::RGB>(frame, cx, cy, patch);
+      fillRgb<3, 0, 2>(frame, cx, cy, patch);
       break;
     case PixelFormat::BGRx:
     case PixelFormat::BGRA:
-      fill<PixelFormat::BGRx>(frame, cx, cy, patch);
+      fillRgb<4, 2, 0>(frame, cx, cy, patch);
       break;
     case PixelFormat::RGBx:
     case PixelFormat::RGBA:
-      fill<PixelFormat::RGBx>(frame, cx, cy, patch);
+      fillRgb<4, 0, 2>(frame, cx, cy, patch);
       break;
   }
   return patch;

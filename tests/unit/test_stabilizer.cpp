@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Tests of the stabiliser's fast parts: the RANSAC homography and the refactorised smoother.
+// Tests of the stabiliser's fast parts: the RANSAC homography, the smoother and its solver.
 #include <gtest/gtest.h>
 
 #include <opencv2/calib3d.hpp>
@@ -10,6 +10,7 @@
 #include "tracking/mesh_stabilizer.hpp"
 #include "tracking/motion_smoother.hpp"
 #include "tracking/patch_sampler.hpp"
+#include "tracking/screened_solver.hpp"
 
 namespace retexture {
 namespace {
@@ -104,7 +105,7 @@ std::vector<cv::Point2f> denseSolution(const Grid& g, const std::vector<cv::Poin
   return out;
 }
 
-TEST(MotionSmoother, RefactorisingPerFrameMatchesADenseSolve) {
+TEST(MotionSmoother, EveryFrameMatchesADenseSolve) {
   // The pattern is analysed once in setMesh; frames with different confidences must each give
   // the exact minimiser. A pure translation makes the homography exact, so only the solve is
   // compared.
@@ -140,6 +141,102 @@ TEST(MotionSmoother, RefactorisingPerFrameMatchesADenseSolve) {
     ASSERT_TRUE(smoother.smooth(g.pos, current, c));
     for (int i = 0; i < n; ++i) EXPECT_LT(cv::norm(current[i] - expected[i]), 1e-3) << i;
   }
+}
+
+std::vector<std::pair<int, int>> edgesOf(const Grid& g) {
+  std::set<std::pair<int, int>> edges;
+  for (const cv::Vec3i& t : g.tris)
+    for (int k = 0; k < 3; ++k)
+      edges.emplace(std::min(t[k], t[(k + 1) % 3]), std::max(t[k], t[(k + 1) % 3]));
+  return {edges.begin(), edges.end()};
+}
+
+// (lambda L + diag(c + ridge)) x = b, dense.
+std::vector<cv::Point2d> denseScreened(const std::vector<std::pair<int, int>>& edges,
+                                       const std::vector<float>& c,
+                                       const std::vector<cv::Point2d>& b, double lambda) {
+  const int n = static_cast<int>(c.size());
+  cv::Mat1d a = cv::Mat1d::zeros(n, n), rhs(n, 2), x;
+  for (const auto& [i, j] : edges) {
+    a(i, i) += lambda;
+    a(j, j) += lambda;
+    a(i, j) -= lambda;
+    a(j, i) -= lambda;
+  }
+  for (int i = 0; i < n; ++i) {
+    a(i, i) += c[i] + ScreenedSolver::kRidge;
+    rhs(i, 0) = b[i].x;
+    rhs(i, 1) = b[i].y;
+  }
+  cv::solve(a, rhs, x, cv::DECOMP_CHOLESKY);
+  std::vector<cv::Point2d> out(n);
+  for (int i = 0; i < n; ++i) out[i] = cv::Point2d(x(i, 0), x(i, 1));
+  return out;
+}
+
+double maxError(const std::vector<cv::Point2d>& a, const std::vector<cv::Point2d>& b) {
+  double worst = 0;
+  for (size_t i = 0; i < a.size(); ++i) worst = std::max(worst, cv::norm(a[i] - b[i]));
+  return worst;
+}
+
+TEST(ScreenedSolver, KeepsItsFactorWhileFewConfidencesChange) {
+  const Grid g = grid(14, 12, 20.f);
+  const int n = static_cast<int>(g.pos.size());
+  const std::vector<std::pair<int, int>> edges = edgesOf(g);
+  const double lambda = 4.0;
+  ScreenedSolver solver;
+  solver.setGraph(edges, n, lambda);
+  cv::RNG rng(5);
+  std::vector<float> c(n, 1.f);
+  std::vector<cv::Point2d> b(n), x;
+  for (int i = 0; i < n; ++i) b[i] = cv::Point2d(rng.uniform(-3.0, 3.0), rng.uniform(-3.0, 3.0));
+  ScreenedSolverStats stats;
+
+  // The first solve factorises: exact.
+  ASSERT_TRUE(solver.solve(c, b, x, &stats));
+  EXPECT_TRUE(stats.refactored);
+  EXPECT_LT(maxError(x, denseScreened(edges, c, b, lambda)), 1e-9);
+
+  // A tenth of the nodes lose their confidence, a whole patch of them included: conjugate
+  // gradients on the kept factor, within the tolerance of the exact solution.
+  for (int i = 0; i < n; ++i)
+    if (rng.uniform(0.0, 1.0) < 0.06 || (i % 14 < 3 && i / 14 < 3)) c[i] = 0.f;
+  ASSERT_TRUE(solver.solve(c, b, x, &stats));
+  EXPECT_FALSE(stats.refactored);
+  EXPECT_GT(stats.iterations, 0);
+  EXPECT_LE(stats.iterations, ScreenedSolver::kMaxIterations);
+  EXPECT_LT(maxError(x, denseScreened(edges, c, b, lambda)), 5 * ScreenedSolver::kTolerance);
+
+  // Boundary-like weights and a new right-hand side: still the kept factor.
+  for (int i = 0; i < n; i += 13) c[i] = 0.05f;
+  for (int i = 0; i < n; ++i) b[i] = cv::Point2d(rng.uniform(-3.0, 3.0), rng.uniform(-3.0, 3.0));
+  ASSERT_TRUE(solver.solve(c, b, x, &stats));
+  EXPECT_FALSE(stats.refactored);
+  EXPECT_LT(maxError(x, denseScreened(edges, c, b, lambda)), 5 * ScreenedSolver::kTolerance);
+
+  // Most confidences changed: factorised anew, exact again.
+  for (int i = 0; i < n; ++i) c[i] = rng.uniform(0.0, 1.0) < 0.7 ? 0.f : 0.5f;
+  ASSERT_TRUE(solver.solve(c, b, x, &stats));
+  EXPECT_TRUE(stats.refactored);
+  EXPECT_LT(maxError(x, denseScreened(edges, c, b, lambda)), 1e-9);
+
+  // The same system again: the kept factor is its own, so no iterations at all.
+  ASSERT_TRUE(solver.solve(c, b, x, &stats));
+  EXPECT_FALSE(stats.refactored);
+  EXPECT_EQ(stats.iterations, 0);
+  EXPECT_LT(maxError(x, denseScreened(edges, c, b, lambda)), 1e-9);
+}
+
+TEST(ScreenedSolver, RefusesWhatItCannotSolve) {
+  ScreenedSolver solver;
+  std::vector<cv::Point2d> x;
+  EXPECT_FALSE(solver.solve({1.f}, {cv::Point2d(1, 1)}, x));  // no graph
+  const Grid g = grid(3, 3, 10.f);
+  solver.setGraph(edgesOf(g), 9, 4.0);
+  EXPECT_FALSE(solver.solve(std::vector<float>(8, 1.f), std::vector<cv::Point2d>(9), x));
+  EXPECT_TRUE(solver.solve(std::vector<float>(9, 1.f), std::vector<cv::Point2d>(9), x));
+  EXPECT_EQ(x.size(), 9u);
 }
 
 TEST(PatchSampler, EveryLayoutGivesTheSamePatch) {
@@ -220,6 +317,20 @@ TEST(PatchSampler, EveryLayoutGivesTheSamePatch) {
   const PatchSampler::Patch pb = PatchSampler::sample(view(mb, PixelFormat::BGR), at);
   ASSERT_TRUE(pb.valid);
   EXPECT_NE(pb.cb, 128.f);
+  // Against BT.601 per pixel: luma exact, chroma means to within the per-pixel rounding.
+  double meanCb = 0, meanCr = 0;
+  const int cx = 7, cy = 6;  // the pixel nearest `at`
+  for (int k = 0; k < PatchSampler::kSamples; ++k) {
+    const int x = cx - PatchSampler::kRadius + k % (2 * PatchSampler::kRadius + 1);
+    const int y = cy - PatchSampler::kRadius + k / (2 * PatchSampler::kRadius + 1);
+    const cv::Vec3b c = bgr(y, x);
+    const int luma = (77 * c[2] + 150 * c[1] + 29 * c[0] + 128) >> 8;
+    EXPECT_EQ(pb.y[k], luma) << k;
+    meanCb += (128 + (((c[0] - luma) * 144 + 128) >> 8)) / double(PatchSampler::kSamples);
+    meanCr += (128 + (((c[2] - luma) * 183 + 128) >> 8)) / double(PatchSampler::kSamples);
+  }
+  EXPECT_NEAR(pb.cb, meanCb, 0.5);
+  EXPECT_NEAR(pb.cr, meanCr, 0.5);
   EXPECT_EQ(PatchSampler::difference(pb, PatchSampler::sample(view(mr, PixelFormat::RGB), at)),
             0.f);
   EXPECT_EQ(PatchSampler::difference(pb, PatchSampler::sample(view(mba, PixelFormat::BGRA), at)),
