@@ -16,6 +16,7 @@ void MeshStabilizer::setMesh(const std::vector<cv::Vec3i>& triangles,
   onBoundary_ = onBoundary;
   triangles_ = triangles;
   rings_ = rings;
+  ringTable_ = NodeRings(rings);
   keyAreas_ = keyAreas;
   smoother_.setMesh(triangles_, static_cast<int>(rings_.size()));
 }
@@ -35,7 +36,7 @@ StabilizeReport MeshStabilizer::run(const FrameView& frame,
                           ? PatchSampler::difference(previousPatches[i], patches_[i])
                           : 0.f;
   detector_.matching(differences_, track.good, flags);
-  detector_.relativeMotion(previous, track.positions, rings_, flags);
+  detector_.relativeMotion(previous, track.positions, ringTable_, flags);
   detector_.orientation(track.positions, triangles_, keyAreas_, flags);
 
   for (uint8_t f : flags) {

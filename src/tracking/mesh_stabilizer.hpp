@@ -59,6 +59,7 @@ class MeshStabilizer {
   int maxIterations_;
   std::vector<cv::Vec3i> triangles_;
   std::vector<std::vector<int>> rings_;
+  NodeRings ringTable_;  // rings_ again, contiguous, for the per-frame detector
   std::vector<double> keyAreas_;
   std::vector<uint8_t> onBoundary_;
   std::vector<PatchSampler::Patch> patches_;

@@ -145,10 +145,13 @@ bool ScreenedSolver::solve(const std::vector<float>& c, const std::vector<cv::Po
   precondition(b_, x_);  // exact when the kept factor is this system's own
   if (!stale && changed > 0) {
     // Preconditioned conjugate gradients, one recursion per column. z = M^-1 r estimates the
-    // error of x, since M is close to the system.
-    multiply(x_, q_);
+    // error of x, since M is close to the system. M x = b, so b - A x = (M - A) x: only the
+    // changed diagonal entries contribute.
     r_.resize(n);
-    for (int i = 0; i < n; ++i) r_[i] = b_[i] - q_[i];
+    for (int i = 0; i < n; ++i) {
+      const int r = order_[i];
+      r_[r] = (static_cast<double>(factored_[i]) - c[i]) * x_[r];
+    }
     precondition(r_, z_);
     Eigen::Vector2d rz = dot(r_, z_);
     p_.assign(n, Eigen::Vector2d::Zero());

@@ -34,13 +34,18 @@ int UnstableDetector::orientation(const std::vector<cv::Point2f>& current,
 namespace {
 
 // The upper median (element size/2 of the sorted values), as std::nth_element would give, by
-// insertion sort: rings hold a handful of values and this runs for every node every frame.
+// insertion sort: rings hold a handful of values and this runs twice for every node every frame.
+// Each insertion bubbles through the sorted part with min/max rather than stopping at the first
+// smaller value: a branch there is mispredicted at nearly every comparison of random motions.
 float upperMedian(float* v, size_t size) {
   for (size_t i = 1; i < size; ++i) {
-    const float x = v[i];
-    size_t j = i;
-    for (; j > 0 && v[j - 1] > x; --j) v[j] = v[j - 1];
-    v[j] = x;
+    float x = v[i];
+    for (size_t j = i; j > 0; --j) {
+      const float a = v[j - 1];
+      v[j] = std::max(a, x);
+      x = std::min(a, x);
+    }
+    v[0] = x;
   }
   return v[size / 2];
 }
@@ -49,28 +54,36 @@ float upperMedian(float* v, size_t size) {
 
 void UnstableDetector::relativeMotion(const std::vector<cv::Point2f>& previous,
                                       const std::vector<cv::Point2f>& current,
-                                      const std::vector<std::vector<int>>& rings,
-                                      std::vector<uint8_t>& flags) const {
-  std::vector<float> xs, ys;
-  std::vector<cv::Point2f> motion(previous.size());
-  for (size_t i = 0; i < previous.size(); ++i) motion[i] = current[i] - previous[i];
+                                      const NodeRings& rings, std::vector<uint8_t>& flags) const {
+  // Rings rarely hold more than a dozen nodes; larger ones spill to the heap.
+  constexpr size_t kInline = 16;
+  float inlineXs[kInline], inlineYs[kInline];
+  std::vector<float> spillXs, spillYs;
   const double maxMotion2 = options_.maxMotion * options_.maxMotion;
-  for (size_t i = 0; i < previous.size(); ++i) {
-    const cv::Point2f t = motion[i];
+  const size_t n = std::min(previous.size(), static_cast<size_t>(rings.nodes()));
+  for (size_t i = 0; i < n; ++i) {
+    const cv::Point2f t = current[i] - previous[i];
     if (!(t.dot(t) <= maxMotion2)) {
       flags[i] |= kOddMotion;
       continue;
     }
-    const std::vector<int>& ring = rings[i];
-    if (ring.size() < 2) continue;
-    xs.resize(ring.size());
-    ys.resize(ring.size());
-    for (size_t k = 0; k < ring.size(); ++k) {
-      const cv::Point2f tj = motion[ring[k]];
-      xs[k] = tj.x;
-      ys[k] = tj.y;
+    const int* ring = rings.begin(static_cast<int>(i));
+    const size_t size = rings.size(static_cast<int>(i));
+    if (size < 2) continue;
+    float* xs = inlineXs;
+    float* ys = inlineYs;
+    if (size > kInline) {
+      spillXs.resize(size);
+      spillYs.resize(size);
+      xs = spillXs.data();
+      ys = spillYs.data();
     }
-    const cv::Point2f median(upperMedian(xs.data(), xs.size()), upperMedian(ys.data(), ys.size()));
+    for (size_t k = 0; k < size; ++k) {
+      const int j = ring[k];
+      xs[k] = current[j].x - previous[j].x;
+      ys[k] = current[j].y - previous[j].y;
+    }
+    const cv::Point2f median(upperMedian(xs, size), upperMedian(ys, size));
     const cv::Point2f d = t - median;
     const double dev = std::sqrt(d.dot(d));
     const double scale = std::sqrt(median.dot(median));

@@ -5,6 +5,8 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "mesh/node_rings.hpp"
+
 namespace retexture {
 
 // Bit flags per node; 0 = stable.
@@ -40,8 +42,7 @@ class UnstableDetector {
   // Relative-motion inconsistency against the component-wise median of the one-ring's motions,
   // plus the absolute per-frame bound.
   void relativeMotion(const std::vector<cv::Point2f>& previous,
-                      const std::vector<cv::Point2f>& current,
-                      const std::vector<std::vector<int>>& rings,
+                      const std::vector<cv::Point2f>& current, const NodeRings& rings,
                       std::vector<uint8_t>& flags) const;
 
   const DetectorOptions& options() const { return options_; }

@@ -9,6 +9,7 @@
 
 #include "mesh/mesh.hpp"
 #include "mesh/mesh_builder.hpp"
+#include "mesh/node_rings.hpp"
 
 namespace retexture {
 namespace {
@@ -306,6 +307,17 @@ TEST(MeshTest, OneRingsAndIncidentTriangles) {
   EXPECT_EQ(rings[2], (std::vector<int>{0, 1, 3, 4}));
   EXPECT_EQ(rings[3], (std::vector<int>{0, 2}));
   EXPECT_EQ(rings[4], (std::vector<int>{1, 2}));
+  // The same rings, back to back.
+  const NodeRings table(rings);
+  ASSERT_EQ(table.nodes(), 5);
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_EQ(table.size(i), static_cast<int>(rings[i].size())) << i;
+    EXPECT_EQ(std::vector<int>(table.begin(i), table.end(i)), rings[i]) << i;
+    if (i > 0) {
+      EXPECT_EQ(table.begin(i), table.end(i - 1));
+    }
+  }
+  EXPECT_EQ(NodeRings().nodes(), 0);
   const auto incident = mesh.incidentTriangles();
   EXPECT_EQ(incident[0], (std::vector<int>{0, 1}));
   EXPECT_EQ(incident[2], (std::vector<int>{0, 1, 2}));

@@ -278,16 +278,57 @@ TEST(UnstableDetector, OutlierMotionIsFlaggedOthersAreNot) {
   cur[4] += cv::Point2f(6.f, 0.f);  // 6 px off its neighbours' median motion
   UnstableDetector d({});
   std::vector<uint8_t> flags(cur.size(), kStable);
-  d.relativeMotion(m.pos, cur, m.rings, flags);
+  d.relativeMotion(m.pos, cur, NodeRings(m.rings), flags);
   EXPECT_TRUE(flags[4] & kOddMotion);
   for (int i : {0, 2, 6, 8}) EXPECT_EQ(flags[i], kStable) << i;
   // The per-frame bound.
   DetectorOptions o;
   o.maxMotion = 2.0;
   std::vector<uint8_t> bounded(cur.size(), kStable);
-  UnstableDetector(o).relativeMotion(m.pos, cur, m.rings, bounded);
+  UnstableDetector(o).relativeMotion(m.pos, cur, NodeRings(m.rings), bounded);
   EXPECT_TRUE(
       std::all_of(bounded.begin(), bounded.end(), [](uint8_t f) { return f & kOddMotion; }));
+}
+
+TEST(UnstableDetector, RelativeMotionUsesTheRingsUpperMedian) {
+  // Random rings of 2..24 nodes (inline and spilled), motions on a 0.25 px grid so that ties occur,
+  // against the definition: flagged iff the motion is more than motion-threshold px, or over 1 px
+  // and over relative-motion times the median's length, off the component-wise upper median.
+  cv::RNG rng(21);
+  const int n = 400;
+  std::vector<cv::Point2f> previous(n), current(n);
+  std::vector<std::vector<int>> rings(n);
+  for (int i = 0; i < n; ++i) {
+    previous[i] = cv::Point2f(rng.uniform(0.f, 600.f), rng.uniform(0.f, 400.f));
+    cv::Point2f motion(3.f + 0.25f * rng.uniform(-4, 5), -1.f + 0.25f * rng.uniform(-4, 5));
+    if (rng.uniform(0, 10) == 0) motion += cv::Point2f(rng.uniform(-12, 13), rng.uniform(-12, 13));
+    current[i] = previous[i] + motion;
+    const int size = rng.uniform(2, 25);
+    for (int k = 0; k < size; ++k) rings[i].push_back(rng.uniform(0, n));
+  }
+  const DetectorOptions o;
+  std::vector<uint8_t> flags(n, kStable);
+  UnstableDetector(o).relativeMotion(previous, current, NodeRings(rings), flags);
+  int flagged = 0;
+  for (int i = 0; i < n; ++i) {
+    std::vector<float> xs, ys;
+    for (int j : rings[i]) {
+      xs.push_back(current[j].x - previous[j].x);
+      ys.push_back(current[j].y - previous[j].y);
+    }
+    const size_t k = xs.size() / 2;
+    std::nth_element(xs.begin(), xs.begin() + k, xs.end());
+    std::nth_element(ys.begin(), ys.begin() + k, ys.end());
+    const cv::Point2f median(xs[k], ys[k]);
+    const cv::Point2f d = current[i] - previous[i] - median;
+    const double dev = std::hypot(d.x, d.y);
+    const bool odd = dev > o.motionThreshold ||
+                     (dev > 1.0 && dev > o.relativeMotion * std::hypot(median.x, median.y));
+    EXPECT_EQ((flags[i] & kOddMotion) != 0, odd) << i;
+    flagged += odd;
+  }
+  EXPECT_GT(flagged, 20);
+  EXPECT_LT(flagged, n / 2);
 }
 
 TEST(UnstableDetector, MismatchedPatchIsFlagged) {
