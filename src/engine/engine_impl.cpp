@@ -414,7 +414,7 @@ void EngineImpl::meshChanged() {
   keyAreas_.resize(mesh_.triangles.size());
   for (size_t t = 0; t < mesh_.triangles.size(); ++t)
     keyAreas_[t] = Mesh::signedArea(mesh_.positions, mesh_.triangles[t]);
-  stabilizer_.setMesh(mesh_.triangles, rings_, keyAreas_, mesh_.onBoundary);
+  stabilizer_.setMesh(mesh_.triangles, rings_, keyAreas_, mesh_.onBoundary, flags_);
 }
 
 void EngineImpl::anchorNodes(const cv::Mat1b& luma, std::vector<cv::Point2f>& positions) {

@@ -12,13 +12,30 @@ namespace retexture {
 void MeshStabilizer::setMesh(const std::vector<cv::Vec3i>& triangles,
                              const std::vector<std::vector<int>>& rings,
                              const std::vector<double>& keyAreas,
-                             const std::vector<uint8_t>& onBoundary) {
+                             const std::vector<uint8_t>& onBoundary,
+                             const std::vector<uint8_t>& flags) {
   onBoundary_ = onBoundary;
   triangles_ = triangles;
   rings_ = rings;
   ringTable_ = NodeRings(rings);
   keyAreas_ = keyAreas;
   smoother_.setMesh(triangles_, static_cast<int>(rings_.size()));
+  if (stiffness_ > 0.0 && flags.size() == rings_.size()) {
+    setConfidences(flags);
+    smoother_.prepare(confidence_);
+  }
+}
+
+void MeshStabilizer::setConfidences(const std::vector<uint8_t>& flags) {
+  // Only nodes that passed every detector are measurements; the rest are interpolated. Outline
+  // nodes count for little: their windows see the background (on box.mp4 at 0.3 they dragged
+  // spikes out of the box), but with none at all the outline wanders on the rig.
+  const size_t n = flags.size();
+  confidence_.resize(n);
+  for (size_t i = 0; i < n; ++i)
+    confidence_[i] = flags[i] != kStable                          ? 0.f
+                     : (i < onBoundary_.size() && onBoundary_[i]) ? 0.05f
+                                                                  : 1.f;
 }
 
 StabilizeReport MeshStabilizer::run(const FrameView& frame,
@@ -68,14 +85,7 @@ StabilizeReport MeshStabilizer::run(const FrameView& frame,
     report.repaired += NodeRepair::repair(previous, track.positions, stable_, rings_);
   }
   if (stiffness_ > 0.0) {
-    // Only nodes that passed every detector are measurements; the rest are interpolated. Outline
-    // nodes count for little: their windows see the background (on box.mp4 at 0.3 they dragged
-    // spikes out of the box), but with none at all the outline wanders on the rig.
-    confidence_.resize(n);
-    for (size_t i = 0; i < n; ++i)
-      confidence_[i] = flags[i] != kStable                          ? 0.f
-                       : (i < onBoundary_.size() && onBoundary_[i]) ? 0.05f
-                                                                    : 1.f;
+    setConfidences(flags);
     repaired_ = track.positions;
     if (smoother_.smooth(previous, track.positions, confidence_)) {
       std::fill(again_.begin(), again_.end(), kStable);

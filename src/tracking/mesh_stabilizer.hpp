@@ -37,8 +37,11 @@ class MeshStabilizer {
   // The mesh's topology and its key-frame triangle areas.
   // onBoundary: outline nodes, whose LK windows see the background and lag behind the object;
   // they are not measurements for the smoother.
+  // flags: the nodes' current flags, if known (a mesh edit in mid-clip); the smoother's system is
+  // then factorised here, as part of the edit, rather than in the next run().
   void setMesh(const std::vector<cv::Vec3i>& triangles, const std::vector<std::vector<int>>& rings,
-               const std::vector<double>& keyAreas, const std::vector<uint8_t>& onBoundary = {});
+               const std::vector<double>& keyAreas, const std::vector<uint8_t>& onBoundary = {},
+               const std::vector<uint8_t>& flags = {});
   void setOptions(const DetectorOptions& options) { detector_ = UnstableDetector(options); }
 
   // previous: last frame's final positions, previousPatches: the patches there. track: this
@@ -55,6 +58,9 @@ class MeshStabilizer {
                     const std::vector<cv::Vec3i>& triangles, std::vector<uint8_t>& flags);
 
  private:
+  // The smoother's confidence per node from its flags, into confidence_.
+  void setConfidences(const std::vector<uint8_t>& flags);
+
   UnstableDetector detector_;
   int maxIterations_;
   std::vector<cv::Vec3i> triangles_;

@@ -42,6 +42,9 @@ class MotionSmoother {
   static bool fitHomography(const std::vector<cv::Point2f>& from,
                             const std::vector<cv::Point2f>& to, double threshold, cv::Matx33d& h);
 
+  // Factorises the new mesh's system for these confidences ahead of the next smooth().
+  bool prepare(const std::vector<float>& confidence) { return solver_.factorise(confidence); }
+
   // How the last smooth() solved its system.
   const ScreenedSolverStats& lastSolve() const { return lastSolve_; }
 

@@ -77,6 +77,19 @@ void ScreenedSolver::setGraph(const std::vector<std::pair<int, int>>& edges, int
   analysed_ = ldlt_.info() == Eigen::Success;
 }
 
+void ScreenedSolver::setDiagonal(const std::vector<float>& c) {
+  for (int i = 0; i < nodes_; ++i) {
+    const int r = order_[i];
+    *diagonal_[r] = degree_[r] + c[i] + kRidge;
+  }
+}
+
+bool ScreenedSolver::factorise(const std::vector<float>& c) {
+  if (!analysed_ || static_cast<int>(c.size()) != nodes_) return false;
+  setDiagonal(c);
+  return refactor(c);
+}
+
 bool ScreenedSolver::refactor(const std::vector<float>& c) {
   ldlt_.factorize(system_);
   factorised_ = ldlt_.info() == Eigen::Success;
@@ -129,12 +142,11 @@ bool ScreenedSolver::solve(const std::vector<float>& c, const std::vector<cv::Po
   const int n = nodes_;
   if (!analysed_ || static_cast<int>(c.size()) != n || static_cast<int>(rhs.size()) != n)
     return false;
+  setDiagonal(c);
   int changed = 0;
   b_.resize(n);
   for (int i = 0; i < n; ++i) {
-    const int r = order_[i];
-    *diagonal_[r] = degree_[r] + c[i] + kRidge;
-    b_[r] = Eigen::Vector2d(rhs[i].x, rhs[i].y);
+    b_[order_[i]] = Eigen::Vector2d(rhs[i].x, rhs[i].y);
     changed += factorised_ && c[i] != factored_[i];
   }
   const bool stale = !factorised_ || changed > kMaxChangedFraction * n;

@@ -35,6 +35,10 @@ class ScreenedSolver {
   bool solve(const std::vector<float>& c, const std::vector<cv::Point2d>& rhs,
              std::vector<cv::Point2d>& x, ScreenedSolverStats* stats = nullptr);
 
+  // Factorises the system for confidences c now, so that the solves of the next frames start from
+  // it: a new mesh's first frame then iterates instead of factorising. False as for solve().
+  bool factorise(const std::vector<float>& c);
+
   static constexpr double kRidge = 1e-6;
   static constexpr double kTolerance = 1e-3;
   // Past this fraction of changed confidences the kept factor is a poor preconditioner.
@@ -43,6 +47,7 @@ class ScreenedSolver {
 
  private:
   bool refactor(const std::vector<float>& c);
+  void setDiagonal(const std::vector<float>& c);
   // z = M^-1 r with the kept factor M = L D L^T, both columns at once.
   void precondition(const std::vector<Eigen::Vector2d>& r, std::vector<Eigen::Vector2d>& z) const;
   // y = A x with the current system (upper triangle stored).

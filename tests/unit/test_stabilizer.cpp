@@ -228,6 +228,28 @@ TEST(ScreenedSolver, KeepsItsFactorWhileFewConfidencesChange) {
   EXPECT_LT(maxError(x, denseScreened(edges, c, b, lambda)), 1e-9);
 }
 
+TEST(ScreenedSolver, AFactorPreparedWithTheMeshServesTheFirstSolve) {
+  // A mesh edit factorises for the flags it knows; the next frame's solve only iterates.
+  const Grid g = grid(10, 9, 20.f);
+  const int n = static_cast<int>(g.pos.size());
+  const std::vector<std::pair<int, int>> edges = edgesOf(g);
+  ScreenedSolver solver;
+  solver.setGraph(edges, n, 4.0);
+  std::vector<float> c(n, 1.f);
+  for (int i = 0; i < n; i += 7) c[i] = 0.f;
+  ASSERT_TRUE(solver.factorise(c));
+  EXPECT_FALSE(solver.factorise(std::vector<float>(n - 1, 1.f)));
+  cv::RNG rng(8);
+  std::vector<cv::Point2d> b(n), x;
+  for (int i = 0; i < n; ++i) b[i] = cv::Point2d(rng.uniform(-3.0, 3.0), rng.uniform(-3.0, 3.0));
+  for (int i = 3; i < n; i += 11) c[i] = 0.f;  // the next frame flags a few more
+  ScreenedSolverStats stats;
+  ASSERT_TRUE(solver.solve(c, b, x, &stats));
+  EXPECT_FALSE(stats.refactored);
+  EXPECT_GT(stats.iterations, 0);
+  EXPECT_LT(maxError(x, denseScreened(edges, c, b, 4.0)), 5 * ScreenedSolver::kTolerance);
+}
+
 TEST(ScreenedSolver, RefusesWhatItCannotSolve) {
   ScreenedSolver solver;
   std::vector<cv::Point2d> x;
