@@ -3,6 +3,7 @@
 #include "tracking/patch_sampler.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 namespace retexture {
@@ -152,8 +153,12 @@ void PatchSampler::prefetch(const FrameView& frame, cv::Point2f p) {
   const bool chroma = frame.format == PixelFormat::I420 || frame.format == PixelFormat::NV12;
   for (int y = cy - kRadius; y <= cy + kRadius; ++y) {
     const uint8_t* row = frame.data[0] + static_cast<size_t>(y) * frame.stride[0];
-    __builtin_prefetch(row + (cx - kRadius) * bytes);
-    __builtin_prefetch(row + (cx + kRadius) * bytes + bytes - 1);
+    const uint8_t* first = row + (cx - kRadius) * bytes;
+    const uint8_t* last = row + (cx + kRadius) * bytes + bytes - 1;
+    __builtin_prefetch(first);
+    // A second request only where the row crosses into the next cache line.
+    if ((reinterpret_cast<uintptr_t>(first) ^ reinterpret_cast<uintptr_t>(last)) >= 64)
+      __builtin_prefetch(last);
     if (chroma && (y & 1) == 0) {
       __builtin_prefetch(frame.data[1] + (y / 2) * frame.stride[1] + cx);
       if (frame.format == PixelFormat::I420)

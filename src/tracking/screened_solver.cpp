@@ -112,9 +112,15 @@ void ScreenedSolver::precondition(const Vec& r, Vec& z) const {
   }
   for (int j = 0; j < nodes_; ++j) z[j] /= d[j];
   for (int j = nodes_ - 1; j >= 0; --j) {
-    Eigen::Vector2d zj = z[j];
-    for (int p = start[j]; p < start[j + 1]; ++p) zj -= value[p] * z[row[p]];
-    z[j] = zj;
+    // Two partial sums halve the chain of dependent subtractions per column.
+    Eigen::Vector2d even = z[j], odd = Eigen::Vector2d::Zero();
+    int p = start[j];
+    for (; p + 1 < start[j + 1]; p += 2) {
+      even -= value[p] * z[row[p]];
+      odd -= value[p + 1] * z[row[p + 1]];
+    }
+    if (p < start[j + 1]) even -= value[p] * z[row[p]];
+    z[j] = even + odd;
   }
 }
 
