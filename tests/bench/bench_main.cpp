@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // retexture-bench: drift, coverage, jitter and speed of the engine and baselines on ground-truth
 // clips; also loop closure (palindrome) for real clips with --palindrome.
+#include <malloc.h>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -162,6 +163,12 @@ int runPalindrome(const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // The harness renders frames and runs the baselines (DIS flow, UV decoding) between the engine's
+  // frames; their large temporaries made glibc trim and regrow the heap about once a frame, and the
+  // page faults that followed were charged to whichever stage ran next. A streaming pipeline holds
+  // its buffers in pools, so keep freed memory in the heap, as retexture-image-bench does.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
   Options o;
   for (int i = 1; i < argc; ++i)
     if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
