@@ -63,16 +63,18 @@ int NodeRepair::repair(const std::vector<cv::Point2f>& previous, std::vector<cv:
   if (pending.empty()) return 0;
 
   // Propagate: each round repairs the nodes with the most stable neighbours.
+  std::vector<int> counts, next;
+  std::vector<std::pair<int, cv::Point2f>> moves;
   while (!pending.empty()) {
     int best = 0;
-    std::vector<int> counts(pending.size(), 0);
+    counts.assign(pending.size(), 0);
     for (size_t k = 0; k < pending.size(); ++k) {
       for (int j : rings[pending[k]]) counts[k] += stable[j] ? 1 : 0;
       best = std::max(best, counts[k]);
     }
     if (best == 0) break;
-    std::vector<int> next;
-    std::vector<std::pair<int, cv::Point2f>> moves;
+    next.clear();
+    moves.clear();
     for (size_t k = 0; k < pending.size(); ++k) {
       cv::Point2f motion;
       if (counts[k] == best &&
