@@ -75,17 +75,20 @@ TEST(FitHomography, FailsWithoutEnoughPoints) {
   EXPECT_FALSE(MotionSmoother::fitHomography(three, three, 1.5, h));
 }
 
-// The exact minimiser of sum c_i |r_i - m_i|^2 + lambda sum_edges |r_i - r_j|^2, from a dense
-// solve, for comparison with the smoother's sparse one.
-std::vector<cv::Point2f> denseSolution(const Grid& g, const std::vector<cv::Point2f>& model,
-                                       const std::vector<cv::Point2f>& measured,
-                                       const std::vector<float>& c, double lambda) {
-  const int n = static_cast<int>(g.pos.size());
-  cv::Mat1d a = cv::Mat1d::zeros(n, n), b = cv::Mat1d::zeros(n, 2);
+std::vector<std::pair<int, int>> edgesOf(const Grid& g) {
   std::set<std::pair<int, int>> edges;
   for (const cv::Vec3i& t : g.tris)
     for (int k = 0; k < 3; ++k)
       edges.emplace(std::min(t[k], t[(k + 1) % 3]), std::max(t[k], t[(k + 1) % 3]));
+  return {edges.begin(), edges.end()};
+}
+
+// (lambda L + diag(c + ridge)) x = b, dense.
+std::vector<cv::Point2d> denseScreened(const std::vector<std::pair<int, int>>& edges,
+                                       const std::vector<float>& c,
+                                       const std::vector<cv::Point2d>& b, double lambda) {
+  const int n = static_cast<int>(c.size());
+  cv::Mat1d a = cv::Mat1d::zeros(n, n), rhs(n, 2), x;
   for (const auto& [i, j] : edges) {
     a(i, i) += lambda;
     a(j, j) += lambda;
@@ -93,15 +96,27 @@ std::vector<cv::Point2f> denseSolution(const Grid& g, const std::vector<cv::Poin
     a(j, i) -= lambda;
   }
   for (int i = 0; i < n; ++i) {
-    a(i, i) += c[i] + 1e-6;
-    b(i, 0) = c[i] * (measured[i].x - model[i].x);
-    b(i, 1) = c[i] * (measured[i].y - model[i].y);
+    a(i, i) += c[i] + ScreenedSolver::kRidge;
+    rhs(i, 0) = b[i].x;
+    rhs(i, 1) = b[i].y;
   }
-  cv::Mat1d r;
-  cv::solve(a, b, r, cv::DECOMP_CHOLESKY);
+  cv::solve(a, rhs, x, cv::DECOMP_CHOLESKY);
+  std::vector<cv::Point2d> out(n);
+  for (int i = 0; i < n; ++i) out[i] = cv::Point2d(x(i, 0), x(i, 1));
+  return out;
+}
+
+// The exact minimiser of sum c_i |r_i - m_i|^2 + lambda sum_edges |r_i - r_j|^2, from a dense
+// solve, for comparison with the smoother's sparse one.
+std::vector<cv::Point2f> denseSolution(const Grid& g, const std::vector<cv::Point2f>& model,
+                                       const std::vector<cv::Point2f>& measured,
+                                       const std::vector<float>& c, double lambda) {
+  const int n = static_cast<int>(g.pos.size());
+  std::vector<cv::Point2d> b(n);
+  for (int i = 0; i < n; ++i) b[i] = c[i] * cv::Point2d(measured[i] - model[i]);
+  const std::vector<cv::Point2d> r = denseScreened(edgesOf(g), c, b, lambda);
   std::vector<cv::Point2f> out(n);
-  for (int i = 0; i < n; ++i)
-    out[i] = model[i] + cv::Point2f(static_cast<float>(r(i, 0)), static_cast<float>(r(i, 1)));
+  for (int i = 0; i < n; ++i) out[i] = model[i] + cv::Point2f(r[i]);
   return out;
 }
 
@@ -141,37 +156,6 @@ TEST(MotionSmoother, EveryFrameMatchesADenseSolve) {
     ASSERT_TRUE(smoother.smooth(g.pos, current, c));
     for (int i = 0; i < n; ++i) EXPECT_LT(cv::norm(current[i] - expected[i]), 1e-3) << i;
   }
-}
-
-std::vector<std::pair<int, int>> edgesOf(const Grid& g) {
-  std::set<std::pair<int, int>> edges;
-  for (const cv::Vec3i& t : g.tris)
-    for (int k = 0; k < 3; ++k)
-      edges.emplace(std::min(t[k], t[(k + 1) % 3]), std::max(t[k], t[(k + 1) % 3]));
-  return {edges.begin(), edges.end()};
-}
-
-// (lambda L + diag(c + ridge)) x = b, dense.
-std::vector<cv::Point2d> denseScreened(const std::vector<std::pair<int, int>>& edges,
-                                       const std::vector<float>& c,
-                                       const std::vector<cv::Point2d>& b, double lambda) {
-  const int n = static_cast<int>(c.size());
-  cv::Mat1d a = cv::Mat1d::zeros(n, n), rhs(n, 2), x;
-  for (const auto& [i, j] : edges) {
-    a(i, i) += lambda;
-    a(j, j) += lambda;
-    a(i, j) -= lambda;
-    a(j, i) -= lambda;
-  }
-  for (int i = 0; i < n; ++i) {
-    a(i, i) += c[i] + ScreenedSolver::kRidge;
-    rhs(i, 0) = b[i].x;
-    rhs(i, 1) = b[i].y;
-  }
-  cv::solve(a, rhs, x, cv::DECOMP_CHOLESKY);
-  std::vector<cv::Point2d> out(n);
-  for (int i = 0; i < n; ++i) out[i] = cv::Point2d(x(i, 0), x(i, 1));
-  return out;
 }
 
 double maxError(const std::vector<cv::Point2d>& a, const std::vector<cv::Point2d>& b) {
