@@ -93,34 +93,42 @@ bool ScreenedSolver::factorise(const std::vector<float>& c) {
 bool ScreenedSolver::refactor(const std::vector<float>& c) {
   ldlt_.factorize(system_);
   factorised_ = ldlt_.info() == Eigen::Success;
-  if (factorised_) factored_ = c;
-  return factorised_;
+  if (!factorised_) return false;
+  factored_ = c;
+  inverseD_ = ldlt_.vectorD().cwiseInverse();
+  return true;
 }
 
 void ScreenedSolver::precondition(const Vec& r, Vec& z) const {
   // L is unit lower triangular, its strict lower part stored by columns; both right-hand sides
-  // go through it together, which halves the index traffic of a column-by-column solve.
+  // go through it together, which halves the index traffic of a column-by-column solve. Raw
+  // restrict pointers let the compiler keep z's base and each column's end in registers: through
+  // the vector, every store might have changed them.
   const Eigen::SparseMatrix<double>& l = ldlt_.matrixL().nestedExpression();
-  const int* start = l.outerIndexPtr();
-  const int* row = l.innerIndexPtr();
-  const double* value = l.valuePtr();
-  const auto d = ldlt_.vectorD();
+  const int* __restrict start = l.outerIndexPtr();
+  const int* __restrict row = l.innerIndexPtr();
+  const double* __restrict value = l.valuePtr();
+  const double* __restrict inverseD = inverseD_.data();
   z = r;
+  Eigen::Vector2d* __restrict y = z.data();
+  // Forward: L y = r, then y /= D as each entry becomes final.
   for (int j = 0; j < nodes_; ++j) {
-    const Eigen::Vector2d zj = z[j];
-    for (int p = start[j]; p < start[j + 1]; ++p) z[row[p]] -= value[p] * zj;
+    const Eigen::Vector2d yj = y[j];
+    const int end = start[j + 1];
+    for (int p = start[j]; p < end; ++p) y[row[p]] -= value[p] * yj;
+    y[j] = yj * inverseD[j];
   }
-  for (int j = 0; j < nodes_; ++j) z[j] /= d[j];
+  // Backward: L^T z = y. Two partial sums halve the chain of dependent subtractions per column.
   for (int j = nodes_ - 1; j >= 0; --j) {
-    // Two partial sums halve the chain of dependent subtractions per column.
-    Eigen::Vector2d even = z[j], odd = Eigen::Vector2d::Zero();
+    Eigen::Vector2d even = y[j], odd = Eigen::Vector2d::Zero();
+    const int end = start[j + 1];
     int p = start[j];
-    for (; p + 1 < start[j + 1]; p += 2) {
-      even -= value[p] * z[row[p]];
-      odd -= value[p + 1] * z[row[p + 1]];
+    for (; p + 1 < end; p += 2) {
+      even -= value[p] * y[row[p]];
+      odd -= value[p + 1] * y[row[p + 1]];
     }
-    if (p < start[j + 1]) even -= value[p] * z[row[p]];
-    z[j] = even + odd;
+    if (p < end) even -= value[p] * y[row[p]];
+    y[j] = even + odd;
   }
 }
 
@@ -195,6 +203,10 @@ bool ScreenedSolver::solve(const std::vector<float>& c, const std::vector<cv::Po
       beta = ratio(next, rz);
       rz = next;
     }
+    // z estimates the error left in x: adding it is one more preconditioned Richardson step,
+    // which leaves a small fraction of the tolerance.
+    if (!s.refactored)
+      for (int i = 0; i < n; ++i) x_[i] += z_[i];
   }
   x.resize(n);
   for (int i = 0; i < n; ++i) x[i] = cv::Point2d(x_[order_[i]].x(), x_[order_[i]].y());

@@ -40,7 +40,8 @@ class ScreenedSolver {
   bool factorise(const std::vector<float>& c);
 
   static constexpr double kRidge = 1e-6;
-  static constexpr double kTolerance = 1e-3;
+  // On z = M^-1 r, CG's estimate of the error in x; adding z at the end leaves a fraction of it.
+  static constexpr double kTolerance = 5e-3;
   // Past this fraction of changed confidences the kept factor is a poor preconditioner.
   static constexpr double kMaxChangedFraction = 0.5;
   static constexpr int kMaxIterations = 8;
@@ -64,6 +65,7 @@ class ScreenedSolver {
   bool analysed_ = false, factorised_ = false;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>>
       ldlt_;
+  Eigen::VectorXd inverseD_;  // 1 / D of the kept factor: multiplies, not divisions, per solve
   // Per-solve scratch in row order, kept to avoid reallocating.
   std::vector<Eigen::Vector2d> b_, x_, r_, z_, p_, q_;
 };

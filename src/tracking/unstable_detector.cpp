@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <opencv2/core/hal/intrin.hpp>
 
 namespace retexture {
 
@@ -33,57 +34,53 @@ int UnstableDetector::orientation(const std::vector<cv::Point2f>& current,
 
 namespace {
 
-// The upper median (element size/2 of the sorted values), as std::nth_element would give, by
-// insertion sort: rings hold a handful of values and this runs twice for every node every frame.
-// Each insertion bubbles through the sorted part with min/max rather than stopping at the first
-// smaller value: a branch there is mispredicted at nearly every comparison of random motions.
-float upperMedian(float* v, size_t size) {
-  for (size_t i = 1; i < size; ++i) {
-    float x = v[i];
+// The upper medians (element size/2 of the sorted values, as std::nth_element would give) of the
+// x and of the y motions of a ring, both at once: each motion sits in the low two lanes of a SIMD
+// register and the lanes sort independently. Insertion sort, since rings hold a handful of values
+// and this runs for every node every frame. Each insertion bubbles through the sorted part with
+// min/max rather than stopping at the first smaller value: a branch there is mispredicted at
+// nearly every comparison of random motions.
+cv::Point2f upperMedians(const cv::Point2f* motion, const int* ring, size_t size, float* sorted) {
+  for (size_t i = 0; i < size; ++i) {
+    cv::v_float32x4 x = cv::v_load_low(&motion[ring[i]].x);
     for (size_t j = i; j > 0; --j) {
-      const float a = v[j - 1];
-      v[j] = std::max(a, x);
-      x = std::min(a, x);
+      const cv::v_float32x4 a = cv::v_load(sorted + 4 * (j - 1));
+      cv::v_store(sorted + 4 * j, cv::v_max(a, x));
+      x = cv::v_min(a, x);
     }
-    v[0] = x;
+    cv::v_store(sorted, x);
   }
-  return v[size / 2];
+  return cv::Point2f(sorted[4 * (size / 2)], sorted[4 * (size / 2) + 1]);
 }
 
 }  // namespace
 
 void UnstableDetector::relativeMotion(const std::vector<cv::Point2f>& previous,
                                       const std::vector<cv::Point2f>& current,
-                                      const NodeRings& rings, std::vector<uint8_t>& flags) const {
+                                      const NodeRings& rings, std::vector<uint8_t>& flags) {
+  // Each node's motion once, rather than once per ring it belongs to.
+  const size_t n = std::min(previous.size(), static_cast<size_t>(rings.nodes()));
+  motion_.resize(n);
+  for (size_t i = 0; i < n; ++i) motion_[i] = current[i] - previous[i];
   // Rings rarely hold more than a dozen nodes; larger ones spill to the heap.
   constexpr size_t kInline = 16;
-  float inlineXs[kInline], inlineYs[kInline];
-  std::vector<float> spillXs, spillYs;
+  alignas(16) float inlineSort[4 * kInline];
   const double maxMotion2 = options_.maxMotion * options_.maxMotion;
-  const size_t n = std::min(previous.size(), static_cast<size_t>(rings.nodes()));
   for (size_t i = 0; i < n; ++i) {
-    const cv::Point2f t = current[i] - previous[i];
+    const cv::Point2f t = motion_[i];
     if (!(t.dot(t) <= maxMotion2)) {
       flags[i] |= kOddMotion;
       continue;
     }
-    const int* ring = rings.begin(static_cast<int>(i));
     const size_t size = rings.size(static_cast<int>(i));
     if (size < 2) continue;
-    float* xs = inlineXs;
-    float* ys = inlineYs;
+    float* sort = inlineSort;
     if (size > kInline) {
-      spillXs.resize(size);
-      spillYs.resize(size);
-      xs = spillXs.data();
-      ys = spillYs.data();
+      spill_.resize(4 * size);
+      sort = spill_.data();
     }
-    for (size_t k = 0; k < size; ++k) {
-      const int j = ring[k];
-      xs[k] = current[j].x - previous[j].x;
-      ys[k] = current[j].y - previous[j].y;
-    }
-    const cv::Point2f median(upperMedian(xs, size), upperMedian(ys, size));
+    const cv::Point2f median =
+        upperMedians(motion_.data(), rings.begin(static_cast<int>(i)), size, sort);
     const cv::Point2f d = t - median;
     const double dev = std::sqrt(d.dot(d));
     const double scale = std::sqrt(median.dot(median));

@@ -43,12 +43,15 @@ class UnstableDetector {
   // plus the absolute per-frame bound.
   void relativeMotion(const std::vector<cv::Point2f>& previous,
                       const std::vector<cv::Point2f>& current, const NodeRings& rings,
-                      std::vector<uint8_t>& flags) const;
+                      std::vector<uint8_t>& flags);
 
   const DetectorOptions& options() const { return options_; }
 
  private:
   DetectorOptions options_;
+  // relativeMotion's scratch, kept to avoid reallocating.
+  std::vector<cv::Point2f> motion_;
+  std::vector<float> spill_;  // four lanes per ring member
 };
 
 }  // namespace retexture

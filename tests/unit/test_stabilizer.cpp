@@ -190,14 +190,14 @@ TEST(ScreenedSolver, KeepsItsFactorWhileFewConfidencesChange) {
   EXPECT_FALSE(stats.refactored);
   EXPECT_GT(stats.iterations, 0);
   EXPECT_LE(stats.iterations, ScreenedSolver::kMaxIterations);
-  EXPECT_LT(maxError(x, denseScreened(edges, c, b, lambda)), 5 * ScreenedSolver::kTolerance);
+  EXPECT_LT(maxError(x, denseScreened(edges, c, b, lambda)), ScreenedSolver::kTolerance);
 
   // Boundary-like weights and a new right-hand side: still the kept factor.
   for (int i = 0; i < n; i += 13) c[i] = 0.05f;
   for (int i = 0; i < n; ++i) b[i] = cv::Point2d(rng.uniform(-3.0, 3.0), rng.uniform(-3.0, 3.0));
   ASSERT_TRUE(solver.solve(c, b, x, &stats));
   EXPECT_FALSE(stats.refactored);
-  EXPECT_LT(maxError(x, denseScreened(edges, c, b, lambda)), 5 * ScreenedSolver::kTolerance);
+  EXPECT_LT(maxError(x, denseScreened(edges, c, b, lambda)), ScreenedSolver::kTolerance);
 
   // Most confidences changed: factorised anew, exact again.
   for (int i = 0; i < n; ++i) c[i] = rng.uniform(0.0, 1.0) < 0.7 ? 0.f : 0.5f;
@@ -231,7 +231,7 @@ TEST(ScreenedSolver, AFactorPreparedWithTheMeshServesTheFirstSolve) {
   ASSERT_TRUE(solver.solve(c, b, x, &stats));
   EXPECT_FALSE(stats.refactored);
   EXPECT_GT(stats.iterations, 0);
-  EXPECT_LT(maxError(x, denseScreened(edges, c, b, 4.0)), 5 * ScreenedSolver::kTolerance);
+  EXPECT_LT(maxError(x, denseScreened(edges, c, b, 4.0)), ScreenedSolver::kTolerance);
 }
 
 TEST(ScreenedSolver, RefusesWhatItCannotSolve) {
