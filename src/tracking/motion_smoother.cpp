@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 #include <opencv2/calib3d.hpp>
-#include <opencv2/imgproc.hpp>
 
 namespace retexture {
 namespace {
@@ -84,45 +83,91 @@ class NormalEquations {
   double b_[8] = {};
 };
 
-// Least squares over the points in `use` in normalised coordinates: the algebraic fit, then, if
-// `polishSteps` > 0, Gauss-Newton steps on the reprojection error (what cv::findHomography's
-// Levenberg-Marquardt polish minimises; from the algebraic fit of a near-rigid motion one
-// step gets within noise of the minimum).
-bool leastSquares(const std::vector<cv::Point2f>& from, const std::vector<cv::Point2f>& to,
-                  const std::vector<int>& use, int polishSteps, cv::Matx33d& h) {
-  const cv::Matx33d t1 = normaliser(from, use), t2 = normaliser(to, use);
-  std::vector<cv::Vec4d> pq(use.size());  // normalised (x, y) -> (u, v)
-  NormalEquations algebraic;
+using Params = Eigen::Matrix<double, 8, 1>;  // h00..h21 of a homography with h22 = 1
+
+// The correspondences in `use`, normalised by t1 (from) and t2 (to): (x, y) -> (u, v).
+void normalise(const std::vector<cv::Point2f>& from, const std::vector<cv::Point2f>& to,
+               const std::vector<int>& use, const cv::Matx33d& t1, const cv::Matx33d& t2,
+               std::vector<cv::Vec4d>& pq) {
+  pq.resize(use.size());
   for (size_t k = 0; k < use.size(); ++k) {
     const cv::Point2f p = from[use[k]], q = to[use[k]];
     pq[k] = cv::Vec4d(t1(0, 0) * p.x + t1(0, 2), t1(1, 1) * p.y + t1(1, 2),
                       t2(0, 0) * q.x + t2(0, 2), t2(1, 1) * q.y + t2(1, 2));
-    algebraic.add(pq[k][0], pq[k][1], pq[k][2], pq[k][3], 1.0, pq[k][2], pq[k][3]);
   }
-  Eigen::Matrix<double, 8, 1> x;
-  if (!algebraic.solve(x)) return false;
-  for (int step = 0; step < polishSteps; ++step) {
-    NormalEquations gn;
-    for (const cv::Vec4d& e : pq) {
-      const double w = x(6) * e[0] + x(7) * e[1] + 1.0;
-      if (!(std::abs(w) > 1e-9)) continue;
-      const double u = (x(0) * e[0] + x(1) * e[1] + x(2)) / w;
-      const double v = (x(3) * e[0] + x(4) * e[1] + x(5)) / w;
-      // Rows scaled by 1/w: weight 1/w^2, and right-hand sides w * error give J^T e.
-      gn.add(e[0], e[1], u, v, 1.0 / (w * w), w * (e[2] - u), w * (e[3] - v));
-    }
-    Eigen::Matrix<double, 8, 1> dx;
-    if (!gn.solve(dx)) break;
-    x += dx;
+}
+
+// The algebraic least-squares fit of normalised correspondences.
+bool algebraicFit(const std::vector<cv::Vec4d>& pq, Params& x) {
+  NormalEquations algebraic;
+  for (const cv::Vec4d& e : pq) algebraic.add(e[0], e[1], e[2], e[3], 1.0, e[2], e[3]);
+  return algebraic.solve(x);
+}
+
+// One Gauss-Newton step on the reprojection error, what cv::findHomography's Levenberg-Marquardt
+// polish minimises. From a fit of a near-rigid motion one step gets within noise of the minimum.
+bool gaussNewtonStep(const std::vector<cv::Vec4d>& pq, Params& x) {
+  NormalEquations gn;
+  for (const cv::Vec4d& e : pq) {
+    const double w = x(6) * e[0] + x(7) * e[1] + 1.0;
+    if (!(std::abs(w) > 1e-9)) continue;
+    const double u = (x(0) * e[0] + x(1) * e[1] + x(2)) / w;
+    const double v = (x(3) * e[0] + x(4) * e[1] + x(5)) / w;
+    // Rows scaled by 1/w: weight 1/w^2, and right-hand sides w * error give J^T e.
+    gn.add(e[0], e[1], u, v, 1.0 / (w * w), w * (e[2] - u), w * (e[3] - v));
   }
-  const cv::Matx33d hn(x(0), x(1), x(2), x(3), x(4), x(5), x(6), x(7), 1.0);
-  h = t2.inv() * hn * t1;
+  Params dx;
+  if (!gn.solve(dx)) return false;
+  x += dx;
+  return true;
+}
+
+// h scaled to h22 = 1; false when h22 is (nearly) 0.
+bool unitScale(cv::Matx33d& h) {
   if (!(std::abs(h(2, 2)) > 1e-12)) return false;
   h *= 1.0 / h(2, 2);
   return true;
 }
 
+// Pixel homography <-> parameters in the frame normalised by t1 and t2.
+bool toPixels(const Params& x, const cv::Matx33d& t1, const cv::Matx33d& t2, cv::Matx33d& h) {
+  const cv::Matx33d hn(x(0), x(1), x(2), x(3), x(4), x(5), x(6), x(7), 1.0);
+  h = t2.inv() * hn * t1;
+  return unitScale(h);
+}
+bool toParams(const cv::Matx33d& h, const cv::Matx33d& t1, const cv::Matx33d& t2, Params& x) {
+  cv::Matx33d hn = t2 * h * t1.inv();
+  if (!unitScale(hn)) return false;
+  x << hn(0, 0), hn(0, 1), hn(0, 2), hn(1, 0), hn(1, 1), hn(1, 2), hn(2, 0), hn(2, 1);
+  return true;
+}
+
+// The homography taking the unit square's corners (0,0), (1,0), (1,1), (0,1) to q[0..3]
+// (Heckbert's square-to-quad). False for a degenerate quad.
+bool squareTo(const cv::Point2f* q, cv::Matx33d& m) {
+  const double x0 = q[0].x, y0 = q[0].y, x1 = q[1].x, y1 = q[1].y;  // in double before any
+  const double x2 = q[2].x, y2 = q[2].y, x3 = q[3].x, y3 = q[3].y;  // arithmetic
+  const double sx = x0 - x1 + x2 - x3, sy = y0 - y1 + y2 - y3;
+  const double dx1 = x1 - x2, dx2 = x3 - x2, dy1 = y1 - y2, dy2 = y3 - y2;
+  const double det = dx1 * dy2 - dx2 * dy1;
+  if (!(std::abs(det) > 1e-9)) return false;
+  const double g = (sx * dy2 - dx2 * sy) / det, h = (dx1 * sy - sx * dy1) / det;
+  m = cv::Matx33d(x1 - x0 + g * x1, x3 - x0 + h * x3, x0, y1 - y0 + g * y1, y3 - y0 + h * y3, y0, g,
+                  h, 1.0);
+  return true;
+}
+
 }  // namespace
+
+bool MotionSmoother::fourPoint(const cv::Point2f* src, const cv::Point2f* dst, cv::Matx33d& m) {
+  cv::Matx33d a, b;
+  if (!squareTo(src, a) || !squareTo(dst, b)) return false;
+  bool invertible = false;
+  const cv::Matx33d inverse = a.inv(cv::DECOMP_LU, &invertible);
+  if (!invertible) return false;
+  m = b * inverse;
+  return unitScale(m);
+}
 
 // Hand-written rather than cv::findHomography: that one ran up to 2000 rounds and a
 // Levenberg-Marquardt polish, over half of the stabiliser's budget at 720p. Here the points are
@@ -152,7 +197,8 @@ bool MotionSmoother::fitHomography(const std::vector<cv::Point2f>& from,
       src[k] = from[idx[k]];
       dst[k] = to[idx[k]];
     }
-    const cv::Matx33d m(cv::getPerspectiveTransform(src, dst));
+    cv::Matx33d m;
+    if (!fourPoint(src, dst, m)) continue;
     int count = 0;
     for (int k = 0; k < scored; ++k) {
       const int i = k * n / scored;
@@ -167,20 +213,36 @@ bool MotionSmoother::fitHomography(const std::vector<cv::Point2f>& from,
         p <= 1e-12 ? 0 : std::min(maxRounds, static_cast<int>(std::ceil(logFail / std::log(p))));
   }
   if (bestCount < 4) return false;
-  // The 4-point model is noisy far from its points: refit it on its inliers among the scored
-  // subset, then fit once more, polished, on all the refit's inliers.
+  // The 4-point model is noisy far from its points: refit it algebraically on its inliers among
+  // the scored subset, then take one Gauss-Newton step from there on all of the refit's inliers.
+  // Both in the frame normalised on the subset's inliers: conditioning needs only roughly
+  // centred points of unit scale, and the whole set's centroid and scale are close to those.
   std::vector<int> use;
   use.reserve(n);
   for (int k = 0; k < scored; ++k) {
     const int i = k * n / scored;
     if (isInlier(best, from[i], to[i], threshold2)) use.push_back(i);
   }
+  if (use.size() < 4) {
+    h = best;
+    return true;
+  }
+  const cv::Matx33d t1 = normaliser(from, use), t2 = normaliser(to, use);
+  std::vector<cv::Vec4d> pq;
+  normalise(from, to, use, t1, t2, pq);
+  Params x;
   cv::Matx33d refit;
-  if (use.size() >= 4 && leastSquares(from, to, use, 0, refit)) best = refit;
+  if (algebraicFit(pq, x) && toPixels(x, t1, t2, refit))
+    best = refit;
+  else if (!toParams(best, t1, t2, x)) {
+    h = best;
+    return true;
+  }
   use.clear();
   for (int i = 0; i < n; ++i)
     if (isInlier(best, from[i], to[i], threshold2)) use.push_back(i);
-  if (use.size() >= 4 && leastSquares(from, to, use, 1, refit)) best = refit;
+  normalise(from, to, use, t1, t2, pq);
+  if (use.size() >= 4 && gaussNewtonStep(pq, x) && toPixels(x, t1, t2, refit)) best = refit;
   h = best;
   return true;
 }

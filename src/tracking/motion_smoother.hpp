@@ -37,10 +37,14 @@ class MotionSmoother {
               const std::vector<float>& confidence);
 
   // RANSAC homography from -> to: 4-point hypotheses scored by reprojection error < threshold,
-  // then least squares on the inliers of a subset, then on all inliers with one Gauss-Newton step
-  // on the reprojection error. Deterministic. False when no model has 4+ inliers.
+  // then least squares on the inliers of a subset, then one Gauss-Newton step on the reprojection
+  // error of all inliers. Deterministic. False when no model has 4+ inliers.
   static bool fitHomography(const std::vector<cv::Point2f>& from,
                             const std::vector<cv::Point2f>& to, double threshold, cv::Matx33d& h);
+
+  // The homography taking src[k] to dst[k], k = 0..3, with h22 = 1, as cv::getPerspectiveTransform
+  // gives it but without its allocations and 8x8 solve. False for a degenerate configuration.
+  static bool fourPoint(const cv::Point2f* src, const cv::Point2f* dst, cv::Matx33d& m);
 
   // Factorises the new mesh's system for these confidences ahead of the next smooth().
   bool prepare(const std::vector<float>& confidence) { return solver_.factorise(confidence); }

@@ -69,6 +69,29 @@ TEST(FitHomography, RecoversTheModelDespiteOutliers) {
   EXPECT_LT(worst, 1.5 * cvWorst + 0.02);
 }
 
+TEST(FitHomography, FourPointModelsMatchOpenCV) {
+  cv::RNG rng(5);
+  for (int trial = 0; trial < 200; ++trial) {
+    cv::Point2f src[4], dst[4];
+    for (int k = 0; k < 4; ++k) {
+      src[k] = cv::Point2f(rng.uniform(0.f, 1280.f), rng.uniform(0.f, 720.f));
+      dst[k] = src[k] + cv::Point2f(rng.uniform(-40.f, 40.f), rng.uniform(-40.f, 40.f));
+    }
+    const cv::Matx33d reference(cv::getPerspectiveTransform(src, dst));
+    cv::Matx33d m;
+    ASSERT_TRUE(MotionSmoother::fourPoint(src, dst, m));
+    for (int k = 0; k < 4; ++k) EXPECT_LT(cv::norm(map(m, src[k]) - dst[k]), 1e-3) << trial;
+    // The same model: equal images of points far from the four.
+    for (const cv::Point2f p : {cv::Point2f(0, 0), cv::Point2f(1280, 720), cv::Point2f(640, 0)})
+      EXPECT_LT(cv::norm(map(m, p) - map(reference, p)), 1e-2 * (1 + cv::norm(map(reference, p))))
+          << trial;
+  }
+  // Three collinear points: no model.
+  const cv::Point2f line[4] = {{0, 0}, {10, 10}, {20, 20}, {0, 30}};
+  cv::Matx33d m;
+  EXPECT_FALSE(MotionSmoother::fourPoint(line, line, m));
+}
+
 TEST(FitHomography, FailsWithoutEnoughPoints) {
   const std::vector<cv::Point2f> three = {{0, 0}, {10, 0}, {0, 10}};
   cv::Matx33d h;
