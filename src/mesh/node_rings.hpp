@@ -20,6 +20,15 @@ class NodeRings {
   const int* end(int i) const { return nodes_.data() + start_[i + 1]; }
   int size(int i) const { return start_[i + 1] - start_[i]; }
 
+  // Node i's neighbours as a range, for range-for.
+  struct Ring {
+    const int* first;
+    const int* last;
+    const int* begin() const { return first; }
+    const int* end() const { return last; }
+  };
+  Ring ring(int i) const { return {begin(i), end(i)}; }
+
  private:
   std::vector<int> start_{0};
   std::vector<int> nodes_;

@@ -16,11 +16,10 @@ void MeshStabilizer::setMesh(const std::vector<cv::Vec3i>& triangles,
                              const std::vector<uint8_t>& flags) {
   onBoundary_ = onBoundary;
   triangles_ = triangles;
-  rings_ = rings;
-  ringTable_ = NodeRings(rings);
+  rings_ = NodeRings(rings);
   keyAreas_ = keyAreas;
-  smoother_.setMesh(triangles_, static_cast<int>(rings_.size()));
-  if (stiffness_ > 0.0 && flags.size() == rings_.size()) {
+  smoother_.setMesh(triangles_, rings_.nodes());
+  if (stiffness_ > 0.0 && flags.size() == static_cast<size_t>(rings_.nodes())) {
     setConfidences(flags);
     smoother_.prepare(confidence_);
   }
@@ -53,7 +52,7 @@ StabilizeReport MeshStabilizer::run(const FrameView& frame,
                           ? PatchSampler::difference(previousPatches[i], patches_[i])
                           : 0.f;
   detector_.matching(differences_, track.good, flags);
-  detector_.relativeMotion(previous, track.positions, ringTable_, flags);
+  detector_.relativeMotion(previous, track.positions, rings_, flags);
   detector_.orientation(track.positions, triangles_, keyAreas_, flags);
 
   for (uint8_t f : flags) {

@@ -64,8 +64,7 @@ class MeshStabilizer {
   UnstableDetector detector_;
   int maxIterations_;
   std::vector<cv::Vec3i> triangles_;
-  std::vector<std::vector<int>> rings_;
-  NodeRings ringTable_;  // rings_ again, contiguous, for the per-frame detector
+  NodeRings rings_;
   std::vector<double> keyAreas_;
   std::vector<uint8_t> onBoundary_;
   std::vector<PatchSampler::Patch> patches_;

@@ -37,7 +37,7 @@ int NodeRepair::followGlobalModel(const std::vector<cv::Point2f>& previous,
 
 bool NodeRepair::idwMotion(int i, const std::vector<cv::Point2f>& previous,
                            const std::vector<cv::Point2f>& current, const std::vector<uint8_t>& use,
-                           const std::vector<int>& ring, cv::Point2f& motion) {
+                           NodeRings::Ring ring, cv::Point2f& motion) {
   double wx = 0.0, wy = 0.0, wsum = 0.0;
   for (int j : ring) {
     if (!use[j]) continue;
@@ -54,7 +54,7 @@ bool NodeRepair::idwMotion(int i, const std::vector<cv::Point2f>& previous,
 }
 
 int NodeRepair::repair(const std::vector<cv::Point2f>& previous, std::vector<cv::Point2f>& current,
-                       std::vector<uint8_t>& stable, const std::vector<std::vector<int>>& rings) {
+                       std::vector<uint8_t>& stable, const NodeRings& rings) {
   const int n = static_cast<int>(previous.size());
   int repaired = 0;
   std::vector<int> pending;
@@ -69,7 +69,7 @@ int NodeRepair::repair(const std::vector<cv::Point2f>& previous, std::vector<cv:
     int best = 0;
     counts.assign(pending.size(), 0);
     for (size_t k = 0; k < pending.size(); ++k) {
-      for (int j : rings[pending[k]]) counts[k] += stable[j] ? 1 : 0;
+      for (int j : rings.ring(pending[k])) counts[k] += stable[j] ? 1 : 0;
       best = std::max(best, counts[k]);
     }
     if (best == 0) break;
@@ -78,7 +78,7 @@ int NodeRepair::repair(const std::vector<cv::Point2f>& previous, std::vector<cv:
     for (size_t k = 0; k < pending.size(); ++k) {
       cv::Point2f motion;
       if (counts[k] == best &&
-          idwMotion(pending[k], previous, current, stable, rings[pending[k]], motion))
+          idwMotion(pending[k], previous, current, stable, rings.ring(pending[k]), motion))
         moves.emplace_back(pending[k], motion);
       else
         next.push_back(pending[k]);

@@ -5,6 +5,8 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "mesh/node_rings.hpp"
+
 namespace retexture {
 
 class NodeRepair {
@@ -16,7 +18,7 @@ class NodeRepair {
   // stable node in reach take the fallback motion model (a robust fit over all stable nodes).
   // Returns the number of nodes repaired; `stable` is updated.
   static int repair(const std::vector<cv::Point2f>& previous, std::vector<cv::Point2f>& current,
-                    std::vector<uint8_t>& stable, const std::vector<std::vector<int>>& rings);
+                    std::vector<uint8_t>& stable, const NodeRings& rings);
 
   // Moves the nodes not flagged in `stable` by a robust (RANSAC) similarity fitted to the motion of
   // the stable ones; nodes stay put when fewer than 3 are stable. Returns how many moved.
@@ -28,7 +30,7 @@ class NodeRepair {
   // Returns false when no neighbour is usable.
   static bool idwMotion(int i, const std::vector<cv::Point2f>& previous,
                         const std::vector<cv::Point2f>& current, const std::vector<uint8_t>& use,
-                        const std::vector<int>& ring, cv::Point2f& motion);
+                        NodeRings::Ring ring, cv::Point2f& motion);
 };
 
 }  // namespace retexture

@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // retexture-bench: drift, coverage, jitter and speed of the engine and baselines on ground-truth
 // clips; also loop closure (palindrome) for real clips with --palindrome.
-#include <malloc.h>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -18,6 +17,7 @@
 #include "drift_plot.hpp"
 #include "engine_method.hpp"
 #include "flow_method.hpp"
+#include "keep_freed_memory.hpp"
 #include "loop_check.hpp"
 #include "metrics/clip_runner.hpp"
 #include "metrics/perfect_tracker.hpp"
@@ -164,11 +164,8 @@ int runPalindrome(const Options& o) {
 
 int main(int argc, char** argv) {
   // The harness renders frames and runs the baselines (DIS flow, UV decoding) between the engine's
-  // frames; their large temporaries made glibc trim and regrow the heap about once a frame, and the
-  // page faults that followed were charged to whichever stage ran next. A streaming pipeline holds
-  // its buffers in pools, so keep freed memory in the heap, as retexture-image-bench does.
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);
-  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  // frames; their large temporaries made glibc trim and regrow the heap about once a frame.
+  retexture::keepFreedMemoryInHeap();
   Options o;
   for (int i = 1; i < argc; ++i)
     if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {

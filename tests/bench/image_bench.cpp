@@ -2,7 +2,6 @@
 // retexture-image-bench: times key-frame initialisation and whole still-image retexturing.
 #include <unistd.h>
 
-#include <malloc.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -12,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "keep_freed_memory.hpp"
 #include "retexture/engine.hpp"
 
 namespace {
@@ -30,11 +30,9 @@ double median(std::vector<double> v) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  // Keep the key frame's large scratch buffers in the heap between stages: glibc would otherwise
-  // return them to the OS after each one, and first-touch page faults then cost more than the
-  // Poisson solve (measured: 100 ms -> 40 ms for the 720p mapping stage).
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);
-  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  // The key frame's large scratch buffers: first-touch page faults cost more than the Poisson
+  // solve otherwise (measured: 100 ms -> 40 ms for the 720p mapping stage).
+  retexture::keepFreedMemoryInHeap();
   const int runs = argc > 1 ? std::max(5, std::atoi(argv[1])) : 7;
   const std::string dir = "/tmp/retexture-image-bench-" + std::to_string(::getpid()) + "/";
   std::system(("mkdir -p " + dir).c_str());

@@ -195,13 +195,13 @@ TEST(NodeRepair, IdwMatchesEquations13And14) {
   const std::vector<cv::Point2f> prev = {{0, 0}, {1, 0}, {0, 2}, {-4, 0}, {0, -3}};
   std::vector<cv::Point2f> cur = {{50, 50}, {2, 1}, {1, 4}, {-4, 4}, {9, 9}};
   std::vector<uint8_t> stable = {0, 1, 1, 1, 0};
-  const std::vector<std::vector<int>> rings = {{1, 2, 3, 4}, {0}, {0}, {0}, {0}};
+  const NodeRings rings(std::vector<std::vector<int>>{{1, 2, 3, 4}, {0}, {0}, {0}, {0}});
   // Motions t1 = (1,1), t2 = (1,2), t3 = (0,4); weights 1/1, 1/2, 1/4.
   const double w = 1.0 + 0.5 + 0.25;
   const double tx = (1.0 * 1 + 1.0 * 0.5 + 0.0 * 0.25) / w;
   const double ty = (1.0 * 1 + 2.0 * 0.5 + 4.0 * 0.25) / w;
   cv::Point2f m;
-  ASSERT_TRUE(NodeRepair::idwMotion(0, prev, cur, stable, rings[0], m));
+  ASSERT_TRUE(NodeRepair::idwMotion(0, prev, cur, stable, rings.ring(0), m));
   EXPECT_NEAR(m.x, tx, 1e-6);
   EXPECT_NEAR(m.y, ty, 1e-6);
   const int repaired = NodeRepair::repair(prev, cur, stable, rings);
@@ -219,7 +219,7 @@ TEST(NodeRepair, IsolatedNodesFollowTheGlobalModel) {
   const std::vector<cv::Point2f> prev = {{0, 0}, {10, 0}, {0, 10}, {10, 10}, {5, 5}};
   std::vector<cv::Point2f> cur = {{2, -1}, {12, -1}, {2, 9}, {12, 9}, {40, 40}};
   std::vector<uint8_t> stable = {1, 1, 1, 1, 0};
-  const std::vector<std::vector<int>> rings = {{}, {}, {}, {}, {}};
+  const NodeRings rings(std::vector<std::vector<int>>(5));
   EXPECT_EQ(NodeRepair::repair(prev, cur, stable, rings), 1);
   EXPECT_NEAR(cur[4].x, 7.0, 1e-3);
   EXPECT_NEAR(cur[4].y, 4.0, 1e-3);
