@@ -1,0 +1,120 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// DenseRegistrar: registers the mesh to the key frame over every region pixel (robust
+// Gauss-Newton).
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "retexture/status.hpp"
+#include "tracking/box_pyramid.hpp"
+#include "tracking/mesh_normal_equations.hpp"
+#include "tracking/registration_samples.hpp"
+
+namespace retexture {
+
+struct RegistrationOptions {
+  int levels = 5;            // pyramid levels of the key and the frame (coarsest = levels - 1)
+  int finestLevel = 0;       // processing resolution: the finest level solved
+  int maxSamples = 12000;    // region pixels per level at most (a regular grid thins the rest)
+  int minSamples = 150;      // coarser levels with fewer pixels are skipped
+  int iterations = 6;        // Gauss-Newton steps per level at most
+  double stopPx = 0.02;      // a step below this (level px) ends the level
+  double smoothness = 0.05;  // mesh membrane against the best affine shape, per unit of data
+  double temporal = 0.002;   // pull towards the prediction, per unit of data
+  double photometricSmoothness = 1.0;  // gain and bias membrane, per unit of their data
+  double photometricDamping = 0.02;    // gain and bias towards the previous frame's
+  double prevWeight = 0.5;       // the previous frame's appearance against the key's (1 = equal)
+  double tukey = 4.685;          // Tukey's biweight cut-off in robust sigmas
+  double coherence = 0.3;        // a triangle whose mean weight is below this is hidden as a whole
+  double minSigma = 2.0;         // gray levels: the robust scale never goes below sensor noise
+  double maxSigma = 12.0;        // gray levels: nor above what a registered surface leaves
+  double inlierResidual = 10.0;  // gray levels: a pixel within this of the model fits it
+  double searchRadius = 48.0;  // full-resolution px of the translation search at the coarsest level
+
+  Status check() const;
+};
+
+struct RegistrationResult {
+  bool solved = false;  // every level's system was solved
+  double inlierFraction =
+      0.0;  // of the finest level's samples in view: fit the key or the last frame
+  double keyInlierFraction = 0.0;  // of those: fit the key frame's appearance
+  double visibleFraction = 0.0;    // of the finest level's samples: inside the frame
+  double sigma = 0.0;              // robust residual scale at the finest level, gray levels
+  int iterations = 0;
+};
+
+// The residual of a region pixel x of the key frame is I(W(x)) - (1 + a(x)) K(x) - b(x): the
+// current frame I sampled through the mesh warp W against the key luma K under a smooth
+// photometric model (gain a and bias b per node, interpolated like positions), after Hilsmann &
+// Eisert's mesh-based flow with an explicit illumination model. A second residual,
+// I(W(x)) - P(x), compares with the previous frame's registered appearance P, which follows
+// shading changes that the gain and bias cannot. Tukey weights drop occluders from both. A
+// membrane on the mesh's deviation from the affine map of the key mesh that fits it best (so
+// that a global move, turn or zoom costs nothing), and a pull towards the prediction, carry the
+// nodes that see nothing.
+class DenseRegistrar {
+ public:
+  explicit DenseRegistrar(const RegistrationOptions& options = {}) : options_(options) {}
+
+  void setKey(const cv::Mat1b& keyLuma, const cv::Mat1b& region,
+              const std::vector<cv::Point2f>& keyPositions,
+              const std::vector<cv::Vec3i>& triangles);
+  // After a mesh edit: source[i] is node i's index before the edit, or -1 for a new node.
+  void setMesh(const std::vector<cv::Point2f>& keyPositions,
+               const std::vector<cv::Vec3i>& triangles, const std::vector<int>& source);
+  // Forget the previous frame's appearance and the photometric state (after a jump).
+  void resetAppearance();
+  bool ready() const { return !levels_.empty(); }
+  const RegistrationOptions& options() const { return options_; }
+
+  // positions: in, the prediction (full-resolution px); out, the registered positions.
+  RegistrationResult run(const BoxPyramid& current, std::vector<cv::Point2f>& positions);
+
+  const std::vector<SampleLevel>& levels() const { return levels_; }
+  const std::vector<double>& gains() const { return gain_; }
+  const std::vector<double>& biases() const { return bias_; }
+
+ private:
+  struct Observed {  // the current frame at one sample's warped position
+    float value = 0.f, gx = 0.f, gy = 0.f;
+    bool inside = false;
+  };
+
+  void observe(const BoxPyramid::Level& image, const SampleLevel& level,
+               const std::vector<cv::Point2f>& p);
+  double robustSigma(const SampleLevel& level);
+  struct Residual {  // one sample's residuals against the key and the previous frame, weighted
+    float key = 0.f, keyWeight = 0.f, prev = 0.f, prevWeight = 0.f;
+  };
+  // Residuals and robust weights of every sample, triangle-coherent.
+  void weigh(const SampleLevel& level, double sigma);
+  void accumulate(const SampleLevel& level);
+  void addPriors(const std::vector<cv::Point2f>& p, const std::vector<cv::Point2f>& prediction,
+                 float scale);
+  // The integer shift of the whole mesh, within searchRadius, that best correlates the level's
+  // samples with the image: the basin of Gauss-Newton is a few px, a hand-held camera moves tens.
+  cv::Point2f searchShift(const BoxPyramid::Level& image, const SampleLevel& level,
+                          const std::vector<cv::Point2f>& p, int radius);
+  void updateAppearance(SampleLevel& level);
+  double keyResidual(const RegistrationSample& s, const Observed& o) const;
+  void summarise(const SampleLevel& level, double sigma, RegistrationResult& result) const;
+
+  RegistrationOptions options_;
+  BoxPyramid key_;
+  cv::Mat1b region_;
+  std::vector<cv::Point2f> keyPositions_;
+  std::vector<cv::Vec3i> triangles_;
+  std::vector<SampleLevel> levels_;
+  std::vector<double> gain_, bias_, prevGain_, prevBias_;
+  MeshNormalEquations equations_;
+  std::vector<Observed> observed_;
+  std::vector<Residual> residuals_;
+  std::vector<float> scratch_;
+  std::vector<double> offset_;
+  std::vector<cv::Point2f> fitted_, scaledKey_;
+  double meanEdge_ = 1.0;  // key mesh, full-resolution px
+};
+
+}  // namespace retexture
