@@ -259,6 +259,13 @@ bool report(GstRetexture* self, const retexture::FrameStats& stats) {
     case FrameEvent::Reacquired:
       GST_INFO_OBJECT(self, "region reacquired at frame %" G_GUINT64_FORMAT, stats.frameIndex);
       break;
+    case FrameEvent::Rekeyed:
+      GST_ELEMENT_WARNING(self, STREAM, FAILED,
+                          ("The region was lost and found again; the texture starts again from a "
+                           "new key frame at frame %" G_GUINT64_FORMAT,
+                           stats.frameIndex),
+                          (nullptr));
+      break;
     case FrameEvent::None:
       break;
   }

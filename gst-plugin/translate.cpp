@@ -77,6 +77,8 @@ const char* toString(retexture::FrameEvent event) {
       return "tracking-lost";
     case FrameEvent::Reacquired:
       return "reacquired";
+    case FrameEvent::Rekeyed:
+      return "rekeyed";
     case FrameEvent::Error:
       return "error";
   }

@@ -19,6 +19,12 @@ enum class PoissonBoundary {
 
 enum class RegionSource { None, Mask, Rect, Color };
 
+// How node positions are found each frame.
+enum class TrackerKind {
+  Lk,     // Guo et al.: pyramidal LK at the nodes, unstable-node repair (eq. 13-14), key anchor
+  Dense,  // every region pixel registered to the key frame through the mesh (DenseRegistrar)
+};
+
 struct RectI {
   int x = 0, y = 0, width = 0, height = 0;
   bool empty() const { return width <= 0 || height <= 0; }
@@ -64,6 +70,8 @@ struct EngineConfig {
   // Compositing (eq. 10-12): m_t; 1 shows the texture's own colours, 0 keeps the image's luma.
   double shadingWeight = 0.6;
 
+  TrackerKind tracker = TrackerKind::Lk;
+
   // Tracking (pyramidal Lucas-Kanade).
   int lkWindow = 21;         // odd, 5-101
   int lkLevels = 3;          // 0-8
@@ -73,8 +81,13 @@ struct EngineConfig {
   // nodes (ground-truth rig, 90 frames: turning cylinder drift 28.9 -> 3.3 px median; 2, 3, 6 and
   // 8 px were each worse overall than 4).
   double trackHighPass = 4.0;
-  double minTrackedFraction = 0.3;  // below this fraction of good nodes the engine is Lost
-  int reacquireInterval = 15;       // frames between region re-acquisition attempts while Lost
+  // Below this fraction the engine is Lost: of the trackable nodes LK tracked (lk), or of the
+  // region's pixels in view that fit the key or the last frame (dense).
+  double minTrackedFraction = 0.3;
+  int reacquireInterval = 15;  // frames between region re-acquisition attempts while Lost
+  // Dense tracker: frames Lost before a new key frame is taken (the texture then starts again at
+  // a new place); until then the key frame's surface is searched for. 0 = never.
+  int rekeyAfter = 150;
 
   // Unstable-node repair and visibility (their own stages).
   bool stabilize = true;
@@ -104,5 +117,6 @@ struct EngineConfig {
 
 const char* toString(RegionSource source);
 const char* toString(TextureWrap wrap);
+const char* toString(TrackerKind tracker);
 
 }  // namespace retexture

@@ -21,7 +21,8 @@ enum class FrameEvent {
   Initialised,   // this frame became the key frame
   EmptyRegion,   // the region source found nothing (warning); Idle until reinit
   TrackingLost,  // entered Lost on this frame
-  Reacquired,    // left Lost on this frame
+  Reacquired,    // left Lost on this frame; the dense tracker keeps the key frame and its texture
+  Rekeyed,       // left Lost by taking a new key frame: the texture starts again at a new place
   Error,         // a failure; message says what
 };
 
@@ -31,6 +32,7 @@ struct StageTimes {
   int64_t track = 0;       // LK + forward-backward
   int64_t stabilize = 0;   // unstable-node detection and repair
   int64_t anchor = 0;      // re-alignment of the nodes to the key frame's appearance
+  int64_t recover = 0;     // while Lost: registration of the frame to the key frame
   int64_t visibility = 0;  // trimap + graph cut + mesh update
   int64_t warp = 0;        // UV transfer from the key frame
   int64_t composite = 0;   // texture sampling + YCbCr compositing

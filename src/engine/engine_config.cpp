@@ -48,6 +48,16 @@ const char* toString(TextureWrap wrap) {
   return "unknown";
 }
 
+const char* toString(TrackerKind tracker) {
+  switch (tracker) {
+    case TrackerKind::Lk:
+      return "lk";
+    case TrackerKind::Dense:
+      return "dense";
+  }
+  return "unknown";
+}
+
 Status EngineConfig::check() const {
   if (texturePath.empty()) return Status::error("no texture: set the path of a PNG or JPEG image");
   switch (regionSource) {
@@ -90,6 +100,7 @@ Status EngineConfig::check() const {
     return range("min-tracked-fraction", minTrackedFraction, 0.0, 1.0);
   if (outside(reacquireInterval, 1, 10000))
     return range("reacquire-interval", reacquireInterval, 1, 10000);
+  if (outside(rekeyAfter, 0, 1000000)) return range("rekey-after", rekeyAfter, 0, 1000000);
   if (outside(matchThreshold, 0.0, 255.0))
     return range("match-threshold", matchThreshold, 0.0, 255.0);
   if (outside(motionThreshold, 0.0, 1000.0))

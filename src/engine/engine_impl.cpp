@@ -20,6 +20,19 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// Dense tracker. The prediction carries this share of the last frame's motion: a hand-held camera
+// decelerates as often as it accelerates, and the coarse search absorbs the rest.
+constexpr float kVelocityShare = 0.8f;
+// Below this share of its pixels inside the frame, the region has left it.
+constexpr double kMinVisible = 0.2;
+// A recovery is accepted only on a clearly better fit than the one that keeps tracking, and with
+// most of the region in view.
+constexpr double kRecoverFraction = 0.5;
+constexpr double kRecoverCorrelation = 0.6;
+// Regions larger than this (px) are registered at half resolution, and so on: the solve's cost
+// follows the region's size in samples, not the frame's.
+constexpr int kProcessingSize = 400;
+
 int64_t since(Clock::time_point start) {
   return std::chrono::duration_cast<std::chrono::microseconds>(Clock::now() - start).count();
 }
@@ -58,16 +71,16 @@ double meshArea(const std::vector<cv::Point2f>& positions, const std::vector<cv:
 // Parameters whose change invalidates the key frame's mesh or UV map.
 bool structural(const EngineConfig& a, const EngineConfig& b) {
   return a.texturePath != b.texturePath || a.regionSource != b.regionSource ||
-         a.regionMaskPath != b.regionMaskPath || a.regionRect.x != b.regionRect.x ||
-         a.regionRect.y != b.regionRect.y || a.regionRect.width != b.regionRect.width ||
-         a.regionRect.height != b.regionRect.height || a.regionColor.r != b.regionColor.r ||
-         a.regionColor.g != b.regionColor.g || a.regionColor.b != b.regionColor.b ||
-         a.regionTolerance != b.regionTolerance || a.meshSpacing != b.meshSpacing ||
-         a.cannyLow != b.cannyLow || a.cannyHigh != b.cannyHigh || a.k1 != b.k1 || a.k2 != b.k2 ||
-         a.poissonBoundary != b.poissonBoundary || a.textureScale != b.textureScale ||
-         a.textureAngle != b.textureAngle || a.textureOffsetX != b.textureOffsetX ||
-         a.textureOffsetY != b.textureOffsetY || a.lkWindow != b.lkWindow ||
-         a.lkLevels != b.lkLevels || a.trackHighPass != b.trackHighPass;
+         a.tracker != b.tracker || a.regionMaskPath != b.regionMaskPath ||
+         a.regionRect.x != b.regionRect.x || a.regionRect.y != b.regionRect.y ||
+         a.regionRect.width != b.regionRect.width || a.regionRect.height != b.regionRect.height ||
+         a.regionColor.r != b.regionColor.r || a.regionColor.g != b.regionColor.g ||
+         a.regionColor.b != b.regionColor.b || a.regionTolerance != b.regionTolerance ||
+         a.meshSpacing != b.meshSpacing || a.cannyLow != b.cannyLow || a.cannyHigh != b.cannyHigh ||
+         a.k1 != b.k1 || a.k2 != b.k2 || a.poissonBoundary != b.poissonBoundary ||
+         a.textureScale != b.textureScale || a.textureAngle != b.textureAngle ||
+         a.textureOffsetX != b.textureOffsetX || a.textureOffsetY != b.textureOffsetY ||
+         a.lkWindow != b.lkWindow || a.lkLevels != b.lkLevels || a.trackHighPass != b.trackHighPass;
 }
 
 }  // namespace
@@ -185,7 +198,8 @@ void EngineImpl::runFrame(FrameView& frame, FrameStats& stats) {
       track(frame, stats);
       break;
     case EngineState::Lost:
-      tryReacquire(frame, stats);
+      if (config_.tracker == TrackerKind::Lk || !tryRecover(frame, stats))
+        tryReacquire(frame, stats);
       break;
     case EngineState::Idle:
       break;
@@ -260,7 +274,8 @@ void EngineImpl::initialise(FrameView& frame, FrameStats& stats, const cv::Mat1b
   positions_ = mesh_.positions;
   stable_.assign(positions_.size(), 1);
   flags_.assign(positions_.size(), kStable);
-  anchor_.setKey(luma, region, mesh_.positions, mesh_.onBoundary, mesh_.triangles);
+  const bool lk = config_.tracker == TrackerKind::Lk;
+  if (lk) anchor_.setKey(luma, region, mesh_.positions, mesh_.onBoundary, mesh_.triangles);
   meshChanged();
   stabilizer_.setStiffness(config_.stiffness);
   if (config_.visibility) {
@@ -269,27 +284,39 @@ void EngineImpl::initialise(FrameView& frame, FrameStats& stats, const cv::Mat1b
       stats.warning += (stats.warning.empty() ? "" : "; ") +
                        std::string("visibility off for this key frame: ") + learnt.message();
   }
-  PatchSampler::sampleAll(frame, positions_, patches_);
   lastBox_ = cv::boundingRect(region);
   keyHistogram_ = chromaHistogram(frame, region);
-  tracker_.reset();
-  tracker_.pushFrame(luma);
-  trackable_ = tracker_.trackable(positions_);
-  tracker_.restrictTo(positions_, mesh_.triangles);
+  if (lk) {
+    PatchSampler::sampleAll(frame, positions_, patches_);
+    tracker_.reset();
+    tracker_.pushFrame(luma);
+    trackable_ = tracker_.trackable(positions_);
+    tracker_.restrictTo(positions_, mesh_.triangles);
+  } else {
+    setDenseKey(luma, region);
+  }
   stats.us.init = since(start);
 
   render(frame, stats, keyMap_);
   stats.nodes = static_cast<int>(positions_.size());
   stats.trackedNodes = stats.nodes;
-  stats.event = state_ == EngineState::Lost ? FrameEvent::Reacquired : FrameEvent::Initialised;
+  stats.event = state_ == EngineState::Lost ? FrameEvent::Rekeyed : FrameEvent::Initialised;
   state_ = EngineState::Tracking;
 }
 
 void EngineImpl::track(FrameView& frame, FrameStats& stats) {
-  Clock::time_point t = Clock::now();
+  const Clock::time_point t = Clock::now();
   const cv::Mat1b luma = FrameLuma::luma(frame, lumaScratch_);
-  tracker_.pushFrame(luma);
   stats.us.pyramid = since(t);
+  const bool found =
+      config_.tracker == TrackerKind::Dense ? trackDense(luma, stats) : trackLk(luma, frame, stats);
+  if (found) finishFrame(frame, stats);
+}
+
+bool EngineImpl::trackLk(const cv::Mat1b& luma, FrameView& frame, FrameStats& stats) {
+  Clock::time_point t = Clock::now();
+  tracker_.pushFrame(luma);
+  stats.us.pyramid += since(t);
 
   t = Clock::now();
   TrackResult result;
@@ -306,7 +333,7 @@ void EngineImpl::track(FrameView& frame, FrameStats& stats) {
   if (trackable >= 3 &&
       (trackedOfThose < config_.minTrackedFraction * trackable || trackedOfThose < 3)) {
     enterLost(stats, "too few nodes tracked");
-    return;
+    return false;
   }
 
   t = Clock::now();
@@ -338,23 +365,83 @@ void EngineImpl::track(FrameView& frame, FrameStats& stats) {
     stats.us.anchor = since(t);
   }
   positions_ = result.positions;
+  return true;
+}
 
-  const double area = meshArea(positions_, mesh_.triangles);
-  if (!(area > 0.2 * keyArea_ && area < 5.0 * keyArea_)) {
+bool EngineImpl::trackDense(const cv::Mat1b& luma, FrameStats& stats) {
+  predicted_ = positions_;
+  for (size_t i = 0; i < predicted_.size(); ++i) predicted_[i] += kVelocityShare * velocity_[i];
+  RegistrationResult r;
+  const bool found = registerDense(luma, predicted_, stats, r);
+  stats.nodes = static_cast<int>(positions_.size());
+  stats.trackedNodes = static_cast<int>(std::lround(r.inlierFraction * stats.nodes));
+  // positions_ stay where the surface was last seen: recovery starts from there.
+  if (!found) {
+    const bool left = r.visibleFraction < kMinVisible;
+    enterLost(stats, left ? "the region left the frame" : "the region no longer matches the key");
+    return false;
+  }
+  if (!plausible(predicted_)) {
+    enterLost(stats, "region collapsed");
+    return false;
+  }
+  for (size_t i = 0; i < positions_.size(); ++i) velocity_[i] = predicted_[i] - positions_[i];
+  positions_.swap(predicted_);
+  stable_.assign(positions_.size(), 1);
+  return true;
+}
+
+bool EngineImpl::registerDense(const cv::Mat1b& luma, std::vector<cv::Point2f>& positions,
+                               FrameStats& stats, RegistrationResult& r) {
+  Clock::time_point t = Clock::now();
+  const RegistrationOptions& o = registrar_.options();
+  const int reach = static_cast<int>(o.searchRadius) + (2 << o.levels);
+  const cv::Rect box = cv::boundingRect(positions);
+  registrar_.buildPyramid(
+      luma, cv::Rect(box.x - reach, box.y - reach, box.width + 2 * reach, box.height + 2 * reach),
+      pyramid_);
+  stats.us.pyramid += since(t);
+  t = Clock::now();
+  r = registrar_.run(pyramid_, positions);
+  stats.us.track += since(t);
+  return r.solved && r.visibleFraction >= kMinVisible &&
+         r.inlierFraction >= config_.minTrackedFraction;
+}
+
+void EngineImpl::setDenseKey(const cv::Mat1b& luma, const cv::Mat1b& region) {
+  RegistrationOptions o;
+  o.highPassSigma = config_.trackHighPass;
+  const cv::Rect box = cv::boundingRect(region);
+  while (std::max(box.width, box.height) > (kProcessingSize << o.finestLevel) && o.finestLevel < 2)
+    ++o.finestLevel;
+  registrar_.setOptions(o);
+  registrar_.setKey(luma, region, mesh_.positions, mesh_.triangles);
+  keyMatcher_.setKey(luma, region);
+  velocity_.assign(positions_.size(), cv::Point2f(0.f, 0.f));
+}
+
+bool EngineImpl::plausible(const std::vector<cv::Point2f>& positions) const {
+  const double area = meshArea(positions, mesh_.triangles);
+  return area > 0.2 * keyArea_ && area < 5.0 * keyArea_;
+}
+
+void EngineImpl::finishFrame(FrameView& frame, FrameStats& stats) {
+  if (!plausible(positions_)) {
     enterLost(stats, "region collapsed");
     return;
   }
   const bool cut = updateVisibility(frame, stats);
+  const bool lk = config_.tracker == TrackerKind::Lk;
   // Next frame's templates: the final mesh (edited or not) bounds what they may see.
-  tracker_.restrictTo(positions_, mesh_.triangles);
+  if (lk) tracker_.restrictTo(positions_, mesh_.triangles);
   for (const cv::Vec3i& tri : mesh_.triangles)
     stats.flippedTriangles += !(Mesh::signedArea(positions_, tri) > 0.0);
   stats.nodes = static_cast<int>(positions_.size());
   lastBox_ = cv::boundingRect(positions_) & cv::Rect(cv::Point(), size_);
-  if (config_.stabilize)
+  if (lk && config_.stabilize)
     PatchSampler::sampleAll(frame, positions_, patches_);  // before compositing
 
-  t = Clock::now();
+  const Clock::time_point t = Clock::now();
   warper_.warp(keyMap_, mesh_.positions, positions_, mesh_.triangles, size_, currentMap_,
                cut ? visibility_.coverageBox() : cv::Rect());
   if (cut) visibility_.applyCoverage(currentMap_);
@@ -396,16 +483,26 @@ void EngineImpl::remapNodes(const std::vector<int>& source) {
       freshIndex.push_back(i);
     }
   }
-  // New nodes: can LK track them at all, judged on this frame as at the key frame, over the new
-  // mesh.
-  tracker_.restrictTo(positions_, mesh_.triangles);
-  const std::vector<uint8_t> freshTrackable = tracker_.trackable(fresh);
-  for (size_t k = 0; k < freshIndex.size(); ++k) trackable[freshIndex[k]] = freshTrackable[k];
+  if (config_.tracker == TrackerKind::Lk) {
+    // New nodes: can LK track them at all, judged on this frame as at the key frame, over the
+    // new mesh.
+    tracker_.restrictTo(positions_, mesh_.triangles);
+    const std::vector<uint8_t> freshTrackable = tracker_.trackable(fresh);
+    for (size_t k = 0; k < freshIndex.size(); ++k) trackable[freshIndex[k]] = freshTrackable[k];
+  } else {
+    std::vector<cv::Point2f> velocity(n, cv::Point2f(0.f, 0.f));
+    for (size_t i = 0; i < n; ++i)
+      if (source[i] >= 0 && static_cast<size_t>(source[i]) < velocity_.size())
+        velocity[i] = velocity_[source[i]];
+    velocity_.swap(velocity);
+    registrar_.setMesh(mesh_.positions, mesh_.triangles, source);
+  }
   stable_.swap(stable);
   flags_.swap(flags);
   trackable_.swap(trackable);
   meshChanged();
-  anchor_.setMesh(mesh_.positions, mesh_.onBoundary, mesh_.triangles);
+  if (config_.tracker == TrackerKind::Lk)
+    anchor_.setMesh(mesh_.positions, mesh_.onBoundary, mesh_.triangles);
 }
 
 void EngineImpl::meshChanged() {
@@ -463,6 +560,40 @@ cv::Mat EngineImpl::chromaHistogram(const FrameView& frame, const cv::Mat1b& reg
   cv::calcHist(&ycrcb, 1, channels, region, hist, 2, bins, ranges);
   cv::normalize(hist, hist, 1.0, 0.0, cv::NORM_L1);
   return hist;
+}
+
+bool EngineImpl::tryRecover(FrameView& frame, FrameStats& stats) {
+  const Clock::time_point start = Clock::now();
+  const cv::Mat1b luma = FrameLuma::luma(frame, lumaScratch_);
+  const uint64_t lostFor = stats.frameIndex - lostAt_;
+  const uint64_t interval = static_cast<uint64_t>(config_.reacquireInterval);
+  // Where it was lost first (a hand passing), then where the key frame's features say it is.
+  // Only the key frame's appearance counts: the last frame's may be what replaced the surface.
+  std::vector<cv::Point2f> guess = positions_;
+  RegistrationResult r;
+  auto found = [&]() {
+    return registerDense(luma, guess, stats, r) && r.keyInlierFraction >= kRecoverFraction &&
+           r.correlation >= kRecoverCorrelation && r.visibleFraction >= kRecoverFraction &&
+           plausible(guess);
+  };
+  bool ok = found();
+  cv::Matx33d h;
+  if (!ok && lostFor % interval == 0 && keyMatcher_.match(luma, h)) {
+    cv::perspectiveTransform(mesh_.positions, guess, h);
+    ok = found();
+  }
+  if (!ok) registrar_.resetAppearance();  // the failed fits leave nothing worth keeping
+  stats.us.recover = since(start);
+  if (ok) {
+    positions_.swap(guess);
+    velocity_.assign(positions_.size(), cv::Point2f(0.f, 0.f));
+    state_ = EngineState::Tracking;
+    stats.event = FrameEvent::Reacquired;
+    finishFrame(frame, stats);
+    return true;
+  }
+  // A new key frame is the last resort: the texture then starts again at a new place.
+  return config_.rekeyAfter == 0 || lostFor < static_cast<uint64_t>(config_.rekeyAfter);
 }
 
 void EngineImpl::tryReacquire(FrameView& frame, FrameStats& stats) {

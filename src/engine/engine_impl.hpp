@@ -11,7 +11,10 @@
 #include "render/texture.hpp"
 #include "render/uv_warper.hpp"
 #include "retexture/engine.hpp"
+#include "tracking/box_pyramid.hpp"
+#include "tracking/dense_registrar.hpp"
 #include "tracking/key_anchor.hpp"
+#include "tracking/key_matcher.hpp"
 #include "tracking/mesh_stabilizer.hpp"
 #include "tracking/node_tracker.hpp"
 #include "tracking/patch_sampler.hpp"
@@ -36,7 +39,22 @@ class EngineImpl {
   // Key frame: region -> mesh -> Poisson -> composite. `region` overrides the config's source.
   void initialise(FrameView& frame, FrameStats& stats, const cv::Mat1b* region = nullptr);
   void track(FrameView& frame, FrameStats& stats);
+  // Node positions for this frame; false: tracking was lost on it.
+  bool trackLk(const cv::Mat1b& luma, FrameView& frame, FrameStats& stats);
+  bool trackDense(const cv::Mat1b& luma, FrameStats& stats);
+  // Registers positions (in: a guess) to the key frame; true if the surface is found there.
+  bool registerDense(const cv::Mat1b& luma, std::vector<cv::Point2f>& positions, FrameStats& stats,
+                     RegistrationResult& result);
+  // The mesh at these positions has an area the key frame's could have become.
+  bool plausible(const std::vector<cv::Point2f>& positions) const;
+  // After the positions: loss by collapse, visibility, warp and composite.
+  void finishFrame(FrameView& frame, FrameStats& stats);
+  // The key frame's tracker state for the dense tracker.
+  void setDenseKey(const cv::Mat1b& luma, const cv::Mat1b& region);
   void tryReacquire(FrameView& frame, FrameStats& stats);
+  // Dense tracker while Lost: the key frame's surface found again, texture where it was. False:
+  // not found for rekeyAfter frames, so a new key frame may be taken.
+  bool tryRecover(FrameView& frame, FrameStats& stats);
   Status selectRegion(const FrameView& frame, cv::Mat1b& region, std::string* warning,
                       bool* isError) const;
   void anchorNodes(const cv::Mat1b& luma, std::vector<cv::Point2f>& positions);
@@ -77,6 +95,11 @@ class EngineImpl {
   cv::Rect lastBox_;
   cv::Mat keyHistogram_;
   uint64_t lostAt_ = 0;
+
+  DenseRegistrar registrar_;
+  KeyMatcher keyMatcher_;
+  BoxPyramid pyramid_;
+  std::vector<cv::Point2f> velocity_, predicted_;  // dense: per node, px per frame
 
   VisibilityStage visibility_;
   UvWarper warper_;

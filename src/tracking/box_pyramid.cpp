@@ -7,23 +7,33 @@
 
 namespace retexture {
 
-void BoxPyramid::build(const cv::Mat1b& luma, const cv::Rect& box, int levels) {
+void BoxPyramid::build(const cv::Mat1b& luma, const cv::Rect& box, int levels, double highPassSigma,
+                       int firstLevel) {
   const int align = 1 << std::max(0, levels - 1);
   const cv::Rect frame(cv::Point(), luma.size());
   cv::Rect b = box & frame;
   if (b.empty()) b = frame;
   const int x0 = b.x - b.x % align, y0 = b.y - b.y % align;
   b = cv::Rect(x0, y0, b.x + b.width - x0, b.y + b.height - y0) & frame;
-  levels_.resize(static_cast<size_t>(std::max(1, levels)));
-  luma(b).convertTo(base_, CV_32F);
-  for (size_t l = 0; l < levels_.size(); ++l) {
-    Level& lv = levels_[l];
+  const size_t n = static_cast<size_t>(std::max(1, levels));
+  levels_.resize(n);
+  raw_.resize(n);
+  for (size_t l = 0; l < n; ++l) {
     if (l == 0)
-      lv.image = base_;
+      luma(b).convertTo(raw_[0], CV_32F);
     else
-      cv::pyrDown(levels_[l - 1].image, lv.image);
+      cv::pyrDown(raw_[l - 1], raw_[l]);
+    Level& lv = levels_[l];
     const float s = 1.f / static_cast<float>(1 << l);
     lv.origin = cv::Point2f(x0 * s, y0 * s);
+    if (static_cast<int>(l) < firstLevel) continue;
+    if (highPassSigma > 0.0) {
+      cv::GaussianBlur(raw_[l], low_, cv::Size(), highPassSigma, highPassSigma,
+                       cv::BORDER_REPLICATE);
+      cv::subtract(raw_[l], low_, lv.image);
+    } else {
+      raw_[l].copyTo(lv.image);
+    }
     // Central differences (Sobel 3x3 / 8): smooth enough for Gauss-Newton, cheap to compute.
     cv::Sobel(lv.image, lv.gx, CV_32F, 1, 0, 3, 0.125, 0.0, cv::BORDER_REPLICATE);
     cv::Sobel(lv.image, lv.gy, CV_32F, 0, 1, 3, 0.125, 0.0, cv::BORDER_REPLICATE);

@@ -13,12 +13,15 @@ namespace retexture {
 class BoxPyramid {
  public:
   struct Level {
-    cv::Mat1f image, gx, gy;  // luma and its central-difference gradient, level px
+    cv::Mat1f image, gx, gy;  // (high-passed) luma and its central-difference gradient, level px
     cv::Point2f origin;       // the box's origin in this level's px of the whole frame
   };
 
-  // box: frame px; it is grown to the alignment and clipped to the frame.
-  void build(const cv::Mat1b& luma, const cv::Rect& box, int levels);
+  // box: frame px; it is grown to the alignment and clipped to the frame. highPassSigma > 0
+  // subtracts each level's Gaussian blur (sigma in level px): moving shading on smooth material
+  // then no longer drags a registration. Levels below firstLevel are only decimated through.
+  void build(const cv::Mat1b& luma, const cv::Rect& box, int levels, double highPassSigma = 0.0,
+             int firstLevel = 0);
   int levels() const { return static_cast<int>(levels_.size()); }
   const Level& level(int l) const { return levels_[l]; }
   bool empty() const { return levels_.empty(); }
@@ -29,7 +32,8 @@ class BoxPyramid {
 
  private:
   std::vector<Level> levels_;
-  cv::Mat1f base_;
+  std::vector<cv::Mat1f> raw_;  // the plain pyramid that the levels are decimated through
+  cv::Mat1f low_;
 };
 
 }  // namespace retexture

@@ -68,6 +68,11 @@ Status RegistrationOptions::check() const {
   if (iterations < 1) return Status::error("registration needs at least one iteration");
   if (!(smoothness >= 0 && temporal > 0 && photometricSmoothness >= 0 && photometricDamping > 0))
     return Status::error("registration regularisers must be >= 0 (priors > 0)");
+  if (highPassSigma < 0) return Status::error("the registration high-pass sigma must be >= 0");
+  if (inlierContrast <= 0 || inlierResidual < 0)
+    return Status::error("registration inlier thresholds must be positive");
+  if (!(minGain > 0 && maxGain >= 1 && minGain <= 1))
+    return Status::error("registration gain bounds must hold 1 (0 < min <= 1 <= max)");
   if (!(prevWeight >= 0 && tukey > 0 && minSigma > 0 && maxSigma >= minSigma && stopPx > 0 &&
         searchRadius >= 0))
     return Status::error("registration weights must be positive");
@@ -80,7 +85,7 @@ void DenseRegistrar::setKey(const cv::Mat1b& keyLuma, const cv::Mat1b& region,
   const int margin = 2 << options_.levels;
   cv::Rect box = cv::boundingRect(region);
   box = cv::Rect(box.x - margin, box.y - margin, box.width + 2 * margin, box.height + 2 * margin);
-  key_.build(keyLuma, box, options_.levels);
+  key_.build(keyLuma, box, options_.levels, options_.highPassSigma, options_.finestLevel);
   region_ = region.clone();
   gain_.assign(keyPositions.size(), 0.0);
   bias_.assign(keyPositions.size(), 0.0);
@@ -215,9 +220,10 @@ void DenseRegistrar::accumulate(const SampleLevel& level) {
       j[K * m + 2] = -s.bary[m] * s.keyValue;
       j[K * m + 3] = -s.bary[m];
     }
-    if (r.keyWeight > 0.f) {
-      rankOne(h, j, r.keyWeight);
-      for (int a = 0; a < kTri; ++a) g[a] -= r.keyWeight * r.key * j[a];
+    const float w1 = r.keyWeight;
+    if (w1 > 0.f) {
+      rankOne(h, j, w1);
+      for (int a = 0; a < kTri; ++a) g[a] -= w1 * r.key * j[a];
     }
     const float w2 = beta * r.prevWeight;
     if (w2 <= 0.f) continue;
@@ -276,21 +282,35 @@ void DenseRegistrar::updateAppearance(SampleLevel& level) {
 
 void DenseRegistrar::summarise(const SampleLevel& level, double sigma,
                                RegistrationResult& result) const {
+  // Judged against the key's own contrast, not the robust sigma: that grows with a bad fit and
+  // must not excuse it. An unrelated image leaves residuals of about the contrast.
+  const float fit = static_cast<float>(
+      std::max(options_.inlierResidual, options_.inlierContrast * level.contrast));
   size_t inside = 0, inliers = 0, keyInliers = 0;
+  double sk = 0, so = 0, skk = 0, soo = 0, sko = 0;
   for (size_t i = 0; i < level.samples.size(); ++i) {
     if (!observed_[i].inside) continue;
     ++inside;
-    // Judged at a fixed scale: the robust sigma grows with a bad fit, and must not excuse it.
-    const float fit = static_cast<float>(options_.inlierResidual);
     const Residual& r = residuals_[i];
     const bool key = r.keyWeight > 0.f && std::abs(r.key) < fit;
     keyInliers += key;
     inliers += key || (r.prevWeight > 0.f && std::abs(r.prev) < fit);
+    const double k = level.samples[i].keyValue, o = observed_[i].value;
+    sk += k;
+    so += o;
+    skk += k * k;
+    soo += o * o;
+    sko += k * o;
   }
   const double total = static_cast<double>(std::max<size_t>(1, level.samples.size()));
   result.visibleFraction = inside / total;
   result.inlierFraction = inside ? static_cast<double>(inliers) / inside : 0.0;
   result.keyInlierFraction = inside ? static_cast<double>(keyInliers) / inside : 0.0;
+  if (inside > 1) {
+    const double n = static_cast<double>(inside);
+    const double vk = skk - sk * sk / n, vo = soo - so * so / n;
+    result.correlation = (sko - sk * so / n) / std::sqrt(std::max(1e-9, vk * vo));
+  }
   result.sigma = sigma;
 }
 
@@ -308,7 +328,7 @@ cv::Point2f DenseRegistrar::searchShift(const BoxPyramid::Level& image, const Sa
   }
   km /= std::max<size_t>(1, level.samples.size());
   const int cols = image.image.cols - 1, rows = image.image.rows - 1;
-  double best = -2.0;
+  double best = -2.0, atZero = -2.0;
   cv::Point2f shift(0.f, 0.f);
   for (int dy = -radius; dy <= radius; ++dy)
     for (int dx = -radius; dx <= radius; ++dx) {
@@ -328,13 +348,15 @@ cv::Point2f DenseRegistrar::searchShift(const BoxPyramid::Level& image, const Sa
       if (n < static_cast<int>(fitted_.size()) / 2) continue;
       const double vi = sii - si * si / n, vk = skk - sk * sk / n;
       const double ncc = (ski - sk * si / n) / std::sqrt(std::max(1e-9, vi * vk));
+      if (dx == 0 && dy == 0) atZero = ncc;
       // Ties (flat images) keep the prediction: prefer the smaller shift.
       if (ncc > best + 1e-6 || (ncc > best - 1e-6 && dx * dx + dy * dy < shift.dot(shift))) {
         best = std::max(best, ncc);
         shift = cv::Point2f(static_cast<float>(dx), static_cast<float>(dy));
       }
     }
-  return shift;
+  // A level with little structure correlates by chance: only a clear peak moves the mesh.
+  return best > 0.5 && best > atZero + 0.1 ? shift : cv::Point2f(0.f, 0.f);
 }
 
 RegistrationResult DenseRegistrar::run(const BoxPyramid& current,
@@ -373,7 +395,10 @@ RegistrationResult DenseRegistrar::run(const BoxPyramid& current,
       double step = 0.0;
       for (size_t i = 0; i < n; ++i) {
         p[i] += cv::Point2f(static_cast<float>(d[K * i]), static_cast<float>(d[K * i + 1]));
-        gain_[i] += d[K * i + 2];
+        // Shading scales the texture's contrast, it never erases it: a gain near -1 would let
+        // any flat patch (the background where the surface was) fit the key.
+        gain_[i] =
+            std::clamp(gain_[i] + d[K * i + 2], options_.minGain - 1.0, options_.maxGain - 1.0);
         bias_[i] += d[K * i + 3];
         step = std::max(step, std::hypot(d[K * i], d[K * i + 1]));
       }

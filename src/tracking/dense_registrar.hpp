@@ -14,22 +14,29 @@
 namespace retexture {
 
 struct RegistrationOptions {
-  int levels = 5;            // pyramid levels of the key and the frame (coarsest = levels - 1)
-  int finestLevel = 0;       // processing resolution: the finest level solved
-  int maxSamples = 12000;    // region pixels per level at most (a regular grid thins the rest)
-  int minSamples = 150;      // coarser levels with fewer pixels are skipped
-  int iterations = 6;        // Gauss-Newton steps per level at most
-  double stopPx = 0.02;      // a step below this (level px) ends the level
+  int levels = 5;          // pyramid levels of the key and the frame (coarsest = levels - 1)
+  int finestLevel = 0;     // processing resolution: the finest level solved
+  int maxSamples = 12000;  // region pixels per level at most (a regular grid thins the rest)
+  int minSamples = 150;    // coarser levels with fewer pixels are skipped
+  int iterations = 4;      // Gauss-Newton steps per level at most
+  double stopPx = 0.03;    // a step below this (level px) ends the level
+  // Gaussian sigma (level px) of the high-pass both images are registered on; 0 = raw luma.
+  // Shading on smooth material stays where the light is while the surface turns under it.
+  double highPassSigma = 4.0;
   double smoothness = 0.05;  // mesh membrane against the best affine shape, per unit of data
   double temporal = 0.002;   // pull towards the prediction, per unit of data
-  double photometricSmoothness = 1.0;  // gain and bias membrane, per unit of their data
-  double photometricDamping = 0.02;    // gain and bias towards the previous frame's
-  double prevWeight = 0.5;       // the previous frame's appearance against the key's (1 = equal)
-  double tukey = 4.685;          // Tukey's biweight cut-off in robust sigmas
-  double coherence = 0.3;        // a triangle whose mean weight is below this is hidden as a whole
-  double minSigma = 2.0;         // gray levels: the robust scale never goes below sensor noise
-  double maxSigma = 12.0;        // gray levels: nor above what a registered surface leaves
-  double inlierResidual = 10.0;  // gray levels: a pixel within this of the model fits it
+  double photometricSmoothness = 1.0;   // gain and bias membrane, per unit of their data
+  double photometricDamping = 0.02;     // gain and bias towards the previous frame's
+  double minGain = 0.5, maxGain = 2.0;  // bounds of the photometric gain 1 + a
+  double prevWeight = 0.5;  // the previous frame's appearance against the key's (1 = equal)
+  double tukey = 4.685;     // Tukey's biweight cut-off in robust sigmas
+  double coherence = 0.3;   // a triangle whose mean weight is below this is hidden as a whole
+  double minSigma = 2.0;    // gray levels: the robust scale never goes below sensor noise
+  double maxSigma = 12.0;   // gray levels: nor above what a registered surface leaves
+  // A pixel fits when its residual is below inlierContrast times the key's robust contrast at
+  // that level, and always when below inlierResidual (gray levels: flat surfaces, noise).
+  double inlierContrast = 0.5;
+  double inlierResidual = 4.0;
   double searchRadius = 48.0;  // full-resolution px of the translation search at the coarsest level
 
   Status check() const;
@@ -41,6 +48,10 @@ struct RegistrationResult {
       0.0;  // of the finest level's samples in view: fit the key or the last frame
   double keyInlierFraction = 0.0;  // of those: fit the key frame's appearance
   double visibleFraction = 0.0;    // of the finest level's samples: inside the frame
+  // Normalised correlation of the key's and the frame's (high-passed) values over the finest
+  // level's samples in view: a mesh with hundreds of nodes can fit a fair share of the pixels of
+  // an unrelated textured patch, but not correlate with it.
+  double correlation = 0.0;
   double sigma = 0.0;              // robust residual scale at the finest level, gray levels
   int iterations = 0;
 };
@@ -58,6 +69,8 @@ class DenseRegistrar {
  public:
   explicit DenseRegistrar(const RegistrationOptions& options = {}) : options_(options) {}
 
+  // Takes effect at the next setKey().
+  void setOptions(const RegistrationOptions& options) { options_ = options; }
   void setKey(const cv::Mat1b& keyLuma, const cv::Mat1b& region,
               const std::vector<cv::Point2f>& keyPositions,
               const std::vector<cv::Vec3i>& triangles);
@@ -69,6 +82,12 @@ class DenseRegistrar {
   bool ready() const { return !levels_.empty(); }
   const RegistrationOptions& options() const { return options_; }
 
+  // The frame's pyramid as run() needs it. Both images are high-passed over their boxes, the
+  // outline included: masking the key to its region (as KeyAnchor does) measured worse here, since
+  // the frame's own mask can only be the prediction's.
+  void buildPyramid(const cv::Mat1b& luma, const cv::Rect& box, BoxPyramid& pyramid) const {
+    pyramid.build(luma, box, options_.levels, options_.highPassSigma, options_.finestLevel);
+  }
   // positions: in, the prediction (full-resolution px); out, the registered positions.
   RegistrationResult run(const BoxPyramid& current, std::vector<cv::Point2f>& positions);
 

@@ -74,7 +74,21 @@ SampleLevel RegistrationSamples::buildLevel(const BoxPyramid::Level& key, const 
       }
     }
   }
+  out.contrast = robustSpread(out.samples);
   return out;
+}
+
+float RegistrationSamples::robustSpread(const std::vector<RegistrationSample>& samples) {
+  if (samples.empty()) return 0.f;
+  std::vector<float> v;
+  v.reserve(samples.size());
+  for (const RegistrationSample& s : samples) v.push_back(s.keyValue);
+  auto mid = v.begin() + v.size() / 2;
+  std::nth_element(v.begin(), mid, v.end());
+  const float median = *mid;
+  for (float& x : v) x = std::abs(x - median);
+  std::nth_element(v.begin(), mid, v.end());
+  return 1.4826f * *mid;
 }
 
 }  // namespace retexture

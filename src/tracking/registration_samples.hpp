@@ -22,8 +22,9 @@ struct RegistrationSample {
 };
 
 struct SampleLevel {
-  int level = 0;  // pyramid level (px at this level = full-res px / 2^level)
-  cv::Rect box;   // the key region's box at this level, in this level's px of the frame
+  int level = 0;         // pyramid level (px at this level = full-res px / 2^level)
+  cv::Rect box;          // the key region's box at this level, in this level's px of the frame
+  float contrast = 0.f;  // robust spread of the key values: 1.4826 * median |value - median|
   std::vector<RegistrationSample> samples;
 };
 
@@ -38,6 +39,7 @@ class RegistrationSamples {
                                         int maxSamples, int minSamples);
 
  private:
+  static float robustSpread(const std::vector<RegistrationSample>& samples);
   static SampleLevel buildLevel(const BoxPyramid::Level& key, const cv::Mat1b& region, int level,
                                 const std::vector<cv::Point2f>& keyPositions,
                                 const std::vector<cv::Vec3i>& triangles, int maxSamples);

@@ -109,6 +109,8 @@ std::unique_ptr<EngineMethod> cutRebuild() {
 void addMethods(metrics::ClipRunner& runner, bool accuracy) {
   if (accuracy) runner.add(std::make_unique<metrics::PerfectTracker>());
   runner.add(std::make_unique<EngineMethod>("engine"));
+  runner.add(std::make_unique<EngineMethod>(
+      "dense", [](EngineConfig& c) { c.tracker = TrackerKind::Dense; }));
   if (accuracy) runner.add(std::make_unique<metrics::StaticPaste>());
   runner.add(std::make_unique<FlowMethod>());
   runner.add(

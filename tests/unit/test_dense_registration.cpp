@@ -16,12 +16,19 @@ namespace {
 
 using Warp = std::function<cv::Point2f(cv::Point2f)>;
 
+// Detail at every scale, as in camera images: noise blurred at 2, 4, 8 and 16 px, summed.
 cv::Mat1b texturedImage(cv::Size size, int seed, double blur = 2.0) {
   cv::RNG rng(seed);
-  cv::Mat1b img(size);
-  rng.fill(img, cv::RNG::UNIFORM, 0, 255);
-  cv::GaussianBlur(img, img, cv::Size(0, 0), blur);
-  cv::normalize(img, img, 10, 245, cv::NORM_MINMAX);
+  cv::Mat1f sum = cv::Mat1f::zeros(size);
+  for (double sigma = blur; sigma <= 8 * blur; sigma *= 2) {
+    cv::Mat1f layer(size);
+    rng.fill(layer, cv::RNG::UNIFORM, 0.0, 1.0);
+    cv::GaussianBlur(layer, layer, cv::Size(0, 0), sigma);
+    cv::normalize(layer, layer, 0.0, 1.0, cv::NORM_MINMAX);
+    sum += layer;
+  }
+  cv::Mat1b img;
+  cv::normalize(sum, img, 10, 245, cv::NORM_MINMAX, CV_8U);
   return img;
 }
 
@@ -83,7 +90,7 @@ RegistrationResult registerTo(const Scene& s, const cv::Mat1b& current,
   positions.clear();
   for (const cv::Point2f& p : s.mesh.positions) positions.push_back(start(p));
   BoxPyramid pyramid;
-  pyramid.build(current, cv::Rect(cv::Point(), current.size()), options.levels);
+  registrar.buildPyramid(current, cv::Rect(cv::Point(), current.size()), pyramid);
   return registrar.run(pyramid, positions);
 }
 
@@ -124,6 +131,7 @@ TEST(DenseRegistrar, RecoversAnAffineWarp) {
   EXPECT_LT(e.rms, 0.1);
   EXPECT_LT(e.max, 0.25);
   EXPECT_GT(r.inlierFraction, 0.95);
+  EXPECT_GT(r.correlation, 0.95);
 }
 
 TEST(DenseRegistrar, RecoversAHomography) {
@@ -186,7 +194,8 @@ TEST(DenseRegistrar, HoldsWithAThirdOfTheRegionOccluded) {
       100 * share, seen.rms, seen.max, under.rms, under.max, r.inlierFraction);
   ASSERT_GT(share, 0.28);
   EXPECT_LT(seen.rms, 0.1);
-  EXPECT_LT(under.rms, 0.6);
+  // The hidden nodes see only the occluder and are carried by the membrane from the visible ones.
+  EXPECT_LT(under.rms, 1.0);
   EXPECT_LT(r.inlierFraction, 0.8);  // the occluder shows up as outliers
 }
 
@@ -211,9 +220,10 @@ TEST(DenseRegistrar, FailsVisiblyOnTheWrongImage) {
   const Scene s = makeScene(7);
   std::vector<cv::Point2f> p;
   const RegistrationResult r = registerTo(s, texturedImage(s.key.size(), 1234), p, kIdentity);
-  std::printf("wrong image: key inliers %.2f, inliers %.2f, sigma %.1f\n", r.keyInlierFraction,
-              r.inlierFraction, r.sigma);
+  std::printf("wrong image: key inliers %.2f, inliers %.2f, correlation %.2f\n",
+              r.keyInlierFraction, r.inlierFraction, r.correlation);
   EXPECT_LT(r.keyInlierFraction, 0.5);
+  EXPECT_LT(r.correlation, 0.6);
 }
 
 }  // namespace

@@ -251,7 +251,7 @@ TEST_F(EngineTest, ReacquiresARegionThatLeftAndCameBack) {
     FrameView v = view(f);
     const FrameStats s = e.process(v);
     if (s.state == EngineState::Lost) lost = true;
-    if (lost && s.event == FrameEvent::Reacquired) back = true;
+    if (lost && (s.event == FrameEvent::Reacquired || s.event == FrameEvent::Rekeyed)) back = true;
     if (i == 69) texturedPixels = cv::countNonZero(textured(f)(cv::Rect(x + 5, 95, 50, 50)));
   }
   EXPECT_TRUE(lost);
