@@ -28,3 +28,8 @@ add_custom_target(bench-element
 add_executable(test_no_flips test_no_flips.cpp)
 target_link_libraries(test_no_flips PRIVATE retexture_bench_support GTest::gtest_main)
 gtest_discover_tests(test_no_flips DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gate TIMEOUT 300)
+
+# The camera-like scenes (hardScenes()), with limits of their own (label "gate").
+add_executable(test_hard_scene_gate test_hard_scene_gate.cpp)
+target_link_libraries(test_hard_scene_gate PRIVATE retexture_bench_support GTest::gtest_main)
+gtest_discover_tests(test_hard_scene_gate DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gate TIMEOUT 300)

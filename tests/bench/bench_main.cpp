@@ -34,7 +34,7 @@ struct Options {
   bool quick = false;
   bool speed = true;  // 1280x720 and 1920x1080 rows
   bool loop = true;   // palindrome loop closure for the engine at 640x480
-  int frames = 90;
+  int frames = 0;     // 0: each scene's own length (90; turn-back 120)
   int speedFrames = 30;
   uint64_t seed = 1;
   double sceneSpeed = 1.0;  // 0: a still subject (only the sensor noise changes)
@@ -49,6 +49,9 @@ void usage() {
       "                       [--no-speed] [--speed-frames N] [--no-loop] [--scene-speed X]\n"
       "       retexture-bench --palindrome DIR --mask MASK.png [--texture TEX.png] [--frames N]\n"
       "--quick: panel, cloth-plain and cylinder at 640x480, 60 frames, no speed rows or loop.\n"
+      "--scenes: names, or 'default' (the six default scenes) and 'hard' (satin, hand,\n"
+      "  turn-back, exposure, h264, lookalike: the camera-like scenes, not run by default).\n"
+      "--frames: default each scene's own length (90; turn-back 120).\n"
       "--scene-speed: scene time per frame (default 1; 0 = a still subject, e.g. for cut reuse).\n"
       "--palindrome: plays DIR's frame_%%04d.png (or its sorted PNGs) 0..N-1..0 and reports how\n"
       "  far frame 0's texture moved by the end (loop closure, no ground truth needed).\n");
@@ -85,6 +88,11 @@ bool parse(int argc, char** argv, Options& o) {
       std::stringstream list(argv[++i]);
       std::string name;
       while (std::getline(list, name, ',')) {
+        if (name == "default" || name == "hard") {
+          const auto more = name == "hard" ? synth::hardScenes() : synth::allScenes();
+          o.scenes.insert(o.scenes.end(), more.begin(), more.end());
+          continue;
+        }
         synth::SceneKind k;
         if (!synth::parseScene(name, k)) {
           std::fprintf(stderr, "unknown scene '%s'\n", name.c_str());
@@ -97,7 +105,7 @@ bool parse(int argc, char** argv, Options& o) {
       return false;
     }
   }
-  return o.frames >= 2 && o.speedFrames >= 2;
+  return (o.frames == 0 || o.frames >= 2) && o.speedFrames >= 2;
 }
 
 // What the incremental cut saves: the same engine rebuilding the cut's graph every frame.
@@ -179,7 +187,7 @@ int main(int argc, char** argv) {
   if (!o.palindrome.empty()) return runPalindrome(o);
   if (o.quick) {
     o.scenes = {synth::SceneKind::Panel, synth::SceneKind::ClothPlain, synth::SceneKind::Cylinder};
-    o.frames = std::min(o.frames, 60);
+    o.frames = o.frames == 0 ? 60 : std::min(o.frames, 60);
     o.speed = false;
     o.loop = false;
   }
@@ -207,7 +215,7 @@ int main(int argc, char** argv) {
       c.height = res.h;
       c.seed = o.seed;
       c.speed = res.still ? 0.0 : o.sceneSpeed;
-      c.frames = accuracy ? o.frames : o.speedFrames;
+      c.frames = !accuracy ? o.speedFrames : o.frames > 0 ? o.frames : synth::sceneFrames(kind);
       // Speed rows only time the engine: no supersampling needed for them.
       if (!accuracy) c.supersample = 1;
       metrics::ClipRunner runner(c, accuracy);
@@ -247,6 +255,7 @@ int main(int argc, char** argv) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / 60;
 
   ResultTable::print(rows, std::cout);
+  ResultTable::printSurfaceEvents(rows, std::cout);
   std::printf(
       "(%.1f min; drift in texture px, mean over frames 1..N-1 and at the last frame; "
       "ms per frame; loop = palindrome closing error of the engine, median px)\n",
@@ -258,6 +267,8 @@ int main(int argc, char** argv) {
     ResultTable::printMarkdown(rows, md);
     std::ofstream txt(o.out + "/table.txt");
     ResultTable::print(rows, txt);
+    std::ofstream events(o.out + "/events.md");
+    ResultTable::printSurfaceEventsMarkdown(rows, events);
   }
   std::vector<cv::Mat3b> panels;
   for (synth::SceneKind kind : o.scenes) {
@@ -272,7 +283,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", st.message().c_str());
     return 1;
   }
-  std::printf("wrote %s/bench.csv, frames.csv, table.md and drift*.png\n", o.out.c_str());
+  std::printf("wrote %s/bench.csv, frames.csv, table.md, events.md and drift*.png\n",
+              o.out.c_str());
   int failures = 0;
   for (const BenchRow& r : rows) failures += !r.result.error.empty();
   return failures ? 1 : 0;

@@ -7,7 +7,8 @@ target_include_directories(retexture_synth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(retexture_synth SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 # Only for retexture/status.hpp (header-only): the generator does not need the engine.
 target_include_directories(retexture_synth PUBLIC ${PROJECT_SOURCE_DIR}/include)
-target_link_libraries(retexture_synth PUBLIC ${OpenCV_LIBS})
+# videoio (its GStreamer backend) only for the h264 scene's encode and decode.
+target_link_libraries(retexture_synth PUBLIC ${OpenCV_LIBS} opencv_videoio)
 
 file(GLOB SYNTH_METRICS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/metrics/*.cpp)
 if(SYNTH_METRICS_SOURCES)

@@ -30,7 +30,8 @@ bool sameBits(const cv::Mat& a, const cv::Mat& b) {
   return true;
 }
 
-// |image - 255 * albedo(gt) * shade| over the region, away from its outline.
+// |image - 255 * gain * (albedo(gt) * shade + highlight)| over the region, away from its outline
+// (saturating at 255, as the camera does).
 std::vector<float> residuals(const SceneRenderer& r, const ClipFrame& f, cv::Vec2f shift) {
   cv::Mat1b inner;
   cv::erode(f.mask, inner, cv::Mat(), cv::Point(-1, -1), 2);
@@ -42,8 +43,10 @@ std::vector<float> residuals(const SceneRenderer& r, const ClipFrame& f, cv::Vec
   for (int y = 0; y < f.mask.rows; ++y)
     for (int x = 0; x < f.mask.cols; ++x) {
       if (!inner(y, x)) continue;
-      const cv::Vec3f expect = albedo(y, x) * (255.0f * f.shade(y, x));
-      for (int c = 0; c < 3; ++c) out.push_back(std::fabs(f.image(y, x)[c] - expect[c]));
+      const float lit = f.highlight.empty() ? 0.0f : f.highlight(y, x);
+      const cv::Vec3f expect = albedo(y, x) * f.shade(y, x) + cv::Vec3f::all(lit);
+      for (int c = 0; c < 3; ++c)
+        out.push_back(std::fabs(f.image(y, x)[c] - std::min(255.0f, 255 * f.gain[c] * expect[c])));
     }
   return out;
 }
@@ -128,6 +131,21 @@ TEST_P(EveryScene, KeyFrameScaleIsAboutOneTexturePxPerImagePx) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, EveryScene, ::testing::ValuesIn(allScenes()),
+                         [](const auto& info) {
+                           std::string n = sceneName(info.param);
+                           std::replace(n.begin(), n.end(), '-', '_');
+                           return n;
+                         });
+
+// The hard scenes, except h264 (its image is the codec's; its truth is the fabric cloth's, tested
+// in test_synth_hard_scenes).
+std::vector<SceneKind> uncompressedHardScenes() {
+  std::vector<SceneKind> out = hardScenes();
+  out.erase(std::remove(out.begin(), out.end(), SceneKind::H264), out.end());
+  return out;
+}
+
+INSTANTIATE_TEST_SUITE_P(HardScenes, EveryScene, ::testing::ValuesIn(uncompressedHardScenes()),
                          [](const auto& info) {
                            std::string n = sceneName(info.param);
                            std::replace(n.begin(), n.end(), '-', '_');

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "generator/occluder_shapes.hpp"
 #include "generator/pose_math.hpp"
 
 namespace retexture::synth {
@@ -12,23 +13,6 @@ ArmSurface::ArmSurface(double scale) : scale_(scale) {}
 
 cv::Size2d ArmSurface::extent() const {
   return {2 * kPi * 0.5 * (r0_ + r1_) * scale_, length_ * scale_};
-}
-
-void ArmSurface::sphere(const cv::Vec3d& centre, double radius, int material,
-                        SurfaceGrid& g) const {
-  const int cols = static_cast<int>(std::ceil(2 * kPi * radius * scale_)) + 1;
-  const int rows = static_cast<int>(std::ceil(kPi * radius * scale_)) + 1;
-  g.resize(rows, cols);
-  g.material = material;
-  for (int i = 0; i < rows; ++i) {
-    const double lat = kPi * i / (rows - 1);
-    for (int j = 0; j < cols; ++j) {
-      const double lon = 2 * kPi * j / (cols - 1);
-      const cv::Vec3d d(std::sin(lat) * std::cos(lon), std::cos(lat),
-                        std::sin(lat) * std::sin(lon));
-      g.pos[g.at(i, j)] = cv::Vec3f(centre + radius * d);
-    }
-  }
 }
 
 void ArmSurface::build(double time, std::vector<SurfaceGrid>& grids) const {
@@ -65,8 +49,8 @@ void ArmSurface::build(double time, std::vector<SurfaceGrid>& grids) const {
     }
   }
   // Slightly larger than the tube's ends so they hide its open mouths from every side.
-  sphere(shoulder, r0_ * 1.08, 1, grids[1]);
-  sphere(shoulder + length_ * d, r1_ * 1.08, 2, grids[2]);
+  OccluderShapes::sphere(shoulder, r0_ * 1.08, scale_, 1, grids[1]);
+  OccluderShapes::sphere(shoulder + length_ * d, r1_ * 1.08, scale_, 2, grids[2]);
 }
 
 }  // namespace retexture::synth

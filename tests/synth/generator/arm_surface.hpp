@@ -14,7 +14,6 @@ class ArmSurface : public SurfaceModel {
   cv::Size2d extent() const override;
 
  private:
-  void sphere(const cv::Vec3d& centre, double radius, int material, SurfaceGrid& grid) const;
   double scale_;
   double length_ = 260, r0_ = 42, r1_ = 32;
 };

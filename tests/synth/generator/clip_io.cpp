@@ -29,6 +29,7 @@ Status ClipIo::writeMeta(const std::string& dir, const SceneConfig& c, cv::Size2
          "px,"
          " NaN outside the mask\",\n"
       << "  \"mask\": \"mask_%04d.png: 255 = region visible at the pixel centre\",\n"
+      << "  \"occluder\": \"occluder_%04d.png: 255 = an occluder in front of the region\",\n"
       << "  \"frame\": \"frame_%04d.png: BGR 8-bit\"\n"
       << "}\n";
   return out ? Status::success() : Status::error("cannot write " + dir + "/meta.json");
@@ -37,8 +38,10 @@ Status ClipIo::writeMeta(const std::string& dir, const SceneConfig& c, cv::Size2
 Status ClipIo::writeFrame(const std::string& dir, const ClipFrame& f) {
   const std::string img = path(dir, "frame", f.index, "png");
   const std::string mask = path(dir, "mask", f.index, "png");
+  const std::string occluder = path(dir, "occluder", f.index, "png");
   try {
-    if (!cv::imwrite(img, f.image) || !cv::imwrite(mask, f.mask))
+    if (!cv::imwrite(img, f.image) || !cv::imwrite(mask, f.mask) ||
+        (!f.occluder.empty() && !cv::imwrite(occluder, f.occluder)))
       return Status::error("cannot write " + img);
   } catch (const cv::Exception& e) {
     return Status::error("cannot write " + img + ": " + e.what());
@@ -56,6 +59,8 @@ Status ClipIo::readFrame(const std::string& dir, int index, cv::Size size, ClipF
   f.mask = cv::imread(path(dir, "mask", index, "png"), cv::IMREAD_GRAYSCALE);
   if (f.image.empty() || f.mask.empty() || f.image.size() != size || f.mask.size() != size)
     return Status::error("cannot read frame " + std::to_string(index) + " from " + dir);
+  f.occluder = cv::imread(path(dir, "occluder", index, "png"), cv::IMREAD_GRAYSCALE);
+  if (f.occluder.size() != size) f.occluder = cv::Mat1b::zeros(size);
   const std::string gt = path(dir, "gt", index, "f32");
   std::ifstream in(gt, std::ios::binary);
   f.gt.create(size);

@@ -13,6 +13,7 @@ namespace retexture::synth {
 // Layout of DIR:
 //   frame_%04d.png  8-bit BGR frame (lossless)
 //   mask_%04d.png   8-bit, 255 = the region's surface is visible at the pixel centre
+//   occluder_%04d.png 8-bit, 255 = an occluder hides the region there (all 0 if absent)
 //   gt_%04d.f32     raw little-endian float32, row-major, 2 per pixel: (s, t) in texture px,
 //                   NaN outside the mask; width and height are in meta.json
 //   meta.json       scene, size, frames, seed, noise, supersample, speed, extent, gt layout
@@ -20,7 +21,7 @@ class ClipIo {
  public:
   static Status writeMeta(const std::string& dir, const SceneConfig& config, cv::Size2d extent);
   static Status writeFrame(const std::string& dir, const ClipFrame& frame);
-  // Reads frame `index` (image, mask, gt; shade is left empty).
+  // Reads frame `index` (image, mask, occluder, gt; shade is left empty).
   static Status readFrame(const std::string& dir, int index, cv::Size size, ClipFrame& frame);
   static std::string path(const std::string& dir, const char* stem, int index, const char* ext);
 };

@@ -8,7 +8,8 @@
 
 namespace retexture::synth {
 
-CylinderSurface::CylinderSurface(double scale) : scale_(scale) {}
+CylinderSurface::CylinderSurface(double scale, bool turnBack)
+    : scale_(scale), turnBack_(turnBack) {}
 
 cv::Size2d CylinderSurface::extent() const {
   return {2 * kPi * radius_ * scale_, length_ * scale_};
@@ -18,9 +19,14 @@ double CylinderSurface::turn(double time) {
   return 45 * std::sin(kPi * time / 180);
 }
 
+double CylinderSurface::turnBack(double time) {
+  const double s = std::sin(kPi * time / 120);
+  return 100 * s * s;
+}
+
 void CylinderSurface::build(double time, std::vector<SurfaceGrid>& grids) const {
   const double w = 2 * kPi / 90.0;
-  const double theta = deg(turn(time));
+  const double theta = deg(turnBack_ ? turnBack(time) : turn(time));
   const cv::Matx33d tilt = rotZ(5 * std::sin(0.5 * w * time));
   // The front surface is at depth 600 at time 0: texture px = image px on the centre line.
   const cv::Vec3d centre(20 * std::sin(w * time), 0, 600 + radius_);

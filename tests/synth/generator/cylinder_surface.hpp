@@ -8,15 +8,20 @@ namespace retexture::synth {
 
 class CylinderSurface : public SurfaceModel {
  public:
-  explicit CylinderSurface(double scale);
+  // turnBack: turns 100 degrees away and back over 120 frames (the key frame's front half leaves
+  // view and returns); otherwise the gentle 45-degree turn.
+  explicit CylinderSurface(double scale, bool turnBack = false);
   void build(double time, std::vector<SurfaceGrid>& grids) const override;
   // s = arc length (texture px) from the back seam, t = height from the bottom.
   cv::Size2d extent() const override;
   // Turn angle about the axis at `time` (degrees); bounded by 45 so the back seam stays hidden.
   static double turn(double time);
+  // 100 * sin^2(pi t / 120): 0 at frames 0 and 120, 100 degrees at frame 60.
+  static double turnBack(double time);
 
  private:
   double scale_;
+  bool turnBack_;
   double radius_ = 110, length_ = 280;
 };
 

@@ -16,10 +16,14 @@ void MeshRasterizer::reset(cv::Size size) {
   material_.setTo(kNone);
   st_.create(size);
   shade_.create(size);
+  highlight_.create(size);
+  regionBehind_.create(size);
+  regionBehind_.setTo(0);
 }
 
 void MeshRasterizer::draw(const SurfaceGrid& grid, const std::vector<float>& shade,
-                          const PinholeCamera& camera, int supersample) {
+                          const std::vector<float>& highlight, const PinholeCamera& camera,
+                          int supersample) {
   projected_.resize(grid.pos.size());
   const double ss = supersample;
   for (size_t i = 0; i < grid.pos.size(); ++i) {
@@ -33,6 +37,7 @@ void MeshRasterizer::draw(const SurfaceGrid& grid, const std::vector<float>& sha
     v.s = grid.st.empty() ? 0.0f : grid.st[i][0];
     v.t = grid.st.empty() ? 0.0f : grid.st[i][1];
     v.shade = shade[i];
+    v.highlight = highlight.empty() ? 0.0f : highlight[i];
   }
   const uint8_t m = static_cast<uint8_t>(grid.material);
   for (int r = 0; r + 1 < grid.rows; ++r) {
@@ -66,12 +71,14 @@ void MeshRasterizer::triangle(const Vertex& a, const Vertex& b, const Vertex& c,
       const float wb = ((c.x - x) * (a.y - y) - (c.y - y) * (a.x - x)) * inv;
       const float wc = 1.0f - wa - wb;
       if (wa < eps || wb < eps || wc < eps) continue;
+      if (material == 0) regionBehind_(y, x) = 1;
       const float z = wa * a.z + wb * b.z + wc * c.z;
       if (z >= depth[x]) continue;
       depth[x] = z;
       material_(y, x) = material;
       st_(y, x) = cv::Vec2f(wa * a.s + wb * b.s + wc * c.s, wa * a.t + wb * b.t + wc * c.t);
       shade_(y, x) = wa * a.shade + wb * b.shade + wc * c.shade;
+      highlight_(y, x) = wa * a.highlight + wb * b.highlight + wc * c.highlight;
     }
   }
 }

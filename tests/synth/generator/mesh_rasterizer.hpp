@@ -16,18 +16,22 @@ class MeshRasterizer {
 
   // Clears the buffers for a (supersampled) target of `size`.
   void reset(cv::Size size);
-  // Draws every quad of `grid` as two triangles; `shade` has one value per vertex. The camera is
-  // for the final image; `supersample` maps its pixel centres onto the target's.
-  void draw(const SurfaceGrid& grid, const std::vector<float>& shade, const PinholeCamera& camera,
-            int supersample);
+  // Draws every quad of `grid` as two triangles; `shade` and `highlight` (empty = none) have one
+  // value per vertex. The camera is for the final image; `supersample` maps its pixel centres
+  // onto the target's.
+  void draw(const SurfaceGrid& grid, const std::vector<float>& shade,
+            const std::vector<float>& highlight, const PinholeCamera& camera, int supersample);
 
   const cv::Mat1b& material() const { return material_; }  // kNone where nothing was drawn
   const cv::Mat2f& st() const { return st_; }
   const cv::Mat1f& shade() const { return shade_; }
+  const cv::Mat1f& highlight() const { return highlight_; }
+  // 1 where the region (material 0) covers the sample, whether or not something hides it.
+  const cv::Mat1b& regionBehind() const { return regionBehind_; }
 
  private:
   struct Vertex {
-    float x, y, z, s, t, shade;
+    float x, y, z, s, t, shade, highlight;
   };
   void triangle(const Vertex& a, const Vertex& b, const Vertex& c, uint8_t material);
 
@@ -35,6 +39,8 @@ class MeshRasterizer {
   cv::Mat1b material_;
   cv::Mat2f st_;
   cv::Mat1f shade_;
+  cv::Mat1f highlight_;
+  cv::Mat1b regionBehind_;
   std::vector<Vertex> projected_;
 };
 

@@ -12,15 +12,24 @@ struct SceneInfo {
   const char* name;
   double noise;
   int blur;
+  bool hard;
+  int frames;
 };
 // Noise defaults: the nearly textureless cloth has sigma 2 as specified; the rest a mild sensor.
 constexpr SceneInfo kScenes[] = {
-    {SceneKind::Panel, "panel", 1.0, 1},
-    {SceneKind::ClothFabric, "cloth-fabric", 1.0, 1},
-    {SceneKind::ClothPlain, "cloth-plain", 2.0, 1},
-    {SceneKind::Cylinder, "cylinder", 1.5, 1},
-    {SceneKind::Arm, "arm", 1.0, 1},
-    {SceneKind::Fast, "fast", 1.0, 7},
+    {SceneKind::Panel, "panel", 1.0, 1, false, 90},
+    {SceneKind::ClothFabric, "cloth-fabric", 1.0, 1, false, 90},
+    {SceneKind::ClothPlain, "cloth-plain", 2.0, 1, false, 90},
+    {SceneKind::Cylinder, "cylinder", 1.5, 1, false, 90},
+    {SceneKind::Arm, "arm", 1.0, 1, false, 90},
+    {SceneKind::Fast, "fast", 1.0, 7, false, 90},
+    // Hard scenes: webcam noise (sigma 2-2.5) and some blur on everything that moves.
+    {SceneKind::Satin, "satin", 2.0, 7, true, 90},
+    {SceneKind::Hand, "hand", 2.0, 3, true, 90},
+    {SceneKind::TurnBack, "turn-back", 2.0, 3, true, 120},
+    {SceneKind::Exposure, "exposure", 2.0, 3, true, 90},
+    {SceneKind::H264, "h264", 1.0, 1, true, 90},
+    {SceneKind::Lookalike, "lookalike", 2.0, 3, true, 90},
 };
 const SceneInfo& info(SceneKind kind) {
   for (const auto& s : kScenes)
@@ -55,8 +64,20 @@ bool parseScene(const std::string& name, SceneKind& kind) {
 
 std::vector<SceneKind> allScenes() {
   std::vector<SceneKind> out;
-  for (const auto& s : kScenes) out.push_back(s.kind);
+  for (const auto& s : kScenes)
+    if (!s.hard) out.push_back(s.kind);
   return out;
+}
+
+std::vector<SceneKind> hardScenes() {
+  std::vector<SceneKind> out;
+  for (const auto& s : kScenes)
+    if (s.hard) out.push_back(s.kind);
+  return out;
+}
+
+int sceneFrames(SceneKind kind) {
+  return info(kind).frames;
 }
 
 bool sceneMoves(SceneKind) {

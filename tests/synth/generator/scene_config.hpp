@@ -8,7 +8,23 @@
 
 namespace retexture::synth {
 
-enum class SceneKind { Panel, ClothFabric, ClothPlain, Cylinder, Arm, Fast };
+// The first six are the bench's default list; the rest are the harder, camera-like scenes
+// (hardScenes()): fast satin with a sheen, a hand crossing, a turn away and back, an exposure
+// ramp, H.264 at webcam bitrate and a look-alike neighbour.
+enum class SceneKind {
+  Panel,
+  ClothFabric,
+  ClothPlain,
+  Cylinder,
+  Arm,
+  Fast,
+  Satin,
+  Hand,
+  TurnBack,
+  Exposure,
+  H264,
+  Lookalike
+};
 
 struct SceneConfig {
   SceneKind kind = SceneKind::Panel;
@@ -29,7 +45,12 @@ struct SceneConfig {
 
 const char* sceneName(SceneKind kind);
 bool parseScene(const std::string& name, SceneKind& kind);
+// The bench's default list (its rows and the gate limits are fixed to these six).
 std::vector<SceneKind> allScenes();
+// The harder scenes of the dense-tracking and visibility issues, listed separately.
+std::vector<SceneKind> hardScenes();
+// Frames of the scene's clip as designed (90; the turn away and back takes 120).
+int sceneFrames(SceneKind kind);
 // Scenes whose surface moves enough that a static paste must drift (all of them).
 bool sceneMoves(SceneKind kind);
 

@@ -13,6 +13,15 @@ struct FrameMetrics {
   double iou = 0;       // retextured (alpha >= 0.5) vs the true region
   double jitter = 0;    // median frame-to-frame change of a surface point's coordinate; NaN at 0
   double measured = 0;  // fraction of the true region whose drift was measured
+  // Occluder pixels (in front of the region, from the ground truth) with alpha >= 0.5, as a
+  // fraction of them; NaN when fewer than kMinPixels are occluded.
+  double occluderTextured = 0;
+  int occluderPixels = 0;
+  // Drift of the returning surface only: key-frame points that were out of view at some frame
+  // since the key frame and are visible now. NaN when fewer than kMinPixels were measured.
+  double returnedMedian = 0, returnedP90 = 0;
+  int returnedPixels = 0;
+  static constexpr int kMinPixels = 100;
 };
 
 struct ClipMetrics {
@@ -22,6 +31,11 @@ struct ClipMetrics {
   double iouMin = 0, iouMean = 0;  // over every frame
   double jitterMean = 0;
   double measuredMean = 0;
+  // Over the frames that have occluder pixels / returning surface (NaN if none has).
+  double occluderTexturedMax = 0, occluderTexturedMean = 0;
+  double returnedMedianMean = 0, returnedP90Mean = 0, returnedMedianLast = 0;
+  double returnedMedianMax = 0;
+  int occludedFrames = 0, returnedFrames = 0;
   std::vector<FrameMetrics> frames;
 };
 

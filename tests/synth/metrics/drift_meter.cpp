@@ -30,6 +30,19 @@ double meanOf(const std::vector<FrameMetrics>& f, double FrameMetrics::*field, s
 }
 }  // namespace
 
+void DriftMeter::measureOccluder(const synth::ClipFrame& truth, const DecodedFrame& decoded,
+                                 FrameMetrics& m) const {
+  int occluded = 0, textured = 0;
+  for (int y = 0; !truth.occluder.empty() && y < truth.occluder.rows; ++y)
+    for (int x = 0; x < truth.occluder.cols; ++x) {
+      if (!truth.occluder(y, x)) continue;
+      ++occluded;
+      textured += decoded.alpha(y, x) >= 0.5f;
+    }
+  m.occluderPixels = occluded;
+  m.occluderTextured = occluded >= FrameMetrics::kMinPixels ? double(textured) / occluded : kNan;
+}
+
 FrameMetrics DriftMeter::add(const synth::ClipFrame& truth, const DecodedFrame& decoded) {
   const bool first = frames_.empty();
   cv::Mat1b use;
@@ -37,9 +50,11 @@ FrameMetrics DriftMeter::add(const synth::ClipFrame& truth, const DecodedFrame& 
   SurfaceLookup current;
   current.build(truth.gt, use, decoded.coord);
   if (first) key_ = current;
+  returning_.add(truth.gt, truth.mask);
 
   drift_.clear();
   jitter_.clear();
+  returned_.clear();
   int region = 0, inter = 0, uni = 0;
   for (int y = 0; y < use.rows; ++y) {
     for (int x = 0; x < use.cols; ++x) {
@@ -51,7 +66,10 @@ FrameMetrics DriftMeter::add(const synth::ClipFrame& truth, const DecodedFrame& 
       if (!use(y, x)) continue;
       const cv::Vec2f c = decoded.coord(y, x);
       cv::Vec2f ref;
-      if (key_.lookup(truth.gt(y, x), ref)) drift_.push_back(static_cast<float>(cv::norm(c - ref)));
+      if (key_.lookup(truth.gt(y, x), ref)) {
+        drift_.push_back(static_cast<float>(cv::norm(c - ref)));
+        if (returning_.returned(truth.gt(y, x))) returned_.push_back(drift_.back());
+      }
       if (!first && previous_.lookup(truth.gt(y, x), ref))
         jitter_.push_back(static_cast<float>(cv::norm(c - ref)));
     }
@@ -63,6 +81,11 @@ FrameMetrics DriftMeter::add(const synth::ClipFrame& truth, const DecodedFrame& 
   m.driftMedian = quantile(drift_, 0.5);
   m.driftP90 = quantile(drift_, 0.9);
   m.jitter = first ? kNan : quantile(jitter_, 0.5);
+  m.returnedPixels = static_cast<int>(returned_.size());
+  const bool enough = m.returnedPixels >= FrameMetrics::kMinPixels;
+  m.returnedMedian = enough ? quantile(returned_, 0.5) : kNan;
+  m.returnedP90 = enough ? quantile(returned_, 0.9) : kNan;
+  measureOccluder(truth, decoded, m);
   frames_.push_back(m);
   previous_ = std::move(current);
   return m;
@@ -82,6 +105,25 @@ ClipMetrics DriftMeter::summary() const {
   s.iouMean = meanOf(frames_, &FrameMetrics::iou, 0);
   s.iouMin = 1.0;
   for (const auto& f : frames_) s.iouMin = std::min(s.iouMin, f.iou);
+  s.occluderTexturedMean = meanOf(frames_, &FrameMetrics::occluderTextured, 0);
+  s.returnedMedianMean = meanOf(frames_, &FrameMetrics::returnedMedian, from);
+  s.returnedP90Mean = meanOf(frames_, &FrameMetrics::returnedP90, from);
+  s.occluderTexturedMax = s.returnedMedianMax = s.returnedMedianLast = kNan;
+  for (const auto& f : frames_) {
+    if (std::isfinite(f.occluderTextured)) {
+      ++s.occludedFrames;
+      s.occluderTexturedMax = std::isfinite(s.occluderTexturedMax)
+                                  ? std::max(s.occluderTexturedMax, f.occluderTextured)
+                                  : f.occluderTextured;
+    }
+    if (std::isfinite(f.returnedMedian)) {
+      ++s.returnedFrames;
+      s.returnedMedianLast = f.returnedMedian;
+      s.returnedMedianMax = std::isfinite(s.returnedMedianMax)
+                                ? std::max(s.returnedMedianMax, f.returnedMedian)
+                                : f.returnedMedian;
+    }
+  }
   return s;
 }
 

@@ -7,6 +7,7 @@
 #include "generator/clip_frame.hpp"
 #include "metrics/clip_metrics.hpp"
 #include "metrics/decoded_frame.hpp"
+#include "metrics/returning_surface.hpp"
 #include "metrics/surface_lookup.hpp"
 
 namespace retexture::metrics {
@@ -14,7 +15,9 @@ namespace retexture::metrics {
 // Drift at frame t: for each pixel p of the true region with a valid code c_t(p), the surface
 // point gt_t(p) showed c_0 at the key frame (looked up through the key frame's inverted ground
 // truth); drift = |c_t(p) - c_0(gt_t(p))|. Only points visible and decoded at both frames count.
-// Jitter is the same against frame t - 1.
+// Jitter is the same against frame t - 1. The same drift over the returning surface alone (points
+// that were out of view since the key frame) and the share of occluder pixels that were textured
+// are reported separately.
 class DriftMeter {
  public:
   // The first frame added is the key frame.
@@ -23,9 +26,13 @@ class DriftMeter {
   const std::vector<FrameMetrics>& frames() const { return frames_; }
 
  private:
+  void measureOccluder(const synth::ClipFrame& truth, const DecodedFrame& decoded,
+                       FrameMetrics& m) const;
+
   SurfaceLookup key_, previous_;
+  ReturningSurface returning_;
   std::vector<FrameMetrics> frames_;
-  std::vector<float> drift_, jitter_;
+  std::vector<float> drift_, jitter_, returned_;
 };
 
 }  // namespace retexture::metrics

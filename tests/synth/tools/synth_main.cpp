@@ -13,16 +13,20 @@ using namespace retexture::synth;
 namespace {
 void usage() {
   std::printf(
-      "usage: retexture-synth --scene NAME --out DIR [--width 640] [--height 480] [--frames 90]\n"
+      "usage: retexture-synth --scene NAME --out DIR [--width 640] [--height 480] [--frames N]\n"
       "       [--seed 1] [--noise SIGMA] [--supersample 3] [--speed 1] [--blur SAMPLES]\n"
+      "--frames: default the scene's own length (90; turn-back 120)\n"
       "scenes:");
   for (SceneKind k : allScenes()) std::printf(" %s", sceneName(k));
+  std::printf("\nhard scenes:");
+  for (SceneKind k : hardScenes()) std::printf(" %s", sceneName(k));
   std::printf("\n");
 }
 }  // namespace
 
 int main(int argc, char** argv) {
   SceneConfig config;
+  config.frames = 0;  // the scene's own length unless given
   std::string out;
   bool haveScene = false;
   for (int i = 1; i < argc; ++i) {
@@ -62,6 +66,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  if (haveScene && config.frames == 0) config.frames = sceneFrames(config.kind);
   if (!haveScene || out.empty() || config.width < 16 || config.height < 16 || config.frames < 1) {
     usage();
     return 2;
@@ -74,7 +79,11 @@ int main(int argc, char** argv) {
   }
   SceneRenderer renderer(config);
   retexture::Status st = ClipIo::writeMeta(out, renderer.config(), renderer.extent());
-  for (int i = 0; st && i < config.frames; ++i) st = ClipIo::writeFrame(out, renderer.render(i));
+  try {
+    for (int i = 0; st && i < config.frames; ++i) st = ClipIo::writeFrame(out, renderer.render(i));
+  } catch (const cv::Exception& e) {  // the h264 scene's codec
+    st = retexture::Status::error(e.what());
+  }
   if (!st) {
     std::fprintf(stderr, "%s\n", st.message().c_str());
     return 1;
