@@ -2,7 +2,10 @@
 # retexture-bench (built, not run as a test) and the CTest quality gate (label "gate").
 # Both use the engine through its public API only.
 add_library(retexture_bench_support STATIC engine_method.cpp flow_method.cpp loop_check.cpp
-                                           result_table.cpp drift_plot.cpp)
+                                           result_table.cpp drift_plot.cpp
+                                           contact_sheet.cpp real_clip_list.cpp mask_score.cpp
+                                           engine_options.cpp stage_timing.cpp real_result.cpp
+                                           real_table.cpp real_bench.cpp)
 target_include_directories(retexture_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(retexture_bench_support PUBLIC retexture_metrics retexture ${OpenCV_LIBS})
 

@@ -22,6 +22,7 @@
 #include "metrics/clip_runner.hpp"
 #include "metrics/perfect_tracker.hpp"
 #include "metrics/static_paste.hpp"
+#include "real_bench.hpp"
 #include "result_table.hpp"
 
 using namespace retexture;
@@ -40,7 +41,10 @@ struct Options {
   double sceneSpeed = 1.0;  // 0: a still subject (only the sensor noise changes)
   std::string out = "bench-out";
   std::vector<synth::SceneKind> scenes = synth::allScenes();
-  std::string palindrome, mask, texture;  // real-clip mode
+  std::string palindrome, mask, texture;  // one real clip's loop closure
+  bool real = false;                      // --real: the clips of tests/real/clips.txt
+  bool outGiven = false, framesGiven = false;
+  RealBench::Options realOptions;
 };
 
 void usage() {
@@ -51,14 +55,50 @@ void usage() {
       "--quick: panel, cloth-plain and cylinder at 640x480, 60 frames, no speed rows or loop.\n"
       "--scene-speed: scene time per frame (default 1; 0 = a still subject, e.g. for cut reuse).\n"
       "--palindrome: plays DIR's frame_%%04d.png (or its sorted PNGs) 0..N-1..0 and reports how\n"
-      "  far frame 0's texture moved by the end (loop closure, no ground truth needed).\n");
+      "  far frame 0's texture moved by the end (loop closure, no ground truth needed).\n"
+      "       retexture-bench --real tests/real/clips.txt --cache DIR [--clips a,b] [--out DIR]\n"
+      "                       [--frames N] [--no-timing] [--engine-opt key=value ...]\n"
+      "--real: loop closure, events, IoU against the committed reference masks and 720p stage\n"
+      "  timings per clip (frames from tests/real/extract_clip.sh); writes real.csv,\n"
+      "  real_frames.csv and sheet_<clip>.png into --out (default bench-out/real).\n"
+      "--engine-opt keys: %s\n",
+      EngineOptions::keys().c_str());
+}
+
+// The real-clip options; false when `a` is none of them.
+bool parseReal(const std::string& a, int& i, int argc, char** argv, Options& o, bool& ok) {
+  const bool more = i + 1 < argc;
+  RealBench::Options& r = o.realOptions;
+  if (a == "--real" && more) {
+    o.real = true;
+    r.list = argv[++i];
+  } else if (a == "--cache" && more) {
+    r.cache = argv[++i];
+  } else if (a == "--no-timing") {
+    r.timing = false;
+  } else if (a == "--clips" && more) {
+    std::stringstream list(argv[++i]);
+    std::string name;
+    while (std::getline(list, name, ',')) r.clips.push_back(name);
+  } else if (a == "--engine-opt" && more) {
+    if (Status st = r.engine.add(argv[++i]); !st) {
+      std::fprintf(stderr, "%s\n", st.message().c_str());
+      ok = false;
+    }
+  } else {
+    return false;
+  }
+  return true;
 }
 
 bool parse(int argc, char** argv, Options& o) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const bool more = i + 1 < argc;
-    if (a == "--quick") {
+    bool ok = true;
+    if (parseReal(a, i, argc, argv, o, ok)) {
+      if (!ok) return false;
+    } else if (a == "--quick") {
       o.quick = true;
     } else if (a == "--no-speed") {
       o.speed = false;
@@ -66,8 +106,10 @@ bool parse(int argc, char** argv, Options& o) {
       o.loop = false;
     } else if (a == "--out" && more) {
       o.out = argv[++i];
+      o.outGiven = true;
     } else if (a == "--frames" && more) {
       o.frames = std::atoi(argv[++i]);
+      o.framesGiven = true;
     } else if (a == "--speed-frames" && more) {
       o.speedFrames = std::atoi(argv[++i]);
     } else if (a == "--scene-speed" && more) {
@@ -177,6 +219,11 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (!o.palindrome.empty()) return runPalindrome(o);
+  if (o.real) {
+    if (o.outGiven) o.realOptions.out = o.out;
+    o.realOptions.frames = o.framesGiven ? o.frames : 0;
+    return RealBench::run(o.realOptions);
+  }
   if (o.quick) {
     o.scenes = {synth::SceneKind::Panel, synth::SceneKind::ClothPlain, synth::SceneKind::Cylinder};
     o.frames = std::min(o.frames, 60);

@@ -7,8 +7,7 @@
 
 namespace retexture::bench {
 
-namespace {
-FrameView viewOf(cv::Mat3b& bgr) {
+FrameView EngineMethod::viewOf(cv::Mat3b& bgr) {
   FrameView v;
   v.format = PixelFormat::BGR;
   v.width = bgr.cols;
@@ -17,7 +16,6 @@ FrameView viewOf(cv::Mat3b& bgr) {
   v.stride[0] = static_cast<int>(bgr.step[0]);
   return v;
 }
-}  // namespace
 
 EngineMethod::EngineMethod(std::string name, Tweak tweak)
     : name_(std::move(name)), tweak_(std::move(tweak)) {}

@@ -4,6 +4,7 @@
 
 #include <functional>
 #include <memory>
+#include <opencv2/core.hpp>
 
 #include "metrics/retexture_method.hpp"
 #include "retexture/engine.hpp"
@@ -23,6 +24,8 @@ class EngineMethod : public metrics::RetextureMethod {
   // The config the bench uses for this method, with `texture` and the key mask.
   static EngineConfig benchConfig(const metrics::MethodContext& context,
                                   const std::string& texture);
+  // A BGR image as the engine's frame (shares its pixels).
+  static FrameView viewOf(cv::Mat3b& bgr);
 
  private:
   std::string name_;

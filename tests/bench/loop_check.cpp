@@ -12,22 +12,11 @@
 
 namespace retexture::bench {
 
-namespace {
-FrameView viewOf(cv::Mat3b& bgr) {
-  FrameView v;
-  v.format = PixelFormat::BGR;
-  v.width = bgr.cols;
-  v.height = bgr.rows;
-  v.data[0] = bgr.data;
-  v.stride[0] = static_cast<int>(bgr.step[0]);
-  return v;
-}
-}  // namespace
-
 LoopCheck::Result LoopCheck::run(const std::vector<cv::Mat3b>& frames, const cv::Mat1b& keyMask,
-                                 const EngineMethod::Tweak& tweak, const std::string& userTexture) {
+                                 const EngineMethod::Tweak& tweak, const std::string& userTexture,
+                                 const StepHook& hook) {
   try {
-    return play(frames, keyMask, tweak, userTexture);
+    return play(frames, keyMask, tweak, userTexture, hook);
   } catch (const cv::Exception& e) {
     Result r;
     r.error = std::string("loop check failed: ") + e.what();
@@ -36,8 +25,8 @@ LoopCheck::Result LoopCheck::run(const std::vector<cv::Mat3b>& frames, const cv:
 }
 
 LoopCheck::Result LoopCheck::play(const std::vector<cv::Mat3b>& frames, const cv::Mat1b& keyMask,
-                                  const EngineMethod::Tweak& tweak,
-                                  const std::string& userTexture) {
+                                  const EngineMethod::Tweak& tweak, const std::string& userTexture,
+                                  const StepHook& hook) {
   Result r;
   if (frames.empty() || keyMask.size() != frames[0].size()) {
     r.error = "no frames, or the mask does not match them";
@@ -77,15 +66,18 @@ LoopCheck::Result LoopCheck::play(const std::vector<cv::Mat3b>& frames, const cv
     }
   }
   const std::vector<int> order = metrics::LoopClosure::palindrome(static_cast<int>(frames.size()));
-  std::vector<cv::Mat3b> first(engines.size()), last(engines.size());
+  std::vector<cv::Mat3b> first(engines.size()), last(engines.size()), outs(engines.size());
   for (size_t step = 0; step < order.size(); ++step) {
+    FrameStats stats;
     for (size_t e = 0; e < engines.size(); ++e) {
-      cv::Mat3b out = frames[order[step]].clone();
-      FrameView v = viewOf(out);
-      engines[e]->process(v);
-      if (step == 0) first[e] = out;
-      if (step + 1 == order.size()) last[e] = out;
+      outs[e] = frames[order[step]].clone();
+      FrameView v = EngineMethod::viewOf(outs[e]);
+      const FrameStats s = engines[e]->process(v);
+      if (e == 0) stats = s;
+      if (step == 0) first[e] = outs[e];
+      if (step + 1 == order.size()) last[e] = outs[e];
     }
+    if (hook) hook(step, order[step], outs, stats);
   }
   const metrics::CodeDecoder decoder(tex.size());
   const metrics::DecodedFrame a = decoder.decode(first[0], first[1]);

@@ -3,6 +3,7 @@
 // last output compared with its first.
 #pragma once
 
+#include <functional>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
@@ -19,14 +20,20 @@ class LoopCheck {
     double meanAbsDiff = -1;           // 8-bit levels in the key region (user texture if given)
     std::string error;
   };
+  // Called after every played frame with the outputs (coarse code, fine code, then the user
+  // texture's if given) and the coarse engine's stats; `frame` indexes `frames`.
+  using StepHook = std::function<void(size_t step, int frame, const std::vector<cv::Mat3b>& outputs,
+                                      const FrameStats& stats)>;
   // `userTexture` (optional): also run the engine with it at the default look and report the
   // mean absolute difference of its outputs; otherwise that of the coarse code's outputs.
   static Result run(const std::vector<cv::Mat3b>& frames, const cv::Mat1b& keyMask,
-                    const EngineMethod::Tweak& tweak, const std::string& userTexture = {});
+                    const EngineMethod::Tweak& tweak, const std::string& userTexture = {},
+                    const StepHook& hook = {});
 
  private:
   static Result play(const std::vector<cv::Mat3b>& frames, const cv::Mat1b& keyMask,
-                     const EngineMethod::Tweak& tweak, const std::string& userTexture);
+                     const EngineMethod::Tweak& tweak, const std::string& userTexture,
+                     const StepHook& hook);
 };
 
 }  // namespace retexture::bench

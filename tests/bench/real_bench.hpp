@@ -1,0 +1,43 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// RealBench: `retexture-bench --real`: the engine on public real clips, scored by loop closure,
+// events, reference masks and stage timings (no ground truth; run by hand, never in CTest).
+#pragma once
+
+#include <map>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "engine_options.hpp"
+#include "real_clip_list.hpp"
+#include "real_result.hpp"
+
+namespace retexture::bench {
+
+class RealBench {
+ public:
+  struct Options {
+    std::string list;   // tests/real/clips.txt
+    std::string cache;  // CACHE/<clip>/frame_%04d.png, from tests/real/extract_clip.sh
+    std::string out = "bench-out/real";
+    std::vector<std::string> clips;  // empty: all
+    EngineOptions engine;
+    int frames = 0;      // 0: every extracted frame
+    bool timing = true;  // the 1280x720 timing pass
+  };
+  // Prints the markdown table, writes CSV and contact sheets into out; 0 when every clip ran.
+  static int run(const Options& o);
+  // The engine's own coverage from its coarse- and fine-code outputs (alpha >= 0.5).
+  static cv::Mat1b textured(const std::vector<cv::Mat3b>& outputs);
+
+ private:
+  static RealResult runClip(const Options& o, const RealClip& clip, const std::string& texture);
+  static void score(const RealClip& clip, const std::vector<cv::Mat3b>& frames,
+                    const cv::Mat1b& key, const Options& o, const std::string& texture,
+                    RealResult& r);
+  static void time(const std::vector<cv::Mat3b>& frames, const cv::Mat1b& key, const Options& o,
+                   const std::string& texture, RealResult& r);
+  static std::string checkerTexture(const std::string& dir);
+};
+
+}  // namespace retexture::bench
