@@ -28,6 +28,7 @@
 
 #include <gst/video/video.h>
 
+#include <exception>
 #include <memory>
 #include <string>
 
@@ -103,7 +104,12 @@ enum {
 enum { SIGNAL_REINIT, LAST_SIGNAL };
 static guint gst_retexture_signals[LAST_SIGNAL];
 
-#define RETEXTURE_CAPS GST_VIDEO_CAPS_MAKE("{ I420, NV12, YUY2, BGR, RGB, BGRx, RGBx, BGRA, RGBA }")
+// YUY2 carries one chroma pair per two pixels: an odd width is refused here, so that negotiation
+// puts a converter in front instead of the engine rejecting every frame.
+#define RETEXTURE_CAPS                                                          \
+  GST_VIDEO_CAPS_MAKE("{ I420, NV12, BGR, RGB, BGRx, RGBx, BGRA, RGBA }")       \
+  "; video/x-raw, format = (string) YUY2, width = (int) [ 2, 2147483646, 2 ], " \
+  "height = " GST_VIDEO_SIZE_RANGE ", framerate = " GST_VIDEO_FPS_RANGE
 
 static GstStaticPadTemplate sink_template =
     GST_STATIC_PAD_TEMPLATE("sink", GST_PAD_SINK, GST_PAD_ALWAYS, GST_STATIC_CAPS(RETEXTURE_CAPS));
@@ -129,6 +135,12 @@ GType gst_retexture_wrap_get_type(void) {
 }
 
 namespace {
+
+void resetWarnings(RetextureState& s) {
+  s.warnedEmpty = false;
+  s.warnedError = false;
+  s.lastWarning.clear();
+}
 
 GstRetextureWrap wrapToGst(retexture::TextureWrap wrap) {
   switch (wrap) {
@@ -162,69 +174,101 @@ const gchar* nullIfEmpty(const std::string& s) {
 }
 
 // A region property was set (under the object lock): a non-empty value makes it the source,
-// the last one set wins; an empty one clears it if it was the source. Returns the parse error.
-std::string setRegion(RetextureState& s, RegionSource source, const std::string& text) {
-  EngineConfig& c = s.config;
+// the last one set wins; an empty one clears it if it was the source. A value that does not
+// parse is refused: the previous region stays. Returns why it was refused.
+std::string setRegion(RetextureState& s, EngineConfig& c, RegionSource source,
+                      const std::string& text) {
   if (text.empty()) {
-    if (c.regionSource == source) {
-      c.regionSource = RegionSource::None;
-      s.regionError.clear();
-    }
+    if (c.regionSource == source) c.regionSource = RegionSource::None;
+    if (source == RegionSource::Mask) c.regionMaskPath.clear();
     return "";
   }
   std::string error;
-  bool ok = true;
+  if (source == RegionSource::Rect) {
+    retexture::RectI rect;
+    if (!retexture_gst::parseRegionRect(text, &rect, &error)) return error;
+    c.regionRect = rect;
+    s.rectText = text;
+  }
+  if (source == RegionSource::Color) {
+    retexture::ColorRgb color;
+    if (!retexture_gst::parseRegionColor(text, &color, &error)) return error;
+    c.regionColor = color;
+    s.colorText = text;
+  }
   if (source == RegionSource::Mask) c.regionMaskPath = text;
-  if (source == RegionSource::Rect)
-    ok = retexture_gst::parseRegionRect(text, &c.regionRect, &error);
-  if (source == RegionSource::Color)
-    ok = retexture_gst::parseRegionColor(text, &c.regionColor, &error);
   c.regionSource = source;
-  s.regionError = error;
-  return ok ? "" : error;
+  return "";
 }
 
-void resetWarnings(RetextureState& s) {
-  s.warnedEmpty = false;
-  s.warnedError = false;
-  s.lastWarning.clear();
+// Every value but the texture and region, which may still be unset while the element is being
+// configured (start reports a missing texture; without a region frames pass through).
+retexture::Status checkSettings(EngineConfig c) {
+  if (c.regionSource == RegionSource::None) c.regionSource = RegionSource::Color;
+  if (c.texturePath.empty()) c.texturePath = "unset";
+  return c.check();
 }
 
-// Builds the engine from the pending config (streaming thread or start); posts the error.
-gboolean buildEngine(GstRetexture* self) {
+// The debug detail of an engine error: what the engine was given.
+std::string describe(const EngineConfig& c) {
+  return std::string("texture '") + c.texturePath + "', region " +
+         retexture::toString(c.regionSource) +
+         (c.regionSource == RegionSource::Mask ? " '" + c.regionMaskPath + "'" : std::string());
+}
+
+// Posts a failed engine status in the error domain its code names.
+void postEngineError(GstRetexture* self, const retexture::Status& st, const EngineConfig& c) {
+  const std::string debug = describe(c);
+  switch (st.code()) {
+    case retexture::StatusCode::NotFound:
+      GST_ELEMENT_ERROR(self, RESOURCE, NOT_FOUND, ("%s", st.message().c_str()),
+                        ("%s", debug.c_str()));
+      break;
+    case retexture::StatusCode::Internal:
+      GST_ELEMENT_ERROR(self, LIBRARY, FAILED, ("%s", st.message().c_str()), ("%s", debug.c_str()));
+      break;
+    default:
+      GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS, ("%s", st.message().c_str()),
+                        ("%s", debug.c_str()));
+      break;
+  }
+}
+
+// Builds the engine from the pending config (streaming thread or start). Without a region there
+// is no engine and frames pass through; that is warned about, not an error. On failure the
+// status is returned and the engine stays null.
+retexture::Status buildEngine(GstRetexture* self, EngineConfig* used) {
   RetextureState& s = *self->state;
   GST_OBJECT_LOCK(self);
   EngineConfig config = s.config;
-  const std::string regionError = s.regionError;
+  const std::string refused = s.refused;
   s.dirty = false;
   s.reinitRequested = false;
   GST_OBJECT_UNLOCK(self);
 
   s.engine.reset();
-  if (!regionError.empty()) {
-    GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS, ("%s", regionError.c_str()), (nullptr));
-    return FALSE;
+  s.keyTaken = false;
+  s.lastState = retexture::EngineState::WaitingForKeyFrame;
+  *used = config;
+  resetWarnings(s);
+  if (config.regionSource == RegionSource::None) {
+    const retexture::Status st = checkSettings(config);
+    if (!st) return st;
+    GST_ELEMENT_WARNING(self, RESOURCE, SETTINGS,
+                        ("No region is set: frames pass through until one of region-mask, "
+                         "region-rect or region-color is set%s%s",
+                         refused.empty() ? "" : ". ", refused.c_str()),
+                        (nullptr));
+    return retexture::Status::success();
   }
   config.scaleMismatchedMask = true;  // a mask of another size is scaled, with a warning
+  config.keyFrame = 0;  // the element counts stream frames and feeds the engine from key-frame on
   auto engine = std::make_unique<retexture::Engine>(config);
-  if (!engine->valid()) {
-    const std::string& message = engine->error().message();
-    const bool missing = (!config.texturePath.empty() &&
-                          !g_file_test(config.texturePath.c_str(), G_FILE_TEST_EXISTS)) ||
-                         (config.regionSource == RegionSource::Mask &&
-                          !g_file_test(config.regionMaskPath.c_str(), G_FILE_TEST_EXISTS));
-    if (missing)
-      GST_ELEMENT_ERROR(self, RESOURCE, NOT_FOUND, ("%s", message.c_str()), (nullptr));
-    else
-      GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS, ("%s", message.c_str()), (nullptr));
-    return FALSE;
-  }
+  if (!engine->valid()) return engine->error();
   s.engine = std::move(engine);
   s.framesSinceStats = 0;
-  resetWarnings(s);
-  GST_DEBUG_OBJECT(self, "engine ready: texture %s, region %s", config.texturePath.c_str(),
-                   retexture::toString(config.regionSource));
-  return TRUE;
+  GST_DEBUG_OBJECT(self, "engine ready: %s", describe(config).c_str());
+  return retexture::Status::success();
 }
 
 // Posts what a processed frame needs the application to know. False: the stream must stop.
@@ -271,47 +315,11 @@ bool report(GstRetexture* self, const retexture::FrameStats& stats) {
 
 }  // namespace
 
-static void gst_retexture_set_property(GObject* object, guint id, const GValue* value,
-                                       GParamSpec* pspec) {
-  GstRetexture* self = GST_RETEXTURE(object);
-  RetextureState& s = *self->state;
-  EngineConfig& c = s.config;
-  std::string regionWarning;
-  GST_OBJECT_LOCK(self);
+namespace {
+
+// The texture placement and the rest of the look, tracking and overlay settings.
+bool assignLook(RetextureState& s, EngineConfig& c, guint id, const GValue* value) {
   switch (id) {
-    case PROP_TEXTURE:
-      c.texturePath = stringOf(value);
-      break;
-    case PROP_REGION_MASK:
-      c.regionMaskPath = stringOf(value);
-      regionWarning = setRegion(s, RegionSource::Mask, c.regionMaskPath);
-      break;
-    case PROP_REGION_RECT:
-      s.rectText = stringOf(value);
-      regionWarning = setRegion(s, RegionSource::Rect, s.rectText);
-      break;
-    case PROP_REGION_COLOR:
-      s.colorText = stringOf(value);
-      regionWarning = setRegion(s, RegionSource::Color, s.colorText);
-      break;
-    case PROP_REGION_TOLERANCE:
-      c.regionTolerance = static_cast<int>(g_value_get_uint(value));
-      break;
-    case PROP_KEY_FRAME:
-      c.keyFrame = g_value_get_uint64(value);
-      break;
-    case PROP_SHADING_WEIGHT:
-      c.shadingWeight = g_value_get_double(value);
-      break;
-    case PROP_K1:
-      c.k1 = g_value_get_double(value);
-      break;
-    case PROP_K2:
-      c.k2 = g_value_get_double(value);
-      break;
-    case PROP_MESH_SPACING:
-      c.meshSpacing = g_value_get_int(value);
-      break;
     case PROP_TEXTURE_SCALE:
       c.textureScale = g_value_get_double(value);
       break;
@@ -346,14 +354,91 @@ static void gst_retexture_set_property(GObject* object, guint id, const GValue* 
       s.statsInterval = g_value_get_uint(value);
       break;
     default:
+      return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+namespace {
+
+// Sets one property on a copy of the config (under the object lock). False: not ours.
+bool assign(RetextureState& s, EngineConfig& c, guint id, const GValue* value,
+            std::string* refused) {
+  switch (id) {
+    case PROP_TEXTURE:
+      c.texturePath = stringOf(value);
+      break;
+    case PROP_REGION_MASK:
+      *refused = setRegion(s, c, RegionSource::Mask, stringOf(value));
+      break;
+    case PROP_REGION_RECT:
+      *refused = setRegion(s, c, RegionSource::Rect, stringOf(value));
+      break;
+    case PROP_REGION_COLOR:
+      *refused = setRegion(s, c, RegionSource::Color, stringOf(value));
+      break;
+    case PROP_REGION_TOLERANCE:
+      c.regionTolerance = static_cast<int>(g_value_get_uint(value));
+      break;
+    case PROP_KEY_FRAME:
+      c.keyFrame = g_value_get_uint64(value);
+      break;
+    case PROP_SHADING_WEIGHT:
+      c.shadingWeight = g_value_get_double(value);
+      break;
+    case PROP_K1:
+      c.k1 = g_value_get_double(value);
+      break;
+    case PROP_K2:
+      c.k2 = g_value_get_double(value);
+      break;
+    case PROP_MESH_SPACING:
+      c.meshSpacing = g_value_get_int(value);
+      break;
+    default:
+      return assignLook(s, c, id, value);
+  }
+  return true;
+}
+
+}  // namespace
+
+// Every value is checked here, on a copy: a bad one is refused with a warning and the previous
+// value stays, so that a typo in a live application never stops the stream.
+static void gst_retexture_set_property(GObject* object, guint id, const GValue* value,
+                                       GParamSpec* pspec) {
+  GstRetexture* self = GST_RETEXTURE(object);
+  RetextureState& s = *self->state;
+  try {
+    std::string refused;
+    GST_OBJECT_LOCK(self);
+    const std::string rectText = s.rectText, colorText = s.colorText;
+    EngineConfig c = s.config;
+    if (!assign(s, c, id, value, &refused)) {
       GST_OBJECT_UNLOCK(self);
       G_OBJECT_WARN_INVALID_PROPERTY_ID(object, id, pspec);
       return;
+    }
+    const retexture::Status st = checkSettings(c);
+    if (refused.empty() && !st) refused = std::string(pspec->name) + ": " + st.message();
+    if (refused.empty()) {
+      s.config = c;
+      if (id != PROP_STATS_INTERVAL) s.dirty = true;
+    } else {
+      s.rectText = rectText;
+      s.colorText = colorText;
+      s.refused = refused;
+    }
+    GST_OBJECT_UNLOCK(self);
+    // Logged after unlocking, to keep the locked section to plain assignments.
+    if (!refused.empty()) GST_WARNING_OBJECT(self, "%s; the previous value stays", refused.c_str());
+  } catch (const std::exception& e) {
+    GST_ERROR_OBJECT(self, "setting %s failed: %s", pspec->name, e.what());
+  } catch (...) {
+    GST_ERROR_OBJECT(self, "setting %s failed", pspec->name);
   }
-  if (id != PROP_STATS_INTERVAL) s.dirty = true;
-  GST_OBJECT_UNLOCK(self);
-  // Logged after unlocking, to keep the locked section to plain assignments.
-  if (!regionWarning.empty()) GST_WARNING_OBJECT(self, "%s", regionWarning.c_str());
 }
 
 static void gst_retexture_get_property(GObject* object, guint id, GValue* value,
@@ -442,65 +527,118 @@ static void gst_retexture_reinit(GstRetexture* self) {
 
 static gboolean gst_retexture_start(GstBaseTransform* trans) {
   GstRetexture* self = GST_RETEXTURE(trans);
-  self->state->haveInfo = false;
-  return buildEngine(self);
+  RetextureState& s = *self->state;
+  try {
+    s.sawBuffer = false;
+    s.buffers = 0;
+    s.counted = 0;
+    EngineConfig used;
+    const retexture::Status st = buildEngine(self, &used);
+    if (!st) postEngineError(self, st, used);
+    return st.ok();
+  } catch (const std::exception& e) {
+    GST_ELEMENT_ERROR(self, CORE, FAILED, ("Internal error while starting"), ("%s", e.what()));
+  } catch (...) {
+    GST_ELEMENT_ERROR(self, CORE, FAILED, ("Internal error while starting"), (nullptr));
+  }
+  return FALSE;
 }
 
 static gboolean gst_retexture_stop(GstBaseTransform* trans) {
   GstRetexture* self = GST_RETEXTURE(trans);
   self->state->engine.reset();
-  self->state->haveInfo = false;
+  self->state->keyTaken = false;
   return TRUE;
 }
 
+// Nothing to rebuild on a caps change: the engine takes a new key frame when the frame size or
+// format changes, on the first frame of the new caps.
 static gboolean gst_retexture_set_info(GstVideoFilter* filter, GstCaps*, GstVideoInfo* in_info,
                                        GstCaps*, GstVideoInfo*) {
-  GstRetexture* self = GST_RETEXTURE(filter);
-  RetextureState& s = *self->state;
-  const GstVideoFormat format = GST_VIDEO_INFO_FORMAT(in_info);
-  const int width = GST_VIDEO_INFO_WIDTH(in_info), height = GST_VIDEO_INFO_HEIGHT(in_info);
-  if (s.haveInfo && (format != s.format || width != s.width || height != s.height)) {
-    // The key frame no longer matches the stream: start again from a fresh engine.
-    GST_INFO_OBJECT(self, "caps changed to %s %dx%d: re-initialising",
-                    gst_video_format_to_string(format), width, height);
-    if (!buildEngine(self)) return FALSE;
-  }
-  s.haveInfo = true;
-  s.format = format;
-  s.width = width;
-  s.height = height;
+  GST_INFO_OBJECT(filter, "caps: %s %dx%d",
+                  gst_video_format_to_string(GST_VIDEO_INFO_FORMAT(in_info)),
+                  GST_VIDEO_INFO_WIDTH(in_info), GST_VIDEO_INFO_HEIGHT(in_info));
   return TRUE;
 }
 
-static GstFlowReturn gst_retexture_transform_frame_ip(GstVideoFilter* filter,
-                                                      GstVideoFrame* frame) {
-  GstRetexture* self = GST_RETEXTURE(filter);
-  RetextureState& s = *self->state;
+namespace {
 
+// The buffer's frame number in the stream: from its stream time and the frame rate, or counted
+// from the segment's start when the stream has no timestamps or rate.
+uint64_t streamFrame(GstBaseTransform* trans, GstBuffer* buffer, RetextureState& s) {
+  const GstVideoInfo& info = GST_VIDEO_FILTER(trans)->in_info;
+  const GstClockTime pts = GST_BUFFER_PTS(buffer);
+  const guint64 counted = s.counted++;
+  if (!GST_CLOCK_TIME_IS_VALID(pts) || info.fps_n <= 0 || info.fps_d <= 0) return counted;
+  const GstClockTime t = gst_segment_to_stream_time(&trans->segment, GST_FORMAT_TIME, pts);
+  if (!GST_CLOCK_TIME_IS_VALID(t)) return counted;
+  return gst_util_uint64_scale_round(t, static_cast<guint64>(info.fps_n),
+                                     static_cast<guint64>(info.fps_d) * GST_SECOND);
+}
+
+// Whether this frame passes through untouched (and unmapped): no region, before the key frame,
+// or an engine that is idle until it is told otherwise.
+bool passesThrough(const RetextureState& s, bool pending, RegionSource source, uint64_t keyFrame) {
+  if (pending) return false;  // new settings or a reinit: the engine must see them
+  if (source == RegionSource::None || !s.engine) return true;
+  if (!s.keyTaken) return s.frameNumber < keyFrame;
+  return s.lastState == retexture::EngineState::Idle;
+}
+
+}  // namespace
+
+// Before every buffer, passthrough or not: controlled properties, the frame number, the
+// passthrough decision (GstBaseTransform reads it after this returns).
+static void gst_retexture_before_transform(GstBaseTransform* trans, GstBuffer* buffer) {
+  GstRetexture* self = GST_RETEXTURE(trans);
+  RetextureState& s = *self->state;
+  const GstClockTime t =
+      gst_segment_to_stream_time(&trans->segment, GST_FORMAT_TIME, GST_BUFFER_PTS(buffer));
+  if (GST_CLOCK_TIME_IS_VALID(t)) gst_object_sync_values(GST_OBJECT(self), t);
+  s.frameNumber = streamFrame(trans, buffer, s);
+  ++s.buffers;
+  const bool discont = GST_BUFFER_IS_DISCONT(buffer) && s.sawBuffer;
+  s.sawBuffer = true;
   GST_OBJECT_LOCK(self);
-  const bool dirty = s.dirty, reinit = s.reinitRequested;
-  EngineConfig config;
-  std::string regionError;
-  if (dirty) {
-    config = s.config;
-    regionError = s.regionError;
+  if (discont) s.resyncRequested = true;
+  const bool pending = s.dirty || s.reinitRequested;
+  const RegionSource source = s.config.regionSource;
+  const uint64_t keyFrame = s.config.keyFrame;
+  const bool resync = s.resyncRequested;
+  GST_OBJECT_UNLOCK(self);
+  if (resync && s.keyTaken && s.frameNumber < keyFrame && s.engine) {
+    // Back before the key frame: wait for it again, then key afresh.
+    s.keyTaken = false;
+    s.engine->reinit();
   }
-  const unsigned statsInterval = s.statsInterval;
+  gst_base_transform_set_passthrough(trans, passesThrough(s, pending, source, keyFrame));
+}
+
+namespace {
+
+// Applies what set_property and the signals asked for since the last frame. False: fatal.
+bool applyPending(GstRetexture* self) {
+  RetextureState& s = *self->state;
+  GST_OBJECT_LOCK(self);
+  const bool dirty = s.dirty, reinit = s.reinitRequested, resync = s.resyncRequested;
+  EngineConfig config = dirty ? s.config : EngineConfig();
   s.dirty = false;
   s.reinitRequested = false;
+  s.resyncRequested = false;
   GST_OBJECT_UNLOCK(self);
 
-  if (!s.engine) {  // start failed and was ignored upstream: nothing sensible to do
-    GST_ELEMENT_ERROR(self, CORE, STATE_CHANGE, ("The retexture engine is not initialised"),
-                      (nullptr));
-    return GST_FLOW_ERROR;
+  if (dirty && !s.engine) {
+    EngineConfig used;
+    const retexture::Status st = buildEngine(self, &used);
+    if (!st)
+      GST_ELEMENT_WARNING(self, RESOURCE, SETTINGS, ("%s", st.message().c_str()),
+                          ("frames pass through until the settings are fixed"));
+    return true;
   }
+  if (!s.engine) return true;
   if (dirty) {
-    if (!regionError.empty()) {
-      GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS, ("%s", regionError.c_str()), (nullptr));
-      return GST_FLOW_ERROR;
-    }
     config.scaleMismatchedMask = true;
+    config.keyFrame = 0;
     const retexture::Status st = s.engine->update(config);
     if (st.ok())
       resetWarnings(s);
@@ -512,10 +650,26 @@ static GstFlowReturn gst_retexture_transform_frame_ip(GstVideoFilter* filter,
     s.engine->reinit();
     resetWarnings(s);
   }
+  if (resync && s.keyTaken) s.engine->resync();
+  return true;
+}
+
+GstFlowReturn processFrame(GstRetexture* self, GstVideoFrame* frame) {
+  RetextureState& s = *self->state;
+  if (!applyPending(self)) return GST_FLOW_ERROR;
+  if (!s.engine) return GST_FLOW_OK;
+  GST_OBJECT_LOCK(self);
+  const unsigned statsInterval = s.statsInterval;
+  const uint64_t keyFrame = s.config.keyFrame;
+  GST_OBJECT_UNLOCK(self);
+  if (!s.keyTaken && s.frameNumber < keyFrame) return GST_FLOW_OK;
+  s.keyTaken = true;
 
   retexture::FrameView view;
   if (!retexture_gst::toFrameView(frame, &view)) return GST_FLOW_NOT_NEGOTIATED;
-  const retexture::FrameStats stats = s.engine->process(view);
+  retexture::FrameStats stats = s.engine->process(view);
+  stats.frameIndex = s.frameNumber;
+  s.lastState = stats.state;
   if (!report(self, stats)) return GST_FLOW_ERROR;
 
   if (statsInterval > 0 && ++s.framesSinceStats >= statsInterval) {
@@ -525,6 +679,55 @@ static GstFlowReturn gst_retexture_transform_frame_ip(GstVideoFilter* filter,
         gst_message_new_element(GST_OBJECT(self), retexture_gst::statsStructure(stats)));
   }
   return GST_FLOW_OK;
+}
+
+}  // namespace
+
+static GstFlowReturn gst_retexture_transform_frame_ip(GstVideoFilter* filter,
+                                                      GstVideoFrame* frame) {
+  GstRetexture* self = GST_RETEXTURE(filter);
+  try {
+    return processFrame(self, frame);
+  } catch (const std::exception& e) {
+    GST_ELEMENT_ERROR(self, CORE, FAILED, ("Internal error while processing a frame"),
+                      ("%s", e.what()));
+  } catch (...) {
+    GST_ELEMENT_ERROR(self, CORE, FAILED, ("Internal error while processing a frame"), (nullptr));
+  }
+  return GST_FLOW_ERROR;
+}
+
+static gboolean gst_retexture_sink_event(GstBaseTransform* trans, GstEvent* event) {
+  GstRetexture* self = GST_RETEXTURE(trans);
+  RetextureState& s = *self->state;
+  switch (GST_EVENT_TYPE(event)) {
+    case GST_EVENT_FLUSH_STOP:
+      GST_OBJECT_LOCK(self);
+      s.resyncRequested = true;
+      GST_OBJECT_UNLOCK(self);
+      s.counted = 0;
+      break;
+    case GST_EVENT_SEGMENT:
+      s.counted = 0;
+      break;
+    case GST_EVENT_EOS: {
+      GST_OBJECT_LOCK(self);
+      const bool region = s.config.regionSource != RegionSource::None;
+      const guint64 keyFrame = s.config.keyFrame;
+      GST_OBJECT_UNLOCK(self);
+      if (region && !s.keyTaken)
+        GST_ELEMENT_WARNING(
+            self, STREAM, FAILED,
+            ("The stream ended before key-frame %" G_GUINT64_FORMAT ": nothing was retextured",
+             keyFrame),
+            ("%" G_GUINT64_FORMAT " buffers, the last one stream frame %" G_GUINT64_FORMAT,
+             s.buffers, s.frameNumber));
+      break;
+    }
+    default:
+      break;
+  }
+  return GST_BASE_TRANSFORM_CLASS(gst_retexture_parent_class)->sink_event(trans, event);
 }
 
 static void gst_retexture_finalize(GObject* object) {
@@ -557,6 +760,8 @@ static void gst_retexture_class_init(GstRetextureClass* klass) {
 
   const auto flags = static_cast<GParamFlags>(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
                                               GST_PARAM_MUTABLE_PLAYING);
+  // The look can follow a GstController (fades, animated placement): synced before every frame.
+  const auto controllable = static_cast<GParamFlags>(flags | GST_PARAM_CONTROLLABLE);
   install(gobject_class, PROP_TEXTURE,
           g_param_spec_string("texture", "Texture", "PNG or JPEG image to put on the region",
                               DEFAULT_TEXTURE, flags));
@@ -587,7 +792,7 @@ static void gst_retexture_class_init(GstRetextureClass* klass) {
   install(gobject_class, PROP_SHADING_WEIGHT,
           g_param_spec_double("shading-weight", "Shading weight",
                               "1 shows the texture's own colours, 0 keeps the image's luma", 0.0,
-                              1.0, DEFAULT_SHADING_WEIGHT, flags));
+                              1.0, DEFAULT_SHADING_WEIGHT, controllable));
   install(gobject_class, PROP_K1,
           g_param_spec_double("k1", "k1",
                               "Image-gradient weight along a texture axis (Guo et al. eq. 2, 4)",
@@ -602,19 +807,19 @@ static void gst_retexture_class_init(GstRetextureClass* klass) {
                            DEFAULT_MESH_SPACING, flags));
   install(gobject_class, PROP_TEXTURE_SCALE,
           g_param_spec_double("texture-scale", "Texture scale", "Texture pixels per image pixel",
-                              0.01, 100.0, DEFAULT_TEXTURE_SCALE, flags));
+                              0.01, 100.0, DEFAULT_TEXTURE_SCALE, controllable));
   install(gobject_class, PROP_TEXTURE_ANGLE,
           g_param_spec_double("texture-angle", "Texture angle",
                               "Texture rotation in degrees about the region's centre", -360.0,
-                              360.0, DEFAULT_TEXTURE_ANGLE, flags));
+                              360.0, DEFAULT_TEXTURE_ANGLE, controllable));
   install(gobject_class, PROP_TEXTURE_OFFSET_X,
           g_param_spec_double("texture-offset-x", "Texture offset x",
                               "Horizontal texture shift in texture pixels", -1e6, 1e6,
-                              DEFAULT_TEXTURE_OFFSET_X, flags));
+                              DEFAULT_TEXTURE_OFFSET_X, controllable));
   install(gobject_class, PROP_TEXTURE_OFFSET_Y,
           g_param_spec_double("texture-offset-y", "Texture offset y",
                               "Vertical texture shift in texture pixels", -1e6, 1e6,
-                              DEFAULT_TEXTURE_OFFSET_Y, flags));
+                              DEFAULT_TEXTURE_OFFSET_Y, controllable));
   install(
       gobject_class, PROP_TEXTURE_WRAP,
       g_param_spec_enum("texture-wrap", "Texture wrap", "What the texture does outside its image",
@@ -658,6 +863,10 @@ static void gst_retexture_class_init(GstRetextureClass* klass) {
 
   trans_class->start = GST_DEBUG_FUNCPTR(gst_retexture_start);
   trans_class->stop = GST_DEBUG_FUNCPTR(gst_retexture_stop);
+  trans_class->before_transform = GST_DEBUG_FUNCPTR(gst_retexture_before_transform);
+  trans_class->sink_event = GST_DEBUG_FUNCPTR(gst_retexture_sink_event);
+  // Passthrough means the element does nothing: no region, before the key frame, idle.
+  trans_class->transform_ip_on_passthrough = FALSE;
   filter_class->set_info = GST_DEBUG_FUNCPTR(gst_retexture_set_info);
   filter_class->transform_frame_ip = GST_DEBUG_FUNCPTR(gst_retexture_transform_frame_ip);
 

@@ -15,17 +15,20 @@ struct RetextureState {
   retexture::EngineConfig config;  // pending; the engine sees it at the next frame
   std::string rectText;            // region-rect / region-color as the user wrote them
   std::string colorText;
-  std::string regionError;  // the active region property did not parse; fails start / next frame
-  bool dirty = false;       // config changed since the engine last saw it
+  std::string refused;  // why the last region value was refused (kept for the "no region" warning)
+  bool dirty = false;   // config changed since the engine last saw it
   bool reinitRequested = false;
+  bool resyncRequested = false;  // FLUSH_STOP: the next frame does not follow the last one
   unsigned statsInterval = 0;
 
   // Streaming thread (and start/stop) only.
-  std::unique_ptr<retexture::Engine> engine;
-  bool haveInfo = false;
-  GstVideoFormat format = GST_VIDEO_FORMAT_UNKNOWN;
-  int width = 0;
-  int height = 0;
+  std::unique_ptr<retexture::Engine> engine;  // null while there is no region
+  bool keyTaken = false;  // the engine has been given frames (the key frame was reached)
+  bool sawBuffer = false;
+  retexture::EngineState lastState = retexture::EngineState::WaitingForKeyFrame;
+  uint64_t frameNumber = 0;  // of the current buffer, in the stream (from the segment)
+  uint64_t counted = 0;      // buffers since the segment, for streams without timestamps
+  uint64_t buffers = 0;      // since start, for the EOS report
   bool warnedEmpty = false;  // warnings are posted once, until reinit or a new config
   bool warnedError = false;
   std::string lastWarning;

@@ -26,12 +26,18 @@ class Engine {
   const Status& error() const;
   const EngineConfig& config() const;
 
-  // Applies a new config at the next frame. Values that only change the look (shading weight,
-  // wrap, overlay, thresholds) keep tracking; the rest re-initialise at the next frame.
+  // Applies a new config at the next frame. Values that only change the look (texture, its
+  // placement, shading weight, wrap, overlay, thresholds) keep tracking: a new texture or
+  // placement goes onto the tracked mesh. The region and mesh settings re-initialise at the next
+  // frame.
   Status update(const EngineConfig& config);
 
   // Re-initialise at the next frame: it becomes the key frame.
   void reinit();
+
+  // The stream jumped (a seek, a flush, a discontinuity): register the next frame to the key
+  // frame, or re-key. Before the key frame it does nothing.
+  void resync();
 
   // Retextures the frame in place. Never throws.
   FrameStats process(FrameView& frame);

@@ -23,6 +23,9 @@ Status Engine::update(const EngineConfig& config) {
 void Engine::reinit() {
   impl_->reinit();
 }
+void Engine::resync() {
+  impl_->resync();
+}
 FrameStats Engine::process(FrameView& frame) {
   return impl_->process(frame);
 }

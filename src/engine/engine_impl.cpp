@@ -55,19 +55,28 @@ double meshArea(const std::vector<cv::Point2f>& positions, const std::vector<cv:
   return area;
 }
 
-// Parameters whose change invalidates the key frame's mesh or UV map.
+// Parameters whose change invalidates the key frame's mesh or UV map. The texture and its
+// placement are not among them: they go onto the live mesh (see update()).
 bool structural(const EngineConfig& a, const EngineConfig& b) {
-  return a.texturePath != b.texturePath || a.regionSource != b.regionSource ||
-         a.regionMaskPath != b.regionMaskPath || a.regionRect.x != b.regionRect.x ||
-         a.regionRect.y != b.regionRect.y || a.regionRect.width != b.regionRect.width ||
-         a.regionRect.height != b.regionRect.height || a.regionColor.r != b.regionColor.r ||
-         a.regionColor.g != b.regionColor.g || a.regionColor.b != b.regionColor.b ||
-         a.regionTolerance != b.regionTolerance || a.meshSpacing != b.meshSpacing ||
-         a.cannyLow != b.cannyLow || a.cannyHigh != b.cannyHigh || a.k1 != b.k1 || a.k2 != b.k2 ||
-         a.poissonBoundary != b.poissonBoundary || a.textureScale != b.textureScale ||
-         a.textureAngle != b.textureAngle || a.textureOffsetX != b.textureOffsetX ||
-         a.textureOffsetY != b.textureOffsetY || a.lkWindow != b.lkWindow ||
-         a.lkLevels != b.lkLevels || a.trackHighPass != b.trackHighPass;
+  return a.regionSource != b.regionSource || a.regionMaskPath != b.regionMaskPath ||
+         a.regionRect.x != b.regionRect.x || a.regionRect.y != b.regionRect.y ||
+         a.regionRect.width != b.regionRect.width || a.regionRect.height != b.regionRect.height ||
+         a.regionColor.r != b.regionColor.r || a.regionColor.g != b.regionColor.g ||
+         a.regionColor.b != b.regionColor.b || a.regionTolerance != b.regionTolerance ||
+         a.meshSpacing != b.meshSpacing || a.cannyLow != b.cannyLow || a.cannyHigh != b.cannyHigh ||
+         a.k1 != b.k1 || a.k2 != b.k2 || a.poissonBoundary != b.poissonBoundary ||
+         a.lkWindow != b.lkWindow || a.lkLevels != b.lkLevels || a.trackHighPass != b.trackHighPass;
+}
+
+// The placement part of the Poisson options for a config and a loaded texture.
+PoissonOptions placementOf(const EngineConfig& c, const Texture& texture) {
+  PoissonOptions po;
+  po.scale = c.textureScale;
+  po.angleDeg = c.textureAngle;
+  po.offsetX = c.textureOffsetX;
+  po.offsetY = c.textureOffsetY;
+  po.texelScale = texture.texelScale();
+  return po;
 }
 
 }  // namespace
@@ -89,6 +98,7 @@ Status EngineImpl::loadInputs(const EngineConfig& config, bool texture, bool mas
       Status st = loaded.load(config.texturePath);
       if (!st) return st;
       texture_ = std::move(loaded);
+      pendingWarning_ = texture_.warning();
     }
     if (mask && config.regionSource == RegionSource::Mask) {
       cv::Mat1b raw;
@@ -97,7 +107,10 @@ Status EngineImpl::loadInputs(const EngineConfig& config, bool texture, bool mas
       rawMask_ = raw;
     }
   } catch (const cv::Exception& e) {
-    return Status::error(std::string("OpenCV error while loading inputs: ") + e.what());
+    return Status::error(std::string("OpenCV error while loading inputs: ") + e.what(),
+                         StatusCode::Internal);
+  } catch (const std::bad_alloc&) {
+    return Status::error("out of memory while loading inputs", StatusCode::Internal);
   }
   return Status::success();
 }
@@ -108,9 +121,15 @@ Status EngineImpl::update(const EngineConfig& config) {
   const bool reloadTexture = !error_.ok() || config.texturePath != config_.texturePath;
   const bool reloadMask = !error_.ok() || config.regionMaskPath != config_.regionMaskPath ||
                           config.regionSource != config_.regionSource;
+  const PoissonOptions placed = placementOf(config_, texture_);
   st = loadInputs(config, reloadTexture, reloadMask);
   if (!st) return st;
   const bool reinitNeeded = !error_.ok() || structural(config, config_);
+  // A new texture or placement on the live mesh: the key map is re-placed, the mesh, the tracking
+  // and the key frame stay.
+  const PoissonOptions placing = placementOf(config, texture_);
+  if (!reinitNeeded && !keyMap_.empty() && !PoissonMapper::samePlacement(placed, placing))
+    PoissonMapper::replace(placed, placing, keyMap_, mesh_.uvs);
   // A new pyramid shape needs a new key frame (structural); the threshold keeps the pyramids.
   if (config.lkWindow != config_.lkWindow || config.lkLevels != config_.lkLevels ||
       config.trackHighPass != config_.trackHighPass)
@@ -159,6 +178,10 @@ FrameStats EngineImpl::process(FrameView& frame) {
     state_ = EngineState::Idle;
     stats.event = FrameEvent::Error;
     stats.message = "out of memory";
+  }
+  if (!pendingWarning_.empty()) {
+    stats.warning += (stats.warning.empty() ? "" : "; ") + pendingWarning_;
+    pendingWarning_.clear();
   }
   stats.state = state_;
   stats.us.total = since(start);
@@ -244,6 +267,7 @@ void EngineImpl::initialise(FrameView& frame, FrameStats& stats, const cv::Mat1b
     po.angleDeg = config_.textureAngle;
     po.offsetX = config_.textureOffsetX;
     po.offsetY = config_.textureOffsetY;
+    po.texelScale = texture_.texelScale();
     // With visibility, nodes appended later take key positions extrapolated beyond the region:
     // the key map reaches that far, continuing the coordinates smoothly.
     const int margin = config_.visibility ? 4 * config_.meshSpacing : 4;

@@ -25,6 +25,10 @@ class EngineImpl {
 
   Status update(const EngineConfig& config);
   void reinit() { needInit_ = true; }
+  // For now a re-key that keeps the config; the tracker's key-frame recovery will take it over.
+  void resync() {
+    if (state_ != EngineState::WaitingForKeyFrame) needInit_ = true;
+  }
   FrameStats process(FrameView& frame);
 
   const EngineConfig& config() const { return config_; }
@@ -53,6 +57,7 @@ class EngineImpl {
   EngineConfig config_;
   Status error_;
   Texture texture_;
+  std::string pendingWarning_;  // from loading (a downscaled texture), posted with the next frame
   cv::Mat1b rawMask_;
 
   EngineState state_ = EngineState::WaitingForKeyFrame;

@@ -18,7 +18,8 @@ namespace {
 
 // Fills map.uv over map.box: region pixels from their displacement, outside pixels from the
 // displacement of the nearest region pixel (so the map is smooth across the outline), then placed:
-// (u, v) = scale R(angle) ((û, v̂) - c) + c + offset, c = the bbox centre in unplaced coordinates.
+// (u, v) = t (scale R(angle) ((û, v̂) - c) + c + offset), c = the bbox centre in unplaced
+// coordinates, t = the texel scale.
 void writeMap(const PoissonSystem& system, const PoissonSystem::Rhs& x, const cv::Mat1b& mask,
               const PoissonOptions& options, int margin, UvMap& map) {
   const cv::Rect bbox = system.bbox();
@@ -49,8 +50,11 @@ void writeMap(const PoissonSystem& system, const PoissonSystem::Rhs& x, const cv
   }
 
   const double rad = options.angleDeg * CV_PI / 180.0;
-  const double sc = options.scale * std::cos(rad), ss = options.scale * std::sin(rad);
+  const double t = options.texelScale;
+  const double sc = t * options.scale * std::cos(rad), ss = t * options.scale * std::sin(rad);
   const double cx = (bbox.width - 1) * 0.5, cy = (bbox.height - 1) * 0.5;
+  map.placementCentre = cv::Point2d(cx, cy);
+  const double tx = t * (cx + options.offsetX), ty = t * (cy + options.offsetY);
   for (int i = 0; i < map.box.height; ++i) {
     const int bi = map.box.y + i - bbox.y;  // row in the bbox; v0 = bi
     const uchar* in = map.coverage.ptr(i);
@@ -66,8 +70,8 @@ void writeMap(const PoissonSystem& system, const PoissonSystem::Rhs& x, const cv
         d = q.x >= 0 ? system.displacementAt(x, q.y, q.x) : cv::Vec2d(0.0, 0.0);
       }
       const double du = bj + d[0] - cx, dv = bi + d[1] - cy;
-      out[j] = cv::Vec2f(static_cast<float>(sc * du - ss * dv + cx + options.offsetX),
-                         static_cast<float>(ss * du + sc * dv + cy + options.offsetY));
+      out[j] = cv::Vec2f(static_cast<float>(sc * du - ss * dv + tx),
+                         static_cast<float>(ss * du + sc * dv + ty));
     }
   }
 }
@@ -91,7 +95,34 @@ cv::Point2f sample(const UvMap& map, cv::Point2f p) {
   return {v[0], v[1]};
 }
 
+// The placement as a 2x3 affine map of unplaced coordinates p: t (s R (p - c) + c + o).
+cv::Matx33d placement(const PoissonOptions& o, cv::Point2d c) {
+  const double rad = o.angleDeg * CV_PI / 180.0, k = o.texelScale * o.scale;
+  const double a = k * std::cos(rad), b = k * std::sin(rad);
+  const double t = o.texelScale;
+  return cv::Matx33d(a, -b, t * (c.x + o.offsetX) - a * c.x + b * c.y,  //
+                     b, a, t * (c.y + o.offsetY) - b * c.x - a * c.y,   //
+                     0, 0, 1);
+}
+
 }  // namespace
+
+bool PoissonMapper::samePlacement(const PoissonOptions& a, const PoissonOptions& b) {
+  return a.scale == b.scale && a.angleDeg == b.angleDeg && a.offsetX == b.offsetX &&
+         a.offsetY == b.offsetY && a.texelScale == b.texelScale;
+}
+
+void PoissonMapper::replace(const PoissonOptions& from, const PoissonOptions& to, UvMap& map,
+                            std::vector<cv::Point2f>& uvs) {
+  const cv::Matx33d m =
+      placement(to, map.placementCentre) * placement(from, map.placementCentre).inv();
+  const cv::Matx23d affine(m(0, 0), m(0, 1), m(0, 2), m(1, 0), m(1, 1), m(1, 2));
+  if (!map.uv.empty()) cv::transform(map.uv, map.uv, affine);
+  if (!uvs.empty()) {
+    cv::Mat2f nodes(static_cast<int>(uvs.size()), 1, reinterpret_cast<cv::Vec2f*>(uvs.data()));
+    cv::transform(nodes, nodes, affine);
+  }
+}
 
 Status PoissonMapper::compute(const cv::Mat1b& luma, const cv::Mat1b& mask, Mesh& mesh, UvMap& map,
                               SolveReport* report, int margin) const {

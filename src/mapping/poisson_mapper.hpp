@@ -22,6 +22,8 @@ struct PoissonOptions {
   double angleDeg = 0.0;  // about the region's centre
   double offsetX = 0.0;
   double offsetY = 0.0;
+  // Loaded texels per file texel (Texture::texelScale): multiplies the placed coordinates.
+  double texelScale = 1.0;
 };
 
 struct SolveReport {
@@ -40,6 +42,13 @@ class PoissonMapper {
   // the outline are sound), map.coverage from the mask, and every node's uv into mesh.uvs.
   Status compute(const cv::Mat1b& luma, const cv::Mat1b& mask, Mesh& mesh, UvMap& map,
                  SolveReport* report = nullptr, int margin = 4) const;
+
+  // Re-places a map computed with `from`'s placement (scale, angle, offsets, texel scale) as if
+  // computed with `to`'s: the placement is an affine map of the solved coordinates, so this is
+  // one affine transform of map.uv and of the nodes' uvs, with no new solve or mesh.
+  static void replace(const PoissonOptions& from, const PoissonOptions& to, UvMap& map,
+                      std::vector<cv::Point2f>& uvs);
+  static bool samePlacement(const PoissonOptions& a, const PoissonOptions& b);
 
  private:
   PoissonOptions options_;

@@ -12,6 +12,10 @@ struct UvMap {
   cv::Mat1b
       coverage;  // box-sized; 255 = region, 0 = outside, in between = partial (feathered edge)
 
+  // The texture placement's centre c in unplaced coordinates (see PoissonMapper): with it a new
+  // placement can be applied to uv without solving again.
+  cv::Point2d placementCentre;
+
   bool empty() const { return box.empty(); }
 };
 

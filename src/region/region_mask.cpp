@@ -18,7 +18,8 @@ std::string sizeText(cv::Size s) {
 Status RegionMask::load(const std::string& path, cv::Mat1b& raw) {
   try {
     // Checked first so a wrong path is our error alone, without OpenCV's log line.
-    if (!std::ifstream(path)) return Status::error("cannot read region mask '" + path + "'");
+    if (!std::ifstream(path))
+      return Status::error("cannot read region mask '" + path + "'", StatusCode::NotFound);
     // ANYDEPTH so that a 16-bit mask with small values is not truncated to 0 by the 8-bit scale.
     cv::Mat image = cv::imread(path, cv::IMREAD_GRAYSCALE | cv::IMREAD_ANYDEPTH);
     if (image.empty()) return Status::error("cannot read region mask '" + path + "'");

@@ -2,10 +2,11 @@
 // Texture: loads the replacement image and keeps its BGR+luma and Y'CbCr forms.
 #include "render/texture.hpp"
 
-#include <fstream>
-
+#include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 namespace retexture {
 
@@ -15,11 +16,68 @@ uint8_t toByte(double v) {
   return cv::saturate_cast<uint8_t>(std::lround(v));
 }
 
+unsigned be16(const unsigned char* p) {
+  return (unsigned(p[0]) << 8) | p[1];
+}
+
+unsigned be32(const unsigned char* p) {
+  return (be16(p) << 16) | be16(p + 2);
+}
+
+// The image size from a PNG's IHDR or a JPEG's SOF header, without decoding; false for other
+// formats or a truncated header (the decoder then judges the file).
+bool headerSize(std::ifstream& in, cv::Size2d* size) {
+  unsigned char h[24];
+  if (!in.read(reinterpret_cast<char*>(h), sizeof h)) return false;
+  if (h[0] == 0x89 && h[1] == 'P' && h[2] == 'N' && h[3] == 'G') {
+    *size = cv::Size2d(be32(h + 16), be32(h + 20));
+    return true;
+  }
+  if (h[0] != 0xFF || h[1] != 0xD8) return false;
+  in.seekg(2);
+  unsigned char m[9];
+  // Walk the JPEG segments to the first start-of-frame (C0-CF except DHT C4, JPG C8, DAC CC).
+  for (int segments = 0; segments < 1000 && in.read(reinterpret_cast<char*>(m), 4); ++segments) {
+    if (m[0] != 0xFF) return false;
+    const unsigned marker = m[1], length = be16(m + 2);
+    if (marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC) {
+      if (!in.read(reinterpret_cast<char*>(m), 5)) return false;
+      *size = cv::Size2d(be16(m + 3), be16(m + 1));
+      return true;
+    }
+    if (length < 2) return false;
+    in.seekg(length - 2, std::ios::cur);
+  }
+  return false;
+}
+
+std::string sizeText(cv::Size2d s) {
+  return std::to_string(static_cast<long long>(s.width)) + "x" +
+         std::to_string(static_cast<long long>(s.height));
+}
+
+Status tooLarge(const std::string& path, cv::Size2d size) {
+  return Status::error("texture '" + path + "' is " + sizeText(size) + " pixels: more than " +
+                       std::to_string(Texture::kHardMaxSide) + " on a side or " +
+                       std::to_string(static_cast<long long>(Texture::kHardMaxPixels / 1e6)) +
+                       " Mpx in all; scale it down (at most " +
+                       std::to_string(Texture::kSoftMaxSide) + " px on a side is ever used)");
+}
+
+bool overHardLimit(cv::Size2d s) {
+  return s.width > Texture::kHardMaxSide || s.height > Texture::kHardMaxSide ||
+         s.width * s.height > Texture::kHardMaxPixels;
+}
+
 }  // namespace
 
 Status Texture::load(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
   // Checked first so a wrong path is our error alone, without OpenCV's log line.
-  if (!std::ifstream(path)) return Status::error("cannot read texture '" + path + "'");
+  if (!file) return Status::error("cannot read texture '" + path + "'", StatusCode::NotFound);
+  cv::Size2d declared;
+  if (headerSize(file, &declared) && overHardLimit(declared)) return tooLarge(path, declared);
+  file.close();
   cv::Mat image;
   try {
     image = cv::imread(path, cv::IMREAD_COLOR);
@@ -30,11 +88,31 @@ Status Texture::load(const std::string& path) {
     return Status::error("cannot read texture '" + path + "'");
   if (image.cols < 2 || image.rows < 2)
     return Status::error("texture '" + path + "' is smaller than 2x2 pixels");
-  return fromBgr(image);
+  if (overHardLimit(image.size())) return tooLarge(path, image.size());
+  const int longSide = std::max(image.cols, image.rows);
+  if (longSide <= kSoftMaxSide) {
+    Status st = fromBgr(image);
+    texelScale_ = 1.0;
+    warning_.clear();
+    return st;
+  }
+  const double f = static_cast<double>(kSoftMaxSide) / longSide;
+  cv::Mat3b small;
+  cv::resize(image, small,
+             cv::Size(std::max(2, static_cast<int>(std::lround(image.cols * f))),
+                      std::max(2, static_cast<int>(std::lround(image.rows * f)))),
+             0, 0, cv::INTER_AREA);
+  Status st = fromBgr(small);
+  texelScale_ = static_cast<double>(small.cols) / image.cols;
+  warning_ = "texture '" + path + "' is " + sizeText(image.size()) + " pixels: downscaled to " +
+             sizeText(small.size()) + " (more detail than a frame can show)";
+  return st;
 }
 
 Status Texture::fromBgr(const cv::Mat3b& bgr) {
   if (bgr.cols < 2 || bgr.rows < 2) return Status::error("texture is smaller than 2x2 pixels");
+  texelScale_ = 1.0;
+  warning_.clear();
   bgr_ = bgr.clone();
   bgry_.create(bgr_.size());
   for (int y = 0; y < bgr_.rows; ++y) {

@@ -12,7 +12,15 @@ namespace retexture {
 
 class Texture {
  public:
-  // Loads a PNG or JPEG (alpha ignored). A missing or unreadable file is an error naming it.
+  // Past this many pixels on a side a texture holds more detail than any frame can show: it is
+  // downscaled on load, with a warning, and texelScale() says by how much.
+  static constexpr int kSoftMaxSide = 4096;
+  // Past these it is refused before decoding (a 20000x20000 PNG took 23 s and 4 GB to decode).
+  static constexpr int kHardMaxSide = 16384;
+  static constexpr double kHardMaxPixels = 64.0 * 1024 * 1024;
+
+  // Loads a PNG or JPEG (alpha ignored). A missing file is NotFound, an unreadable or too large
+  // one Invalid, each naming the file.
   Status load(const std::string& path);
   // From an 8-bit BGR image.
   Status fromBgr(const cv::Mat3b& bgr);
@@ -20,6 +28,11 @@ class Texture {
   bool empty() const { return bgry_.empty(); }
   int width() const { return bgry_.cols; }
   int height() const { return bgry_.rows; }
+  // Loaded texels per texel of the file (1, or < 1 after a downscale): texture coordinates in
+  // file pixels are multiplied by it, so that the texture looks the same.
+  double texelScale() const { return texelScale_; }
+  // Non-empty after a downscale: what was done, for the user.
+  const std::string& warning() const { return warning_; }
 
   // B, G, R and BT.601 full-range luma Y, per texel: for RGB-family frames.
   const cv::Mat4b& bgry() const { return bgry_; }
@@ -32,6 +45,8 @@ class Texture {
   cv::Mat3b yuv_;
   YuvMatrix yuvMatrix_ = YuvMatrix::Bt601;
   bool yuvLimited_ = true;
+  double texelScale_ = 1.0;
+  std::string warning_;
 };
 
 }  // namespace retexture

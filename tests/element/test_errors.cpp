@@ -29,6 +29,14 @@ class ErrorTest : public ElementFixture {
     EXPECT_TRUE(ofType(GST_MESSAGE_ERROR).empty());
   }
 
+  // READY -> PAUSED succeeds passing frames through, with one warning; returns its text.
+  std::string startWarns(GstElement* e) {
+    startSucceeds(e);
+    const auto warnings = ofType(GST_MESSAGE_WARNING);
+    EXPECT_EQ(warnings.size(), 1u);
+    return warnings.empty() ? "" : warnings[0]->text;
+  }
+
   // Pushes frames of the moving square; returns how many came out.
   int push(GstHarness* h, const GstVideoInfo& info, int count, bool* unchanged = nullptr) {
     int pulled = 0;
@@ -75,10 +83,10 @@ TEST_F(ErrorTest, MissingMaskFailsStartNamingTheFile) {
   EXPECT_NE(startFails(e, GST_RESOURCE_ERROR_NOT_FOUND).find(missing), std::string::npos);
 }
 
-TEST_F(ErrorTest, NoRegionSourceFailsStartNamingTheOptions) {
+TEST_F(ErrorTest, NoRegionSourceWarnsNamingTheOptions) {
   GstElement* e = makeElement({{"texture", texture_}});
   ASSERT_NE(e, nullptr);
-  const std::string text = startFails(e, GST_RESOURCE_ERROR_SETTINGS);
+  const std::string text = startWarns(e);
   for (const char* option : {"region-mask", "region-rect", "region-color"})
     EXPECT_NE(text.find(option), std::string::npos) << text;
 }
@@ -89,21 +97,25 @@ TEST_F(ErrorTest, NoTextureFailsStart) {
   EXPECT_NE(startFails(e, GST_RESOURCE_ERROR_SETTINGS).find("texture"), std::string::npos);
 }
 
-TEST_F(ErrorTest, BadRectSyntaxFailsStartNamingTheValue) {
+// A value that does not parse is refused when it is set; with no other region the start warns
+// naming it, and frames pass through.
+TEST_F(ErrorTest, BadRectSyntaxIsRefusedNamingTheValue) {
   for (const char* bad : {"12,abc,4", "1,2,3", "1,2,3,4,5", "10,10,0,20", "-5,10,20,20", "a"}) {
     GstElement* e = makeElement({{"texture", texture_}, {"region-rect", bad}});
     ASSERT_NE(e, nullptr);
-    EXPECT_NE(startFails(e, GST_RESOURCE_ERROR_SETTINGS).find(std::string("\"") + bad + "\""),
-              std::string::npos)
-        << bad;
+    gchar* kept = nullptr;
+    g_object_get(e, "region-rect", &kept, nullptr);
+    EXPECT_EQ(kept, nullptr) << bad;
+    g_free(kept);
+    EXPECT_NE(startWarns(e).find(std::string("\"") + bad + "\""), std::string::npos) << bad;
     messages_.clear();
   }
 }
 
-TEST_F(ErrorTest, BadColorSyntaxFailsStartNamingTheValue) {
+TEST_F(ErrorTest, BadColorSyntaxIsRefusedNamingTheValue) {
   GstElement* e = makeElement({{"texture", texture_}, {"region-color", "#12345g"}});
   ASSERT_NE(e, nullptr);
-  EXPECT_NE(startFails(e, GST_RESOURCE_ERROR_SETTINGS).find("#12345g"), std::string::npos);
+  EXPECT_NE(startWarns(e).find("#12345g"), std::string::npos);
 }
 
 TEST_F(ErrorTest, LastRegionSetWins) {
@@ -112,30 +124,18 @@ TEST_F(ErrorTest, LastRegionSetWins) {
       makeElement({{"texture", texture_}, {"region-rect", "oops"}, {"region-color", "#6070e0"}});
   ASSERT_NE(a, nullptr);
   startSucceeds(a);
-  // A good colour followed by a bad rect: the rect is the source, start fails naming it.
+  // A good colour followed by a bad rect: the rect is refused, the colour stays the source.
   GstElement* b =
       makeElement({{"texture", texture_}, {"region-color", "#6070e0"}, {"region-rect", "oops"}});
   ASSERT_NE(b, nullptr);
-  EXPECT_NE(startFails(b, GST_RESOURCE_ERROR_SETTINGS).find("oops"), std::string::npos);
-  // Clearing the active source leaves none.
+  startSucceeds(b);
+  EXPECT_TRUE(ofType(GST_MESSAGE_WARNING).empty());
+  // Clearing the active source leaves none: frames pass through, with a warning.
   messages_.clear();
   GstElement* c = makeElement({{"texture", texture_}, {"region-rect", "50,50,100,100"}});
   ASSERT_NE(c, nullptr);
   g_object_set(c, "region-rect", static_cast<const char*>(nullptr), nullptr);
-  EXPECT_NE(startFails(c, GST_RESOURCE_ERROR_SETTINGS).find("region-rect"), std::string::npos);
-}
-
-TEST_F(ErrorTest, BadRectWhilePlayingFailsTheNextFrame) {
-  GstElement* e = makeElement({{"texture", texture_}, {"region-rect", "50,50,100,100"}});
-  ASSERT_NE(e, nullptr);
-  GstHarness* h = harness(e, info_);
-  EXPECT_EQ(push(h, info_, 2), 2);
-  gst_util_set_object_arg(G_OBJECT(e), "region-rect", "50;50;100;100");
-  EXPECT_EQ(gst_harness_push(h, bufferFromBgr(square_.frame(2), info_, 2)), GST_FLOW_ERROR);
-  const auto errors = ofType(GST_MESSAGE_ERROR);
-  ASSERT_EQ(errors.size(), 1u);
-  EXPECT_NE(errors[0]->text.find("50;50;100;100"), std::string::npos) << errors[0]->text;
-  gst_harness_teardown(h);
+  EXPECT_NE(startWarns(c).find("region-rect"), std::string::npos);
 }
 
 TEST_F(ErrorTest, MissingTextureWhilePlayingWarnsAndKeepsGoing) {

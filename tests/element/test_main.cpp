@@ -8,6 +8,8 @@ int main(int argc, char** argv) {
   g_setenv("GST_PLUGIN_SYSTEM_PATH_1_0", "", FALSE);
   g_setenv("GST_PLUGIN_PATH", RETEXTURE_PLUGIN_DIR, FALSE);
   g_setenv("GST_REGISTRY_1_0", RETEXTURE_TEST_REGISTRY, FALSE);
+  // Scanning the plugin in this process keeps it under the sanitizers and the debugger.
+  g_setenv("GST_REGISTRY_FORK", "no", FALSE);
   testing::InitGoogleTest(&argc, argv);
   gst_init(&argc, &argv);
   // A g_critical is a bug in the element or in how it drives GStreamer: fail loudly.
