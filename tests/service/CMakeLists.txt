@@ -21,6 +21,9 @@ foreach(_format yuy2 mjpeg)
     ENVIRONMENT "${_plugin_path}" TIMEOUT 300)
 endforeach()
 
+add_test(NAME service.config COMMAND ${_dir}/test_config.sh ${_launcher})
+set_tests_properties(service.config PROPERTIES ENVIRONMENT "${_plugin_path}" TIMEOUT 300)
+
 add_test(NAME service.camera_lost COMMAND ${_dir}/test_camera_lost.sh ${_launcher})
 set_tests_properties(service.camera_lost PROPERTIES ENVIRONMENT "${_plugin_path}" TIMEOUT 120)
 
@@ -31,5 +34,6 @@ add_test(NAME service.deb
 set_tests_properties(service.install service.deb PROPERTIES
   SKIP_RETURN_CODE 77 RESOURCE_LOCK retexture_install TIMEOUT 900)
 
-set_property(TEST service.units service.pipeline.yuy2 service.pipeline.mjpeg service.camera_lost
+set_property(TEST service.units service.pipeline.yuy2 service.pipeline.mjpeg service.config
+  service.camera_lost
   service.install service.deb APPEND PROPERTY LABELS service)
