@@ -616,8 +616,9 @@ static void gst_retexture_before_transform(GstBaseTransform* trans, GstBuffer* b
 
 namespace {
 
-// Applies what set_property and the signals asked for since the last frame. False: fatal.
-bool applyPending(GstRetexture* self) {
+// Applies what set_property and the signals asked for since the last frame. Never fatal: bad
+// settings are warned about and the previous ones stay.
+void applyPending(GstRetexture* self) {
   RetextureState& s = *self->state;
   GST_OBJECT_LOCK(self);
   const bool dirty = s.dirty, reinit = s.reinitRequested, resync = s.resyncRequested;
@@ -633,9 +634,9 @@ bool applyPending(GstRetexture* self) {
     if (!st)
       GST_ELEMENT_WARNING(self, RESOURCE, SETTINGS, ("%s", st.message().c_str()),
                           ("frames pass through until the settings are fixed"));
-    return true;
+    return;
   }
-  if (!s.engine) return true;
+  if (!s.engine) return;
   if (dirty) {
     config.scaleMismatchedMask = true;
     config.keyFrame = 0;
@@ -651,12 +652,11 @@ bool applyPending(GstRetexture* self) {
     resetWarnings(s);
   }
   if (resync && s.keyTaken) s.engine->resync();
-  return true;
 }
 
 GstFlowReturn processFrame(GstRetexture* self, GstVideoFrame* frame) {
   RetextureState& s = *self->state;
-  if (!applyPending(self)) return GST_FLOW_ERROR;
+  applyPending(self);
   if (!s.engine) return GST_FLOW_OK;
   GST_OBJECT_LOCK(self);
   const unsigned statsInterval = s.statsInterval;

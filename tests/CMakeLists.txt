@@ -7,3 +7,8 @@ add_subdirectory(element)
 add_subdirectory(pipeline)
 add_subdirectory(bench)
 add_subdirectory(service)
+# libFuzzer targets: a clang build with -DRETEXTURE_FUZZ=ON (tests/run.sh's sanitizer pass).
+option(RETEXTURE_FUZZ "Build the libFuzzer targets (clang)" OFF)
+if(RETEXTURE_FUZZ)
+  add_subdirectory(fuzz)
+endif()

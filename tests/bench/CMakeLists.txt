@@ -28,3 +28,16 @@ add_custom_target(bench-element
 add_executable(test_no_flips test_no_flips.cpp)
 target_link_libraries(test_no_flips PRIVATE retexture_bench_support GTest::gtest_main)
 gtest_discover_tests(test_no_flips DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gate TIMEOUT 300)
+
+# Element passthrough cost and soak (element-hardening issue): built, not tests. Run with
+# GST_PLUGIN_PATH=build/gst-plugin build/tests/bench/retexture-passthrough-bench (or -soak-bench).
+add_executable(retexture-passthrough-bench passthrough_bench.cpp)
+target_link_libraries(retexture-passthrough-bench PRIVATE PkgConfig::GSTCHECK PkgConfig::GST
+  ${OpenCV_LIBS})
+target_include_directories(retexture-passthrough-bench SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+add_executable(retexture-soak-bench soak_bench.cpp ${PROJECT_SOURCE_DIR}/tests/element/moving_square.cpp
+  ${PROJECT_SOURCE_DIR}/tests/element/video_buffers.cpp)
+target_include_directories(retexture-soak-bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/element)
+target_include_directories(retexture-soak-bench SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(retexture-soak-bench PRIVATE PkgConfig::GSTCHECK PkgConfig::GST
+  ${OpenCV_LIBS})
