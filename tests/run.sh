@@ -14,7 +14,7 @@ if [ "$(id -u)" -eq 0 ] && [ "${RETEXTURE_SKIP_APT:-0}" != 1 ]; then
     libgstreamer1.0-dev libgstreamer-plugins-base1.0-dev \
     gstreamer1.0-tools gstreamer1.0-plugins-base gstreamer1.0-plugins-good \
     gstreamer1.0-plugins-bad gstreamer1.0-plugins-ugly gstreamer1.0-libav \
-    systemd clang
+    systemd clang libclang-rt-14-dev
 fi
 
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
