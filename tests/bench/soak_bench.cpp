@@ -9,7 +9,9 @@
 #include <gst/check/gstharness.h>
 #include <gst/gst.h>
 
+#include <malloc.h>
 #include <unistd.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -22,7 +24,10 @@
 
 namespace {
 
+// Resident memory, after handing freed heap back to the system (malloc_trim), so that the
+// samples count live memory rather than where glibc's arenas happen to stand.
 double rssMiB() {
+  malloc_trim(0);
   std::ifstream statm("/proc/self/statm");
   long pages = 0, resident = 0;
   statm >> pages >> resident;
