@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// GstRetexture: the "retexture" GstVideoFilter type and its texture-wrap enum.
+// GstRetexture: the "retexture" GstVideoFilter type and its texture-wrap and tracker enums.
 #pragma once
 
 #include <gst/video/gstvideofilter.h>
@@ -14,6 +14,15 @@ typedef enum {
 
 #define GST_TYPE_RETEXTURE_WRAP (gst_retexture_wrap_get_type())
 GType gst_retexture_wrap_get_type(void);
+
+// Values as retexture::TrackerKind.
+typedef enum {
+  GST_RETEXTURE_TRACKER_LK,
+  GST_RETEXTURE_TRACKER_DENSE,
+} GstRetextureTracker;
+
+#define GST_TYPE_RETEXTURE_TRACKER (gst_retexture_tracker_get_type())
+GType gst_retexture_tracker_get_type(void);
 
 #define GST_TYPE_RETEXTURE (gst_retexture_get_type())
 G_DECLARE_FINAL_TYPE(GstRetexture, gst_retexture, GST, RETEXTURE, GstVideoFilter)

@@ -28,6 +28,16 @@ class EngineImpl {
 
   Status update(const EngineConfig& config);
   void reinit() { needInit_ = true; }
+  // For now a re-key that keeps the config; the tracker's key-frame recovery will take it over.
+  // The stream jumped (seek, flush, discontinuity). The dense tracker registers the next frame
+  // to the key frame, which keeps the texture's place; LK re-keys.
+  void resync() {
+    if (state_ == EngineState::WaitingForKeyFrame) return;
+    if (config_.tracker == TrackerKind::Dense && state_ != EngineState::Idle)
+      resyncPending_ = true;
+    else
+      needInit_ = true;
+  }
   FrameStats process(FrameView& frame);
 
   const EngineConfig& config() const { return config_; }
@@ -71,11 +81,13 @@ class EngineImpl {
   EngineConfig config_;
   Status error_;
   Texture texture_;
+  std::string pendingWarning_;  // from loading (a downscaled texture), posted with the next frame
   cv::Mat1b rawMask_;
 
   EngineState state_ = EngineState::WaitingForKeyFrame;
   uint64_t frameIndex_ = 0;
   bool needInit_ = false;
+  bool resyncPending_ = false;
   PixelFormat format_ = PixelFormat::BGR;
   cv::Size size_;
 

@@ -35,11 +35,16 @@ bool toDouble(const std::string& v, double& out) {
 
 using Setter = std::function<bool(EngineConfig&, const std::string&)>;
 
-// The one place to add a key. When EngineConfig::tracker (lk|dense) lands, add:
-//   {"tracker", [](EngineConfig& c, const std::string& v) { return parse v into c.tracker; }},
+// The one place to add a key.
 const std::map<std::string, Setter>& setters() {
   static const std::map<std::string, Setter> table = {
       {"visibility", [](EngineConfig& c, const std::string& v) { return toBool(v, c.visibility); }},
+      {"tracker",
+       [](EngineConfig& c, const std::string& v) {
+         if (v != "lk" && v != "dense") return false;
+         c.tracker = v == "dense" ? TrackerKind::Dense : TrackerKind::Lk;
+         return true;
+       }},
       {"visibility-reuse",
        [](EngineConfig& c, const std::string& v) { return toBool(v, c.visibilityReuse); }},
       {"stabilize", [](EngineConfig& c, const std::string& v) { return toBool(v, c.stabilize); }},
