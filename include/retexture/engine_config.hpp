@@ -19,6 +19,18 @@ enum class PoissonBoundary {
 
 enum class RegionSource { None, Mask, Rect, Color };
 
+// How the surface's shading reaches the texture (see Compositor).
+enum class ShadingModel {
+  Guo,    // Guo et al. eq. 10-12: a share of the image's luma replaces the texture's
+  Ratio,  // the texture times the shade (image luma / albedo estimate), plus highlights
+};
+
+// How the texture is sampled where the surface shows it smaller than 1 texel per pixel.
+enum class TextureFilter {
+  Bilinear,   // level 0 only: aliases (shimmers) under minification
+  Trilinear,  // mip pyramid, levels picked by the UV map's derivatives
+};
+
 struct RectI {
   int x = 0, y = 0, width = 0, height = 0;
   bool empty() const { return width <= 0 || height <= 0; }
@@ -61,8 +73,12 @@ struct EngineConfig {
   double textureOffsetY = 0.0;
   TextureWrap textureWrap = TextureWrap::Repeat;
 
-  // Compositing (eq. 10-12): m_t; 1 shows the texture's own colours, 0 keeps the image's luma.
+  // Compositing: m_t; 1 shows the texture's own colours, 0 transfers the surface's shading fully.
   double shadingWeight = 0.6;
+  // Ratio measured better (issue 20, ground-truth shade of the rendered clips at weight 0: median
+  // relative error of output / texture luma SEE_BENCH for ratio against SEE_BENCH for eq. 12).
+  ShadingModel shading = ShadingModel::Ratio;
+  TextureFilter textureFilter = TextureFilter::Trilinear;
 
   // Tracking (pyramidal Lucas-Kanade).
   int lkWindow = 21;         // odd, 5-101
@@ -104,5 +120,7 @@ struct EngineConfig {
 
 const char* toString(RegionSource source);
 const char* toString(TextureWrap wrap);
+const char* toString(ShadingModel shading);
+const char* toString(TextureFilter filter);
 
 }  // namespace retexture

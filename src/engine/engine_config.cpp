@@ -48,6 +48,18 @@ const char* toString(TextureWrap wrap) {
   return "unknown";
 }
 
+const char* toString(ShadingModel shading) {
+  return shading == ShadingModel::Guo     ? "guo"
+         : shading == ShadingModel::Ratio ? "ratio"
+                                          : "unknown";
+}
+
+const char* toString(TextureFilter filter) {
+  return filter == TextureFilter::Bilinear    ? "bilinear"
+         : filter == TextureFilter::Trilinear ? "trilinear"
+                                              : "unknown";
+}
+
 Status EngineConfig::check() const {
   if (texturePath.empty()) return Status::error("no texture: set the path of a PNG or JPEG image");
   switch (regionSource) {
@@ -81,6 +93,10 @@ Status EngineConfig::check() const {
   if (outside(textureOffsetY, -1e6, 1e6))
     return range("texture-offset-y", textureOffsetY, -1e6, 1e6);
   if (outside(shadingWeight, 0.0, 1.0)) return range("shading-weight", shadingWeight, 0.0, 1.0);
+  if (shading != ShadingModel::Guo && shading != ShadingModel::Ratio)
+    return Status::error("shading must be guo or ratio");
+  if (textureFilter != TextureFilter::Bilinear && textureFilter != TextureFilter::Trilinear)
+    return Status::error("texture-filter must be bilinear or trilinear");
   if (outside(lkWindow, 5, 101) || lkWindow % 2 == 0)
     return Status::error("lk-window is " + std::to_string(lkWindow) +
                          "; it must be an odd number between 5 and 101");

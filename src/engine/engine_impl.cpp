@@ -14,6 +14,7 @@
 #include "render/debug_overlay.hpp"
 #include "render/frame_luma.hpp"
 #include "tracking/node_repair.hpp"
+#include "visibility/feather.hpp"
 
 namespace retexture {
 namespace {
@@ -248,6 +249,8 @@ void EngineImpl::initialise(FrameView& frame, FrameStats& stats, const cv::Mat1b
     // the key map reaches that far, continuing the coordinates smoothly.
     const int margin = config_.visibility ? 4 * config_.meshSpacing : 4;
     st = PoissonMapper(po).compute(luma, region, mesh, map, nullptr, margin);
+    // Anti-aliased outline: the region's staircase feathered across its edge, as the cut's is.
+    if (st) st = Feather().apply(map.coverage, map.coverage);
   }
   if (!st) {
     state_ = EngineState::Idle;
@@ -438,7 +441,12 @@ void EngineImpl::anchorNodes(const cv::Mat1b& luma, std::vector<cv::Point2f>& po
 
 void EngineImpl::render(FrameView& frame, FrameStats& stats, const UvMap& map) {
   const Clock::time_point t = Clock::now();
-  compositor_.composite(map, texture_, config_.textureWrap, config_.shadingWeight, frame);
+  CompositeOptions options;
+  options.wrap = config_.textureWrap;
+  options.shadingWeight = config_.shadingWeight;
+  options.shading = config_.shading;
+  options.filter = config_.textureFilter;
+  compositor_.composite(map, texture_, options, frame);
   stats.us.composite = since(t);
   stats.modified = true;
   if (config_.debugOverlay)

@@ -4,11 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "render/frame_buffer.hpp"
+#include "render/frame_luma.hpp"
+#include "render/mip_sampler.hpp"
 
 namespace retexture {
 
@@ -19,80 +22,6 @@ constexpr int kParallelPixels = 32768;  // below this, threads cost more than th
 
 inline uint8_t clampByte(int v) {
   return static_cast<uint8_t>(std::min(std::max(v, 0), 255));
-}
-
-inline float noNan(float x) {
-  return x == x ? x : 0.f;
-}
-
-// x - floor(x / period) * period, NaN -> 0; the clamp keeps the int conversion defined.
-inline float foldPeriodic(float x, float period, float inverse) {
-  x = noNan(x);
-  float q = x * inverse;
-  q = std::min(std::max(q, -1e9f), 1e9f);
-  int qi = static_cast<int>(q);
-  qi -= static_cast<float>(qi) > q;
-  return x - static_cast<float>(qi) * period;
-}
-
-// remap's fixed-point maps saturate beyond +-32767, so every uv is brought into one period first.
-// Mirror and clamp go further, onto the texel centres [0, size - 1] (equivalent under their
-// borders), so that remap takes its fast in-image path for nearly every pixel. `src` and `dst`
-// hold n interleaved (u, v) pairs.
-void foldRow(const float* src, float* dst, int n, TextureWrap wrap, cv::Size tex) {
-  const float w = static_cast<float>(tex.width), h = static_cast<float>(tex.height);
-  const bool mirror = wrap == TextureWrap::Mirror, clampOnly = wrap == TextureWrap::Clamp;
-  const float pu = mirror ? 2.f * w : w, pv = mirror ? 2.f * h : h;
-  int i = 0;
-#if CV_SIMD128
-  const cv::v_float32x4 period(pu, pv, pu, pv), inverse(1.f / pu, 1.f / pv, 1.f / pu, 1.f / pv);
-  const cv::v_float32x4 size(w, h, w, h), last(w - 1.f, h - 1.f, w - 1.f, h - 1.f);
-  const cv::v_float32x4 reflect(2.f * w - 1.f, 2.f * h - 1.f, 2.f * w - 1.f, 2.f * h - 1.f);
-  const cv::v_float32x4 zero = cv::v_setzero_f32(), lo = cv::v_setall_f32(-1e9f),
-                        hi = cv::v_setall_f32(1e9f);
-  for (; i + 4 <= 2 * n; i += 4) {
-    cv::v_float32x4 x = cv::v_load(src + i);
-    x = x & (x == x);  // NaN -> 0
-    if (clampOnly) {
-      x = cv::v_min(cv::v_max(x, zero), last);
-    } else {
-      const cv::v_float32x4 q = cv::v_min(cv::v_max(x * inverse, lo), hi);
-      x = x - cv::v_cvt_f32(cv::v_floor(q)) * period;
-      if (mirror) x = cv::v_min(cv::v_max(cv::v_select(x < size, x, reflect - x), zero), last);
-    }
-    cv::v_store(dst + i, x);
-  }
-#endif
-  for (; i < 2 * n; ++i) {
-    const bool isU = (i & 1) == 0;
-    const float sz = isU ? w : h, p = isU ? pu : pv;
-    float x = noNan(src[i]);
-    if (!clampOnly) x = foldPeriodic(x, p, 1.f / p);
-    if (mirror) x = x < sz ? x : 2.f * sz - 1.f - x;
-    if (mirror || clampOnly) x = std::min(std::max(x, 0.f), sz - 1.f);
-    dst[i] = x;
-  }
-}
-
-int borderFor(TextureWrap wrap) {
-  switch (wrap) {
-    case TextureWrap::Repeat:
-      return cv::BORDER_WRAP;
-    case TextureWrap::Mirror:
-      return cv::BORDER_REFLECT;
-    default:
-      return cv::BORDER_REPLICATE;
-  }
-}
-
-// Folds uv rows [r0, r1) into `fold` and samples the texture there into sampled rows [r0, r1).
-void sampleRows(const cv::Mat& tex, const cv::Mat2f& uv, int r0, int r1, TextureWrap wrap,
-                cv::Mat2f& fold, cv::Mat& sampled) {
-  fold.create(r1 - r0, uv.cols);
-  for (int r = r0; r < r1; ++r)
-    foldRow(uv[r][0].val, fold[r - r0][0].val, uv.cols, wrap, tex.size());
-  cv::Mat dst = sampled.rowRange(r0, r1);
-  cv::remap(tex, dst, fold, cv::noArray(), cv::INTER_LINEAR, borderFor(wrap));
 }
 
 // Runs f(r0, r1) over strips of `stripRows` rows, on several threads when the area pays.
@@ -343,6 +272,104 @@ void blendChromaRow(uint8_t* cb, uint8_t* cr, int step, const cv::Vec3b* t, cons
   }
 }
 
+// ---- Ratio shading: the texture times the shade, plus the highlight (see ShadeField). ----
+
+struct RatioShade {
+  const ShadeField& field;
+  float m;      // shading weight: 1 = the texture's own colours
+  float black;  // luma code of black
+  // The texture's luma factor at gain g.
+  float factor(float g) const { return m + (1.f - m) * g; }
+  // Target luma for texture luma yt, image luma yi and gain g.
+  float luma(float yt, float yi, float g) const {
+    return black + (yt - black) * factor(g) + (1.f - m) * field.highlight(yi - black);
+  }
+};
+
+// Luma row: Y = Yi + alpha * (target - Yi); Yt is channel `tc` of `tcn`-channel t.
+void blendLumaRatioRow(uint8_t* y, int step, const uint8_t* t, int tcn, int tc, const uint8_t* cov,
+                       const float* gain, int n, const RatioShade& rs) {
+  const float k = 1.f / 255.f;
+  for (int x = 0; x < n; ++x) {
+    if (!cov[x]) continue;
+    const int yi = y[x * step];
+    const float target =
+        rs.luma(static_cast<float>(t[x * tcn + tc]), static_cast<float>(yi), gain[x]);
+    y[x * step] = blendScalar(yi, clampByte(cvRound(target)), cov[x] * k);
+  }
+}
+
+// RGB-family row: RGB_t times the factor plus the highlight, blended by coverage; the texture's
+// chroma is scaled into the gamut as in blendRgbPixel, so that the luma stays exact.
+void blendRgbRatioRow(uint8_t* p, int bpp, bool rgbOrder, const uint8_t* t, const uint8_t* cov,
+                      const float* gain, int n, const RatioShade& rs) {
+  const int offB = rgbOrder ? 2 : 0, offR = rgbOrder ? 0 : 2;
+  const float k = 1.f / 255.f;
+  for (int x = 0; x < n; ++x, p += bpp, t += 4) {
+    if (!cov[x]) continue;
+    const int b = p[offB], g = p[1], r = p[offR];
+    const float yt = static_cast<float>(t[3]), f = rs.factor(gain[x]);
+    const float y =
+        std::min(255.f, std::max(0.f, rs.luma(yt, static_cast<float>(rgbLuma(r, g, b)), gain[x])));
+    float scale = 1.f, delta[3];
+    for (int c = 0; c < 3; ++c) {
+      delta[c] = (static_cast<float>(t[c]) - yt) * f;
+      if (delta[c] > 0.f) scale = std::min(scale, (255.f - y) / delta[c]);
+      if (delta[c] < 0.f) scale = std::min(scale, y / -delta[c]);
+    }
+    const float a = cov[x] * k;
+    p[offB] = blendScalar(b, clampByte(cvRound(y + scale * delta[0])), a);
+    p[1] = blendScalar(g, clampByte(cvRound(y + scale * delta[1])), a);
+    p[offR] = blendScalar(r, clampByte(cvRound(y + scale * delta[2])), a);
+  }
+}
+
+// Chroma row: C = Ci + alpha * (128 + f * (Ct - 128) - Ci), f from the gain at each block's
+// first luma pixel (box column bx0 + x * sx, clamped into the box).
+void blendChromaRatioRow(uint8_t* cb, uint8_t* cr, int step, const cv::Vec3b* t, const uint8_t* cov,
+                         const float* gain, int bx0, int sx, int boxCols, int n,
+                         const RatioShade& rs) {
+  const float k = 1.f / 255.f;
+  for (int x = 0; x < n; ++x) {
+    if (!cov[x]) continue;
+    const float a = cov[x] * k;
+    const float f = rs.factor(gain[std::min(std::max(bx0 + x * sx, 0), boxCols - 1)]);
+    const float tb = 128.f + f * (static_cast<float>(t[x][1]) - 128.f);
+    const float tr = 128.f + f * (static_cast<float>(t[x][2]) - 128.f);
+    cb[x * step] = blendScalar(cb[x * step], clampByte(cvRound(tb)), a);
+    cr[x * step] = blendScalar(cr[x * step], clampByte(cvRound(tr)), a);
+  }
+}
+
+// The frame's luma over roi: a view for planar luma, else converted into `scratch`.
+cv::Mat1b roiLuma(const FrameView& frame, cv::Rect roi, cv::Mat1b& scratch) {
+  const cv::Mat p0 = FrameLuma::plane(frame, 0);
+  if (p0.empty()) return {};
+  const cv::Mat box = p0(roi);
+  switch (frame.format) {
+    case PixelFormat::I420:
+    case PixelFormat::NV12:
+    case PixelFormat::GRAY8:
+      return box;
+    case PixelFormat::YUY2:
+      cv::extractChannel(box, scratch, 0);
+      return scratch;
+    case PixelFormat::BGR:
+      cv::cvtColor(box, scratch, cv::COLOR_BGR2GRAY);
+      return scratch;
+    case PixelFormat::RGB:
+      cv::cvtColor(box, scratch, cv::COLOR_RGB2GRAY);
+      return scratch;
+    case PixelFormat::BGRx:
+    case PixelFormat::BGRA:
+      cv::cvtColor(box, scratch, cv::COLOR_BGRA2GRAY);
+      return scratch;
+    default:
+      cv::cvtColor(box, scratch, cv::COLOR_RGBA2GRAY);
+      return scratch;
+  }
+}
+
 struct ChromaLayout {
   int sx = 2, sy = 2;  // subsampling
   uint8_t* cb = nullptr;
@@ -366,75 +393,140 @@ ChromaLayout chromaLayout(const FrameView& f) {
   return c;
 }
 
+// Everything one composite call needs, shared by its strips.
+struct Pass {
+  FrameView* frame = nullptr;
+  cv::Rect roi;
+  cv::Mat2f uv;
+  cv::Mat1b coverage;
+  const std::vector<cv::Mat>* levels = nullptr;
+  CompositeOptions options;
+  bool yuv = false, gray = false, rgbOrder = false;
+  int bpp = 0, lumaStep = 1, lumaChannel = 0, texChannels = 0;
+  float m = 1.f;
+  ChromaLayout cl;
+  int crStride = 0, cx0 = 0, cy0 = 0, cw = 0;
+  const RatioShade* ratio = nullptr;  // null: eq. 10-12
+  const cv::Mat1f* gain = nullptr;
+};
+
+void lumaStrip(const Pass& p, const cv::Mat& sampled, int r0, int r1) {
+  const FrameView& f = *p.frame;
+  const float lumaK = p.m / 255.f, im = 1.f - p.m;
+  for (int r = r0; r < r1; ++r) {
+    uint8_t* px = f.data[0] + static_cast<size_t>(p.roi.y + r) * f.stride[0] +
+                  p.roi.x * (p.yuv ? p.lumaStep : p.bpp);
+    const uint8_t* t = sampled.ptr<uint8_t>(r);
+    const uint8_t* cov = p.coverage[r];
+    const int n = p.roi.width;
+    if (p.ratio && (p.yuv || p.gray))
+      blendLumaRatioRow(px, p.lumaStep, t, p.texChannels, p.lumaChannel, cov, (*p.gain)[r], n,
+                        *p.ratio);
+    else if (p.ratio)
+      blendRgbRatioRow(px, p.bpp, p.rgbOrder, t, cov, (*p.gain)[r], n, *p.ratio);
+    else if (p.yuv || p.gray)  // Y = Yi + alpha * m * (Yt - Yi): eq. 12 blended by coverage
+      blendLumaRow(px, p.lumaStep, t, p.texChannels, p.lumaChannel, cov, n, lumaK);
+    else
+      blendRgbRow(px, p.bpp, p.rgbOrder, t, cov, n, im);
+  }
+}
+
+// Chroma rows [c0, c1) at their own resolution: mean uv and mean coverage of each block.
+void chromaStrip(const Pass& p, cv::Mat2f& chromaUv, cv::Mat1b& chromaCoverage,
+                 cv::Mat3b& chromaSampled, int c0, int c1) {
+  const FrameView& f = *p.frame;
+  const ChromaLayout& cl = p.cl;
+  const int bx0 = p.cx0 * cl.sx - p.roi.x;
+  for (int c = c0; c < c1; ++c) {
+    const int fy0 = (p.cy0 + c) * cl.sy, fy1 = std::min(fy0 + cl.sy, f.height);
+    const int ly0 = std::max(fy0, p.roi.y) - p.roi.y;
+    const int ly1 = std::min(fy1, p.roi.y + p.roi.height) - p.roi.y;
+    blockMeans(p.uv, p.coverage, ly0, ly1, fy1 - fy0, bx0, cl.sx, f.width - p.roi.x, chromaUv[c],
+               chromaCoverage[c]);
+  }
+  cv::Mat sampled = chromaSampled;
+  MipSampler::sampleRows(*p.levels, chromaUv, c0, c1, p.options.wrap,
+                         p.options.filter == TextureFilter::Trilinear, sampled);
+  for (int c = c0; c < c1; ++c) {
+    uint8_t* cb = cl.cb + static_cast<size_t>(p.cy0 + c) * cl.stride + p.cx0 * cl.step;
+    uint8_t* cr = cl.cr + static_cast<size_t>(p.cy0 + c) * p.crStride + p.cx0 * cl.step;
+    if (p.ratio) {
+      const int ly = std::max((p.cy0 + c) * cl.sy, p.roi.y) - p.roi.y;
+      blendChromaRatioRow(cb, cr, cl.step, chromaSampled[c], chromaCoverage[c], (*p.gain)[ly], bx0,
+                          cl.sx, p.roi.width, p.cw, *p.ratio);
+    } else {
+      blendChromaRow(cb, cr, cl.step, chromaSampled[c], chromaCoverage[c], p.cw);
+    }
+  }
+}
+
 }  // namespace
 
 void Compositor::composite(const UvMap& map, Texture& texture, TextureWrap wrap,
                            double shadingWeight, FrameView& frame) {
+  CompositeOptions o;
+  o.wrap = wrap;
+  o.shadingWeight = shadingWeight;
+  o.shading = ShadingModel::Guo;
+  o.filter = TextureFilter::Bilinear;
+  composite(map, texture, o, frame);
+}
+
+void Compositor::composite(const UvMap& map, Texture& texture, const CompositeOptions& options,
+                           FrameView& frame) {
   if (map.empty() || texture.empty() || !frame.valid()) return;
   if (map.uv.size() != map.box.size() || map.coverage.size() != map.box.size()) return;
   const cv::Rect roi = map.box & cv::Rect(0, 0, frame.width, frame.height);
   if (roi.empty()) return;
   try {
-    const cv::Mat2f uv = map.uv(roi - map.box.tl());
-    const cv::Mat1b coverage = map.coverage(roi - map.box.tl());
-    const double m = std::min(std::max(shadingWeight, 0.0), 1.0);
+    Pass p;
+    p.frame = &frame, p.roi = roi;
+    p.uv = map.uv(roi - map.box.tl()), p.coverage = map.coverage(roi - map.box.tl());
+    p.options = options;
+    p.m = static_cast<float>(std::min(std::max(options.shadingWeight, 0.0), 1.0));
     const PixelFormat format = frame.format;
-    const bool yuv = isYuv(format), gray = format == PixelFormat::GRAY8;
-    const bool rgbOrder =
+    p.yuv = isYuv(format), p.gray = format == PixelFormat::GRAY8;
+    p.rgbOrder =
         format == PixelFormat::RGB || format == PixelFormat::RGBx || format == PixelFormat::RGBA;
-    const int bpp = bytesPerPixel(format), lumaStep = format == PixelFormat::YUY2 ? 2 : 1;
+    p.bpp = bytesPerPixel(format), p.lumaStep = format == PixelFormat::YUY2 ? 2 : 1;
     // YUV frames take the texture in their own colorimetry; RGB and GRAY8 take BGR + BT.601 Y.
-    const cv::Mat tex =
-        yuv ? cv::Mat(texture.yuv(frame.matrix, frame.limitedRange)) : cv::Mat(texture.bgry());
-    const int lumaChannel = yuv ? 0 : 3;
-    const float lumaK = static_cast<float>(m / 255.0), im = static_cast<float>(1.0 - m);
+    p.levels = p.yuv ? &texture.yuvLevels(frame.matrix, frame.limitedRange) : &texture.bgryLevels();
+    const cv::Mat& tex = p.levels->front();
+    p.lumaChannel = p.yuv ? 0 : 3, p.texChannels = tex.channels();
+    // Ratio shading reads the frame's luma over the box before anything is written.
+    std::unique_ptr<RatioShade> ratio;
+    if (options.shading == ShadingModel::Ratio && p.m < 1.f) {
+      const int black = p.yuv && frame.limitedRange ? 16 : 0;
+      shade_.estimate(roiLuma(frame, roi, lumaScratch_), p.coverage, black);
+      if (shade_.valid()) ratio.reset(new RatioShade{shade_, p.m, static_cast<float>(black)});
+    }
+    p.ratio = ratio.get(), p.gain = &shade_.gain();
 
     // Work goes in strips of whole chroma rows, so that each strip's uv rows are read from
     // memory once and are still in cache for the chroma block means.
-    const ChromaLayout cl = yuv ? chromaLayout(frame) : ChromaLayout{1, 1};
-    const int crStride = format == PixelFormat::I420 ? frame.stride[2] : cl.stride;
-    const int cx0 = roi.x / cl.sx, cx1 = (roi.x + roi.width - 1) / cl.sx + 1;
-    const int cy0 = roi.y / cl.sy, cy1 = (roi.y + roi.height - 1) / cl.sy + 1;
-    const int cw = cx1 - cx0, ch = cy1 - cy0;
+    p.cl = p.yuv ? chromaLayout(frame) : ChromaLayout{1, 1};
+    p.crStride = format == PixelFormat::I420 ? frame.stride[2] : p.cl.stride;
+    p.cx0 = roi.x / p.cl.sx, p.cy0 = roi.y / p.cl.sy;
+    const int cx1 = (roi.x + roi.width - 1) / p.cl.sx + 1;
+    const int cy1 = (roi.y + roi.height - 1) / p.cl.sy + 1;
+    p.cw = cx1 - p.cx0;
+    const int ch = cy1 - p.cy0;
     const cv::Size frameSize(frame.width, frame.height);
-    const cv::Size chromaSize((frame.width + cl.sx - 1) / cl.sx,
-                              (frame.height + cl.sy - 1) / cl.sy);
+    const cv::Size chromaSize((frame.width + p.cl.sx - 1) / p.cl.sx,
+                              (frame.height + p.cl.sy - 1) / p.cl.sy);
     FrameBuffer::reuseAs(sampled_, roi.size(), frameSize, tex.type());
-    if (yuv) {
-      FrameBuffer::reuseAs(chromaUv_, {cw, ch}, chromaSize, CV_32FC2);
-      FrameBuffer::reuseAs(chromaCoverage_, {cw, ch}, chromaSize, CV_8UC1);
-      FrameBuffer::reuseAs(chromaSampled_, {cw, ch}, chromaSize, CV_8UC3);
+    if (p.yuv) {
+      FrameBuffer::reuseAs(chromaUv_, {p.cw, ch}, chromaSize, CV_32FC2);
+      FrameBuffer::reuseAs(chromaCoverage_, {p.cw, ch}, chromaSize, CV_8UC1);
+      FrameBuffer::reuseAs(chromaSampled_, {p.cw, ch}, chromaSize, CV_8UC3);
     }
-    forStrips(ch, kStripRows / cl.sy, roi.area(), [&](int c0, int c1) {
-      const int r0 = std::max((cy0 + c0) * cl.sy - roi.y, 0);
-      const int r1 = std::min((cy0 + c1) * cl.sy - roi.y, roi.height);
-      cv::Mat2f fold;
-      sampleRows(tex, uv, r0, r1, wrap, fold, sampled_);
-      for (int r = r0; r < r1; ++r) {
-        uint8_t* p = frame.data[0] + static_cast<size_t>(roi.y + r) * frame.stride[0] +
-                     roi.x * (yuv ? lumaStep : bpp);
-        const uint8_t* t = sampled_.ptr<uint8_t>(r);
-        if (yuv || gray)  // Y = Yi + alpha * m * (Yt - Yi): eq. 12 blended by coverage
-          blendLumaRow(p, lumaStep, t, tex.channels(), lumaChannel, coverage[r], roi.width, lumaK);
-        else
-          blendRgbRow(p, bpp, rgbOrder, t, coverage[r], roi.width, im);
-      }
-      if (!yuv) return;
-
-      // Chroma at its own resolution: mean uv and mean coverage of each block (eq. 10-11).
-      for (int c = c0; c < c1; ++c) {
-        const int fy0 = (cy0 + c) * cl.sy, fy1 = std::min(fy0 + cl.sy, frame.height);
-        const int ly0 = std::max(fy0, roi.y) - roi.y;
-        const int ly1 = std::min(fy1, roi.y + roi.height) - roi.y;
-        blockMeans(uv, coverage, ly0, ly1, fy1 - fy0, cx0 * cl.sx - roi.x, cl.sx,
-                   frame.width - roi.x, chromaUv_[c], chromaCoverage_[c]);
-      }
-      sampleRows(tex, chromaUv_, c0, c1, wrap, fold, chromaSampled_);
-      for (int c = c0; c < c1; ++c) {
-        uint8_t* cb = cl.cb + static_cast<size_t>(cy0 + c) * cl.stride + cx0 * cl.step;
-        uint8_t* cr = cl.cr + static_cast<size_t>(cy0 + c) * crStride + cx0 * cl.step;
-        blendChromaRow(cb, cr, cl.step, chromaSampled_[c], chromaCoverage_[c], cw);
-      }
+    const bool trilinear = options.filter == TextureFilter::Trilinear;
+    forStrips(ch, kStripRows / p.cl.sy, roi.area(), [&](int c0, int c1) {
+      const int r0 = std::max((p.cy0 + c0) * p.cl.sy - roi.y, 0);
+      const int r1 = std::min((p.cy0 + c1) * p.cl.sy - roi.y, roi.height);
+      MipSampler::sampleRows(*p.levels, p.uv, r0, r1, options.wrap, trilinear, sampled_);
+      lumaStrip(p, sampled_, r0, r1);
+      if (p.yuv) chromaStrip(p, chromaUv_, chromaCoverage_, chromaSampled_, c0, c1);
     });
   } catch (const cv::Exception&) {
     // The frame path must not throw; a failed composite leaves the frame (partly) unchanged.

@@ -1,27 +1,44 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Compositor: samples the texture at each pixel's UV and blends it in YCbCr (eq. 10-12).
+// Compositor: samples the texture at each pixel's UV and blends it in YCbCr (eq. 10-12 or ratio).
 #pragma once
 
 #include <opencv2/core.hpp>
 
 #include "mapping/uv_map.hpp"
+#include "render/shade_field.hpp"
 #include "render/texture.hpp"
 #include "retexture/engine_config.hpp"
 #include "retexture/frame_view.hpp"
 
 namespace retexture {
 
+struct CompositeOptions {
+  TextureWrap wrap = TextureWrap::Repeat;
+  double shadingWeight = 0.6;  // m
+  ShadingModel shading = ShadingModel::Ratio;
+  TextureFilter filter = TextureFilter::Trilinear;
+};
+
 class Compositor {
  public:
-  // At every pixel of map.box with coverage c > 0 (alpha = c / 255), with the texture sampled
-  // bilinearly at uv under `wrap` and m = shadingWeight:
+  // At every pixel of map.box with coverage c > 0 (alpha = c / 255), with the texture sampled at
+  // uv under `wrap` (MipSampler: bilinear, or trilinear at the uv footprint) and m = shadingWeight:
+  // shading=guo (eq. 10-12):
   //   Y  = Yi + alpha * (m * Yt + (1 - m) * Yi - Yi)   (eq. 12)
   //   Cb = Cbi + alpha * (Cbt - Cbi), Cr likewise     (eq. 10-11)
+  // shading=ratio, with the ShadeField of the frame's luma over the box (gain g, highlight h;
+  // luma relative to black), f = m + (1 - m) * g:
+  //   Y  = Yi + alpha * (f * Yt + (1 - m) * h(Yi) - Yi)
+  //   Cb = Cbi + alpha * (128 + f * (Cbt - 128) - Cbi), Cr likewise
   // I420, NV12, YUY2: in place on the frame's planes, in the frame's matrix and range; subsampled
   // chroma gets the texture's chroma at its own resolution, with the block's mean coverage as
   // alpha. RGB family: only the box's pixels are read; since Y'CbCr -> R'G'B' adds a change of Y
-  // equally to R, G and B, the result is RGB_t + (1 - m) * (Yi - Yt), blended by alpha (BT.601).
-  // GRAY8: luma only. Samples with zero coverage are never written.
+  // equally to R, G and B, eq. 12 gives RGB_t + (1 - m) * (Yi - Yt) and ratio gives
+  // f * RGB_t + (1 - m) * h, blended by alpha (BT.601), with the texture's chroma scaled into the
+  // gamut. GRAY8: luma only. Samples with zero coverage are never written.
+  void composite(const UvMap& map, Texture& texture, const CompositeOptions& options,
+                 FrameView& frame);
+  // shading=guo with bilinear sampling.
   void composite(const UvMap& map, Texture& texture, TextureWrap wrap, double shadingWeight,
                  FrameView& frame);
 
@@ -30,6 +47,8 @@ class Compositor {
   cv::Mat2f chromaUv_;
   cv::Mat1b chromaCoverage_;
   cv::Mat3b chromaSampled_;
+  cv::Mat1b lumaScratch_;
+  ShadeField shade_;
 };
 
 }  // namespace retexture

@@ -2,10 +2,10 @@
 // Texture: loads the replacement image and keeps its BGR+luma and Y'CbCr forms.
 #include "render/texture.hpp"
 
-#include <fstream>
-
 #include <cmath>
+#include <fstream>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 namespace retexture {
 
@@ -46,6 +46,12 @@ Status Texture::fromBgr(const cv::Mat3b& bgr) {
     }
   }
   yuv_.release();  // recomputed on demand for the frame's colorimetry
+  yuvLevels_.clear();
+  try {
+    buildPyramid(bgry_, bgryLevels_);
+  } catch (const cv::Exception&) {
+    return Status::error("texture: cannot build its mip pyramid");
+  }
   return Status::success();
 }
 
@@ -70,7 +76,25 @@ const cv::Mat3b& Texture::yuv(YuvMatrix matrix, bool limitedRange) {
   }
   yuvMatrix_ = matrix;
   yuvLimited_ = limitedRange;
+  buildPyramid(yuv_, yuvLevels_);
   return yuv_;
+}
+
+const std::vector<cv::Mat>& Texture::yuvLevels(YuvMatrix matrix, bool limitedRange) {
+  yuv(matrix, limitedRange);
+  return yuvLevels_;
+}
+
+void Texture::buildPyramid(const cv::Mat& base, std::vector<cv::Mat>& levels) {
+  levels.assign(1, base);
+  while (std::min(levels.back().cols, levels.back().rows) > 2) {
+    const cv::Mat& prev = levels.back();
+    cv::Mat next;
+    // INTER_AREA at a factor of (almost) 2 is the 2x2 box filter: the standard mip prefilter.
+    cv::resize(prev, next, cv::Size((prev.cols + 1) / 2, (prev.rows + 1) / 2), 0, 0,
+               cv::INTER_AREA);
+    levels.push_back(next);
+  }
 }
 
 }  // namespace retexture

@@ -30,6 +30,8 @@ EngineConfig EngineMethod::benchConfig(const metrics::MethodContext& ctx,
   c.regionMaskPath = ctx.maskPath;
   c.shadingWeight = 1.0;  // BGR output = the texture's colour: the code is read back exactly
   c.textureWrap = TextureWrap::Clamp;
+  // The codes must be read back texel for texel: no mip blending across them.
+  c.textureFilter = TextureFilter::Bilinear;
   // The engine starts u at the region's left edge; centre the region on the texture instead so
   // that coordinates stay decodable when the surface stretches.
   const cv::Mat1b mask = cv::imread(ctx.maskPath, cv::IMREAD_GRAYSCALE);

@@ -1,0 +1,68 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// ShadeField: half-resolution normalised low-pass of the region's luma and its robust level.
+#include "render/shade_field.hpp"
+
+#include <algorithm>
+#include <opencv2/imgproc.hpp>
+
+namespace retexture {
+
+namespace {
+
+constexpr double kHalfSigma = 1.0;  // half-resolution px: about 2 px of the frame
+constexpr int kInside = 128;        // coverage counted as region for the level statistics
+constexpr double kKneeQuantile = 0.97;
+
+// The luma (0-255 bins) at quantiles q of a histogram with `total` counts.
+float quantile(const int* hist, int total, double q) {
+  const int want = static_cast<int>(q * total);
+  int seen = 0;
+  for (int v = 0; v < 256; ++v) {
+    seen += hist[v];
+    if (seen > want) return static_cast<float>(v);
+  }
+  return 255.f;
+}
+
+}  // namespace
+
+void ShadeField::estimate(const cv::Mat1b& luma, const cv::Mat1b& coverage, int black) {
+  albedo_ = 0.f;
+  if (luma.empty() || luma.size() != coverage.size()) return;
+  const cv::Size half((luma.cols + 1) / 2, (luma.rows + 1) / 2);
+  cv::resize(luma, halfLuma_, half, 0, 0, cv::INTER_AREA);
+  cv::resize(coverage, halfCoverage_, half, 0, 0, cv::INTER_AREA);
+  // Normalised convolution: blur(luma * c) / blur(c), so that the background never counts.
+  halfCoverage_.convertTo(den_, CV_32F, 1.0 / 255.0);
+  halfLuma_.convertTo(num_, CV_32F, 1.0, -black);
+  num_ = num_.mul(den_);
+  cv::GaussianBlur(num_, num_, cv::Size(5, 5), kHalfSigma, kHalfSigma, cv::BORDER_REPLICATE);
+  cv::GaussianBlur(den_, den_, cv::Size(5, 5), kHalfSigma, kHalfSigma, cv::BORDER_REPLICATE);
+  smooth_.create(half);
+  int hist[256] = {};
+  int total = 0;
+  for (int r = 0; r < half.height; ++r) {
+    const float* n = num_[r];
+    const float* d = den_[r];
+    const uint8_t* c = halfCoverage_[r];
+    float* s = smooth_[r];
+    for (int x = 0; x < half.width; ++x) {
+      s[x] = d[x] > 1e-3f ? n[x] / d[x] : 0.f;
+      if (c[x] >= kInside) {
+        ++hist[std::min(std::max(cvRound(s[x]), 0), 255)];
+        ++total;
+      }
+    }
+  }
+  if (total == 0) return;
+  const float level = quantile(hist, total, 0.5);
+  if (!(level >= 1.f)) return;  // a black region carries no shading to transfer
+  knee_ = std::max(quantile(hist, total, kKneeQuantile), level);
+  // gain = min(smooth, knee) / albedo, brought back to the box's full resolution.
+  cv::min(smooth_, knee_, smooth_);
+  smooth_ *= 1.f / level;
+  cv::resize(smooth_, gain_, luma.size(), 0, 0, cv::INTER_LINEAR);
+  albedo_ = level;
+}
+
+}  // namespace retexture

@@ -1,0 +1,34 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// ShadeField: the surface's shading in the frame, as the ratio of its luma to an albedo estimate.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+namespace retexture {
+
+class ShadeField {
+ public:
+  // Intrinsic split of the region's luma (RotoTexture: image brightness modulates the diffuse
+  // reflection). luma and coverage are box-sized (8-bit, coverage 0-255); black is the luma code
+  // of black (16 for limited range, else 0). The diffuse shading is the coverage-weighted
+  // Gaussian low-pass of the luma inside the region (sigma about 2 px, computed at half
+  // resolution): it keeps folds and the fall-off towards the sides but not a fine print or
+  // weave, and no background leaks in at the outline. The albedo is a robust mean: the median
+  // of that low-pass over the region, so gain() is 1 where the surface is as bright as usual.
+  // Luma above the 97th percentile of the low-pass is highlight (sheen, specular), added rather
+  // than multiplied: gain() is capped there and highlight() gives the luma above it.
+  void estimate(const cv::Mat1b& luma, const cv::Mat1b& coverage, int black);
+
+  bool valid() const { return albedo_ > 0.f; }
+  const cv::Mat1f& gain() const { return gain_; }  // box-sized, diffuse shade / albedo
+  float albedo() const { return albedo_; }         // black-relative luma of the albedo
+  // Black-relative luma y above the diffuse fit's knee, 0 below it.
+  float highlight(float y) const { return y > knee_ ? y - knee_ : 0.f; }
+
+ private:
+  cv::Mat1b halfLuma_, halfCoverage_;
+  cv::Mat1f num_, den_, smooth_, gain_;
+  float albedo_ = 0.f, knee_ = 0.f;
+};
+
+}  // namespace retexture
