@@ -17,6 +17,7 @@ namespace {
 constexpr float kFarCoord = 1.0e6f;  // keeps far-off nodes inside int range
 constexpr double kMinArea = 0.5;     // px^2; smaller or flipped current triangles are skipped
 constexpr int kBandRows = 16;        // rows rasterized and warped together
+constexpr int kSliver = 3;           // px beyond a triangle, along a row, that keep coverage
 
 struct Affine {
   float a, b, c, d, e, f;  // key = (a x + b y + c, d x + e y + f)
@@ -199,6 +200,7 @@ inline bool sample4(const KeySampler& s, const cv::v_float32x4& x, const cv::v_f
 
 // One output row. idx: triangle index + 1 per pixel, 0 = none; a pixel without one borrows the
 // triangle to its left (or `first`, the row's first one) for an extrapolated uv, with coverage
+// sampled through it within kSliver px of a triangle along the row, else
 // 0, as does every pixel when `borrowed` (a row without triangles using another row's idx).
 void warpRow(const KeySampler sampler, const std::vector<Affine>& affines, const int* idx,
              int first, bool borrowed, cv::Point origin, int width, float* uv, uint8_t* cov) {
@@ -224,7 +226,16 @@ void warpRow(const KeySampler sampler, const std::vector<Affine>& affines, const
       const float fx = static_cast<float>(origin.x + x);
       sampler.sample(A.a * fx + ux, A.d * fx + vy, uv + 2 * x, cov + x);
     }
-    if (!id || borrowed) std::fill(cov + start, cov + end, uint8_t{0});
+    if (borrowed) {
+      std::fill(cov + start, cov + end, uint8_t{0});
+    } else if (!id) {
+      // The mesh's outline is a chord polygon inside the region's curved outline: pixels next to
+      // a triangle keep the key coverage (the outline's sliver and its anti-aliased ramp); gaps
+      // farther out (folds, flipped triangles) draw nothing.
+      const int from = start > 0 ? start + kSliver : start;
+      const int to = end < width ? end - kSliver : end;
+      if (from < to) std::fill(cov + from, cov + to, uint8_t{0});
+    }
   }
 }
 

@@ -10,7 +10,10 @@ namespace retexture {
 
 struct FeatherOptions {
   double sigma = 1.0;  // px of the Gaussian that smooths the staircase outline
-  double ramp = 1.5;   // px over which coverage goes from 0 to 255 across a straight outline
+  // px over which coverage goes from 0 to 255 across a straight outline: 1 px is the true
+  // coverage ramp of a straight edge (rendered clips: outline coverage error 0.09-0.10 at 1.5 px,
+  // worse than the same outline thresholded, against 0.06-0.08 at 1 px).
+  double ramp = 1.0;
 };
 
 class Feather {

@@ -2,7 +2,7 @@
 # retexture-bench (built, not run as a test) and the CTest quality gate (label "gate").
 # Both use the engine through its public API only.
 add_library(retexture_bench_support STATIC engine_method.cpp flow_method.cpp loop_check.cpp
-                                           result_table.cpp drift_plot.cpp)
+                                           result_table.cpp drift_plot.cpp look_meter.cpp)
 target_include_directories(retexture_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(retexture_bench_support PUBLIC retexture_metrics retexture ${OpenCV_LIBS})
 
@@ -28,3 +28,8 @@ add_custom_target(bench-element
 add_executable(test_no_flips test_no_flips.cpp)
 target_link_libraries(test_no_flips PRIVATE retexture_bench_support GTest::gtest_main)
 gtest_discover_tests(test_no_flips DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gate TIMEOUT 300)
+
+# Shading, outline and shimmer against the rendered truth (issue 20): label "gate".
+add_executable(test_look_gate test_look_gate.cpp)
+target_link_libraries(test_look_gate PRIVATE retexture_bench_support GTest::gtest_main)
+gtest_discover_tests(test_look_gate DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gate TIMEOUT 300)

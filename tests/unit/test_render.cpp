@@ -553,7 +553,9 @@ TEST(UvWarper, AffineMotionMapsUvAnalytically) {
     for (int x = 0; x < out.box.width; ++x) {
       const cv::Point2f p(static_cast<float>(out.box.x + x), static_cast<float>(out.box.y + y));
       const double inset = cv::pointPolygonTest(cur, p, true);
-      if (inset > -1.5 && inset < 1.0) continue;  // the edge band, covered either way
+      // The edge band, covered either way: within 2 px of a triangle along a row the key's
+      // coverage (full everywhere here) is kept, for the outline's sliver beyond the mesh.
+      if (inset > -3.5 && inset < 1.0) continue;
       const cv::Vec2d q = Minv * (cv::Vec2d(p.x, p.y) - t);
       if (q[0] < 0 || q[1] < 0 || q[0] > 63 || q[1] > 63) continue;  // beyond the key map
       const cv::Vec2f expected =

@@ -8,8 +8,12 @@
 
 namespace retexture::synth {
 
-PanelSurface::PanelSurface(double scale, bool fast)
-    : scale_(scale), fast_(fast), width_(fast ? 200 : 260), height_(fast ? 150 : 200) {}
+PanelSurface::PanelSurface(double scale, bool fast, double tiltDeg)
+    : scale_(scale),
+      fast_(fast),
+      tilt_(tiltDeg),
+      width_(fast ? 200 : 260),
+      height_(fast ? 150 : 200) {}
 
 cv::Size2d PanelSurface::extent() const {
   return {width_ * scale_, height_ * scale_};
@@ -30,6 +34,7 @@ void PanelSurface::pose(double time, cv::Matx33d& r, cv::Vec3d& t) const {
     t = {35 * std::sin(0.9 * w * time), 20 * std::sin(1.3 * w * time),
          600 * (1 + 0.18 * std::sin(0.7 * w * time))};
   }
+  if (tilt_ != 0.0) r = r * rotY(tilt_);
 }
 
 void PanelSurface::build(double time, std::vector<SurfaceGrid>& grids) const {

@@ -9,7 +9,8 @@ namespace retexture::synth {
 class PanelSurface : public SurfaceModel {
  public:
   // fast = the motion-blur scene's quick Lissajous path; otherwise a slow tilt/zoom/turn.
-  PanelSurface(double scale, bool fast);
+  // tiltDeg turns the panel about its vertical axis on top of that (foreshortening).
+  PanelSurface(double scale, bool fast, double tiltDeg = 0.0);
   void build(double time, std::vector<SurfaceGrid>& grids) const override;
   cv::Size2d extent() const override;
 
@@ -19,6 +20,7 @@ class PanelSurface : public SurfaceModel {
  private:
   double scale_;
   bool fast_;
+  double tilt_;
   double width_, height_;  // world units
 };
 

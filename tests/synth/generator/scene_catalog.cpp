@@ -21,7 +21,7 @@ SceneAssets SceneCatalog::make(const SceneConfig& config) {
   switch (config.kind) {
     case SceneKind::Panel:
     case SceneKind::Fast:
-      a.model = std::make_unique<PanelSurface>(k, config.kind == SceneKind::Fast);
+      a.model = std::make_unique<PanelSurface>(k, config.kind == SceneKind::Fast, config.panelTilt);
       break;
     case SceneKind::ClothFabric:
     case SceneKind::ClothPlain: {

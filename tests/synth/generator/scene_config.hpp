@@ -20,6 +20,7 @@ struct SceneConfig {
   int supersample = 3;       // odd: the centre sub-sample carries the ground truth exactly
   double speed = 1.0;        // scene time advances `speed` frames per frame
   int blurSamples = 0;       // sub-frame renders averaged per frame; 0 = the scene's default
+  double panelTilt = 0.0;    // panel scenes: extra turn about the vertical axis, degrees
 
   // Image px per base px: scenes are laid out for 640x480 and scaled to fit the frame.
   double scale() const;

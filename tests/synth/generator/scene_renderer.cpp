@@ -76,11 +76,13 @@ void SceneRenderer::renderInstant(double time, cv::Mat3f& accum, float weight, C
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
       cv::Vec3f sum(0, 0, 0);
+      int inRegion = 0;
       for (int j = 0; j < ss; ++j) {
         const int yy = y * ss + j;
         for (int i = 0; i < ss; ++i) {
           const int xx = x * ss + i;
           const uint8_t m = mat(yy, xx);
+          inRegion += m == 0;
           if (m == MeshRasterizer::kNone)
             sum += assets_.background(y, x);
           else if (m == 0)
@@ -96,6 +98,7 @@ void SceneRenderer::renderInstant(double time, cv::Mat3f& accum, float weight, C
         truth->mask(y, x) = region ? 255 : 0;
         truth->gt(y, x) = region ? st(cy, cx) : cv::Vec2f(nan, nan);
         truth->shade(y, x) = region ? shade(cy, cx) : 0.0f;
+        truth->coverage(y, x) = static_cast<float>(inRegion) / static_cast<float>(ss * ss);
       }
     }
   }
@@ -108,6 +111,7 @@ ClipFrame SceneRenderer::render(int index) {
   f.gt.create(h, w);
   f.mask.create(h, w);
   f.shade.create(h, w);
+  f.coverage.create(h, w);
   cv::Mat3f accum = cv::Mat3f::zeros(h, w);
   int samples = config_.effectiveBlurSamples();
   if (samples % 2 == 0) ++samples;  // the centre instant carries the ground truth
