@@ -1,0 +1,233 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Render-stage look (issue 20): ratio shading, fractional outline coverage and mip level choice.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <vector>
+
+#include "render/compositor.hpp"
+#include "render/mip_sampler.hpp"
+#include "render/shade_field.hpp"
+#include "render/texture.hpp"
+#include "render/uv_warper.hpp"
+#include "visibility/feather.hpp"
+
+using namespace retexture;
+
+namespace {
+
+FrameView grayView(cv::Mat1b& m) {
+  FrameView v;
+  v.format = PixelFormat::GRAY8;
+  v.width = m.cols;
+  v.height = m.rows;
+  v.data[0] = m.data;
+  v.stride[0] = static_cast<int>(m.step[0]);
+  return v;
+}
+
+// A smooth shade field between 0.45 and 1.0 (folds about 60 px apart).
+float shadeAt(int x, int y) {
+  return static_cast<float>(0.725 + 0.25 * std::sin(x / 9.0) * std::cos(y / 11.0) +
+                            0.025 * std::cos(x / 5.0));
+}
+
+// Full coverage over `box`, uv = texel (x, y) * scale.
+UvMap identityMap(cv::Rect box, float scale, uint8_t coverage = 255) {
+  UvMap m;
+  m.box = box;
+  m.uv.create(box.size());
+  for (int y = 0; y < box.height; ++y)
+    for (int x = 0; x < box.width; ++x) m.uv(y, x) = cv::Vec2f(x * scale, y * scale);
+  m.coverage = cv::Mat1b(box.size(), coverage);
+  return m;
+}
+
+// The fraction of pixel (x, y) inside `poly`, from 16 x 16 sub-samples.
+float trueCoverage(const std::vector<cv::Point2f>& poly, int x, int y) {
+  int in = 0;
+  for (int j = 0; j < 16; ++j)
+    for (int i = 0; i < 16; ++i)
+      in += cv::pointPolygonTest(poly, {x - 0.5f + (i + 0.5f) / 16, y - 0.5f + (j + 0.5f) / 16},
+                                 false) >= 0;
+  return in / 256.f;
+}
+
+}  // namespace
+
+// ---- Ratio shading ----
+
+TEST(RatioShading, TransfersAKnownShadeField) {
+  // image = albedo 210 * shade; a grey texture of luma 120 at weight 0 must come out as
+  // 120 * shade / (the shade's median): the ratio follows the field within 3 %.
+  cv::Mat1b image(120, 160);
+  for (int y = 0; y < image.rows; ++y)
+    for (int x = 0; x < image.cols; ++x)
+      image(y, x) = cv::saturate_cast<uint8_t>(210.f * shadeAt(x, y));
+  const cv::Mat1b original = image.clone();
+  Texture texture;
+  ASSERT_TRUE(texture.fromBgr(cv::Mat3b(32, 32, cv::Vec3b(120, 120, 120))));
+  CompositeOptions o;
+  o.shading = ShadingModel::Ratio;
+  o.shadingWeight = 0.0;
+  const cv::Rect box(0, 0, image.cols, image.rows);
+  FrameView v = grayView(image);
+  Compositor().composite(identityMap(box, 1.f), texture, o, v);
+
+  std::vector<float> shades;
+  for (int y = 0; y < image.rows; ++y)
+    for (int x = 0; x < image.cols; ++x) shades.push_back(shadeAt(x, y));
+  std::nth_element(shades.begin(), shades.begin() + shades.size() / 2, shades.end());
+  const float level = shades[shades.size() / 2];
+  double worst = 0, sum = 0;
+  int n = 0;
+  for (int y = 6; y < image.rows - 6; ++y)
+    for (int x = 6; x < image.cols - 6; ++x) {
+      const float ratio = image(y, x) / 120.f, expected = shadeAt(x, y) / level;
+      if (expected > 1.25f) continue;  // above the 97th percentile: the highlight term's
+      const double e = std::abs(ratio / expected - 1.f);
+      worst = std::max(worst, e), sum += e, ++n;
+    }
+  EXPECT_LT(sum / n, 0.015);
+  EXPECT_LT(worst, 0.05);
+  // At weight 1 the texture keeps its own luma exactly.
+  cv::Mat1b again = original.clone();
+  FrameView w = grayView(again);
+  o.shadingWeight = 1.0;
+  Compositor().composite(identityMap(box, 1.f), texture, o, w);
+  EXPECT_EQ(cv::countNonZero(again != 120), 0);
+}
+
+TEST(RatioShading, AFinePrintStaysOutOfTheShade) {
+  // A 2 px weave of +-20 % on a flat shade: the low-pass keeps it out of the gain.
+  cv::Mat1b luma(80, 80);
+  for (int y = 0; y < luma.rows; ++y)
+    for (int x = 0; x < luma.cols; ++x) luma(y, x) = ((x / 2 + y / 2) & 1) ? 180 : 120;
+  ShadeField field;
+  field.estimate(luma, cv::Mat1b(luma.size(), 255), 0);
+  ASSERT_TRUE(field.valid());
+  double minGain = 10, maxGain = 0;
+  for (int y = 8; y < 72; ++y)
+    for (int x = 8; x < 72; ++x)
+      minGain = std::min<double>(minGain, field.gain()(y, x)),
+      maxGain = std::max<double>(maxGain, field.gain()(y, x));
+  EXPECT_GT(minGain, 0.93);
+  EXPECT_LT(maxGain, 1.07);
+}
+
+TEST(RatioShading, HighlightsAreAdded) {
+  // A bright spot above the diffuse fit's knee: a dark texture there gets the excess as light.
+  cv::Mat1b image(80, 80, 100);
+  cv::circle(image, {40, 40}, 3, 250, cv::FILLED);
+  Texture texture;
+  ASSERT_TRUE(texture.fromBgr(cv::Mat3b(16, 16, cv::Vec3b(40, 40, 40))));
+  CompositeOptions o;
+  o.shadingWeight = 0.0;
+  FrameView v = grayView(image);
+  Compositor().composite(identityMap({0, 0, 80, 80}, 1.f), texture, o, v);
+  EXPECT_NEAR(image(10, 10), 40, 1);   // diffuse: gain 1
+  EXPECT_GT(image(40, 40), 40 + 100);  // the spot's excess over the knee is added
+}
+
+// ---- Fractional coverage ----
+
+TEST(OutlineCoverage, FeatheredPolygonMatchesItsArea) {
+  // A slanted quadrilateral rasterised at pixel centres (a staircase), feathered: along the
+  // outline the coverage follows the true pixel-area fraction.
+  const std::vector<cv::Point2f> poly = {
+      {20.3f, 14.7f}, {97.6f, 25.2f}, {84.1f, 90.4f}, {28.8f, 72.9f}};
+  cv::Mat1b mask(110, 120), coverage;
+  cv::Mat1f truth(mask.size());
+  for (int y = 0; y < mask.rows; ++y)
+    for (int x = 0; x < mask.cols; ++x) {
+      mask(y, x) = cv::pointPolygonTest(poly, cv::Point2f(x, y), false) >= 0 ? 255 : 0;
+      truth(y, x) = trueCoverage(poly, x, y);
+    }
+  ASSERT_TRUE(Feather().apply(mask, coverage));
+  double feathered = 0, hard = 0;
+  int n = 0;
+  for (int y = 0; y < mask.rows; ++y)
+    for (int x = 0; x < mask.cols; ++x) {
+      if (truth(y, x) <= 0.f || truth(y, x) >= 1.f) continue;
+      feathered += std::abs(coverage(y, x) / 255.f - truth(y, x));
+      hard += std::abs(mask(y, x) / 255.f - truth(y, x));
+      ++n;
+    }
+  ASSERT_GT(n, 200);
+  EXPECT_LT(feathered / n, 0.12);
+  EXPECT_LT(feathered / n, 0.6 * hard / n);  // the staircase is about twice as far off
+}
+
+TEST(OutlineCoverage, WarpedCoverageFollowsASubPixelShift) {
+  // The feathered key coverage of a square, moved by (0.4, 0.3) px through a two-triangle mesh:
+  // the warped coverage matches the shifted square's true coverage.
+  const std::vector<cv::Point2f> key = {{20, 20}, {60, 20}, {60, 60}, {20, 60}};
+  cv::Mat1b mask(80, 80, uint8_t{0}), coverage;
+  mask(cv::Rect(20, 20, 41, 41)) = 255;
+  ASSERT_TRUE(Feather().apply(mask, coverage));
+  UvMap keyMap = identityMap({0, 0, 80, 80}, 1.f);
+  keyMap.coverage = coverage;
+  std::vector<cv::Point2f> cur;
+  for (const cv::Point2f& p : key) cur.push_back(p + cv::Point2f(0.4f, 0.3f));
+  UvMap out;
+  UvWarper().warp(keyMap, key, cur, {{0, 1, 2}, {0, 2, 3}}, {80, 80}, out);
+  ASSERT_FALSE(out.empty());
+  const std::vector<cv::Point2f> square = {{19.5f + 0.4f, 19.5f + 0.3f},
+                                           {60.5f + 0.4f, 19.5f + 0.3f},
+                                           {60.5f + 0.4f, 60.5f + 0.3f},
+                                           {19.5f + 0.4f, 60.5f + 0.3f}};
+  double err = 0;
+  int n = 0;
+  for (int y = out.box.y; y < out.box.br().y; ++y)
+    for (int x = out.box.x; x < out.box.br().x; ++x) {
+      const float t = trueCoverage(square, x, y);
+      if (t <= 0.f || t >= 1.f) continue;
+      err += std::abs(out.coverage(y - out.box.y, x - out.box.x) / 255.f - t);
+      ++n;
+    }
+  ASSERT_GT(n, 100);
+  EXPECT_LT(err / n, 0.12);  // acceptance: 0.15
+}
+
+// ---- Mip levels ----
+
+TEST(MipLevel, FollowsTheUvScale) {
+  for (const float scale : {0.5f, 1.f, 2.f, 4.f, 8.f})
+    EXPECT_FLOAT_EQ(MipSampler::level({scale, 0}, {0, scale}), std::log2(scale)) << scale;
+  for (const float scale : {1.3f, 3.f, 5.5f})
+    EXPECT_NEAR(MipSampler::level({scale, 0}, {0, scale}), std::log2(scale), 0.01) << scale;
+  // The longer axis of the footprint decides (isotropic trilinear), rotated or not.
+  EXPECT_NEAR(MipSampler::level({1.f, 0}, {0, 4.f}), 2.f, 1e-6);
+  EXPECT_NEAR(MipSampler::level({2.f * 0.6f, 2.f * 0.8f}, {-0.8f, 0.6f}), 1.f, 1e-6);
+}
+
+TEST(MipLevel, MinifiedCheckerSamplesItsLevel) {
+  // A 1-texel checker at 2 and 4 texels per pixel: trilinear reads levels 1 and 2 (grey), where
+  // bilinear reads level 0 and aliases; at 1 texel per pixel both read level 0 alike.
+  cv::Mat3b checker(64, 64);
+  for (int y = 0; y < 64; ++y)
+    for (int x = 0; x < 64; ++x)
+      checker(y, x) = ((x + y) & 1) ? cv::Vec3b(220, 220, 220) : cv::Vec3b(20, 20, 20);
+  Texture texture;
+  ASSERT_TRUE(texture.fromBgr(checker));
+  ASSERT_GE(texture.bgryLevels().size(), 5u);
+  EXPECT_EQ(texture.bgryLevels()[1].size(), cv::Size(32, 32));
+  for (const float scale : {2.f, 4.f}) {
+    const UvMap map = identityMap({0, 0, 24, 24}, scale);
+    cv::Mat tri(24, 24, CV_8UC4), bil(24, 24, CV_8UC4);
+    MipSampler::sampleRows(texture.bgryLevels(), map.uv, 0, 24, TextureWrap::Repeat, true, tri);
+    MipSampler::sampleRows(texture.bgryLevels(), map.uv, 0, 24, TextureWrap::Repeat, false, bil);
+    double triMin, triMax;
+    cv::minMaxLoc(tri.reshape(1), &triMin, &triMax);
+    EXPECT_GE(triMin, 115) << scale;
+    EXPECT_LE(triMax, 125) << scale;
+    // Bilinear hits one colour of the checker at every even texel: aliased to black.
+    EXPECT_GT(std::abs(cv::mean(bil)[0] - 120.0), 80.0) << scale;
+  }
+  const UvMap unit = identityMap({0, 0, 24, 24}, 1.f);
+  cv::Mat tri(24, 24, CV_8UC4), bil(24, 24, CV_8UC4);
+  MipSampler::sampleRows(texture.bgryLevels(), unit.uv, 0, 24, TextureWrap::Repeat, true, tri);
+  MipSampler::sampleRows(texture.bgryLevels(), unit.uv, 0, 24, TextureWrap::Repeat, false, bil);
+  EXPECT_EQ(cv::norm(tri, bil, cv::NORM_INF), 0.0);
+}
