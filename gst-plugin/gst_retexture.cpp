@@ -60,6 +60,8 @@ const EngineConfig kDefaults;  // the engine's in-class defaults are the element
 #define DEFAULT_REGION_TOLERANCE (static_cast<guint>(kDefaults.regionTolerance))
 #define DEFAULT_KEY_FRAME (static_cast<guint64>(kDefaults.keyFrame))
 #define DEFAULT_SHADING_WEIGHT (kDefaults.shadingWeight)
+#define DEFAULT_SHADING (static_cast<gint>(kDefaults.shading))
+#define DEFAULT_TEXTURE_FILTER (static_cast<gint>(kDefaults.textureFilter))
 #define DEFAULT_K1 (kDefaults.k1)
 #define DEFAULT_K2 (kDefaults.k2)
 #define DEFAULT_MESH_SPACING (kDefaults.meshSpacing)
@@ -84,6 +86,8 @@ enum {
   PROP_REGION_TOLERANCE,
   PROP_KEY_FRAME,
   PROP_SHADING_WEIGHT,
+  PROP_SHADING,
+  PROP_TEXTURE_FILTER,
   PROP_K1,
   PROP_K2,
   PROP_MESH_SPACING,
@@ -129,6 +133,35 @@ GType gst_retexture_wrap_get_type(void) {
 }
 
 namespace {
+
+// The engine's own enum values are the GEnum values: nothing to translate.
+GType shadingGetType() {
+  static GType type = 0;
+  static const GEnumValue values[] = {
+      {static_cast<gint>(retexture::ShadingModel::Guo),
+       "Guo et al. eq. 10-12: a share of the image's luma replaces the texture's", "guo"},
+      {static_cast<gint>(retexture::ShadingModel::Ratio),
+       "The texture times the surface's shading (luma over albedo), plus highlights", "ratio"},
+      {0, nullptr, nullptr},
+  };
+  if (g_once_init_enter(&type))
+    g_once_init_leave(&type, g_enum_register_static("GstRetextureShading", values));
+  return type;
+}
+
+GType textureFilterGetType() {
+  static GType type = 0;
+  static const GEnumValue values[] = {
+      {static_cast<gint>(retexture::TextureFilter::Bilinear),
+       "Bilinear at full resolution (aliases where the texture is minified)", "bilinear"},
+      {static_cast<gint>(retexture::TextureFilter::Trilinear),
+       "Trilinear in a mip pyramid at the texture's footprint", "trilinear"},
+      {0, nullptr, nullptr},
+  };
+  if (g_once_init_enter(&type))
+    g_once_init_leave(&type, g_enum_register_static("GstRetextureTextureFilter", values));
+  return type;
+}
 
 GstRetextureWrap wrapToGst(retexture::TextureWrap wrap) {
   switch (wrap) {
@@ -303,6 +336,12 @@ static void gst_retexture_set_property(GObject* object, guint id, const GValue* 
     case PROP_SHADING_WEIGHT:
       c.shadingWeight = g_value_get_double(value);
       break;
+    case PROP_SHADING:
+      c.shading = static_cast<retexture::ShadingModel>(g_value_get_enum(value));
+      break;
+    case PROP_TEXTURE_FILTER:
+      c.textureFilter = static_cast<retexture::TextureFilter>(g_value_get_enum(value));
+      break;
     case PROP_K1:
       c.k1 = g_value_get_double(value);
       break;
@@ -383,6 +422,12 @@ static void gst_retexture_get_property(GObject* object, guint id, GValue* value,
       break;
     case PROP_SHADING_WEIGHT:
       g_value_set_double(value, c.shadingWeight);
+      break;
+    case PROP_SHADING:
+      g_value_set_enum(value, static_cast<gint>(c.shading));
+      break;
+    case PROP_TEXTURE_FILTER:
+      g_value_set_enum(value, static_cast<gint>(c.textureFilter));
       break;
     case PROP_K1:
       g_value_set_double(value, c.k1);
@@ -586,8 +631,19 @@ static void gst_retexture_class_init(GstRetextureClass* klass) {
                               DEFAULT_KEY_FRAME, flags));
   install(gobject_class, PROP_SHADING_WEIGHT,
           g_param_spec_double("shading-weight", "Shading weight",
-                              "1 shows the texture's own colours, 0 keeps the image's luma", 0.0,
-                              1.0, DEFAULT_SHADING_WEIGHT, flags));
+                              "1 shows the texture's own colours, 0 transfers the surface's "
+                              "shading fully",
+                              0.0, 1.0, DEFAULT_SHADING_WEIGHT, flags));
+  install(gobject_class, PROP_SHADING,
+          g_param_spec_enum("shading", "Shading",
+                            "How the surface's shading reaches the texture: ratio multiplies the "
+                            "texture by it (folds, fall-off, highlights), guo is eq. 10-12",
+                            shadingGetType(), DEFAULT_SHADING, flags));
+  install(gobject_class, PROP_TEXTURE_FILTER,
+          g_param_spec_enum("texture-filter", "Texture filter",
+                            "How a minified texture is sampled: trilinear (mip pyramid, no "
+                            "shimmer) or bilinear",
+                            textureFilterGetType(), DEFAULT_TEXTURE_FILTER, flags));
   install(gobject_class, PROP_K1,
           g_param_spec_double("k1", "k1",
                               "Image-gradient weight along a texture axis (Guo et al. eq. 2, 4)",
@@ -662,4 +718,6 @@ static void gst_retexture_class_init(GstRetextureClass* klass) {
   filter_class->transform_frame_ip = GST_DEBUG_FUNCPTR(gst_retexture_transform_frame_ip);
 
   gst_type_mark_as_plugin_api(GST_TYPE_RETEXTURE_WRAP, static_cast<GstPluginAPIFlags>(0));
+  gst_type_mark_as_plugin_api(shadingGetType(), static_cast<GstPluginAPIFlags>(0));
+  gst_type_mark_as_plugin_api(textureFilterGetType(), static_cast<GstPluginAPIFlags>(0));
 }
