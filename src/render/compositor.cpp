@@ -160,9 +160,16 @@ inline v_uint8x16 loadChannel(const uint8_t* p, int cn, int c) {
   return v[c];
 }
 
-// 16 RGB-family pixels at p (3 or 4 bytes each) from 16 BGRY texture samples.
-inline void blendRgb16(uint8_t* p, int bpp, bool rgbOrder, const uint8_t* t, const F16& a,
-                       float im) {
+// Ratio shading for 16 lanes: the gains and the shade's parameters (black is 0 for RGB).
+struct Ratio16 {
+  const float* gain;
+  float m, knee;
+};
+
+// 16 RGB-family pixels at p (3 or 4 bytes each) from 16 BGRY texture samples; eq. 12, or ratio
+// shading when `ratio` is set (as blendRgbRatioRow).
+inline void blendRgb16(uint8_t* p, int bpp, bool rgbOrder, const uint8_t* t, const F16& a, float im,
+                       const Ratio16* ratio = nullptr) {
   v_uint8x16 c0, c1, c2, c3 = cv::v_setzero_u8(), tb, tg, tr, ty;
   if (bpp == 3)
     cv::v_load_deinterleave(p, c0, c1, c2);
@@ -179,9 +186,17 @@ inline void blendRgb16(uint8_t* p, int bpp, bool rgbOrder, const uint8_t* t, con
                                                      G.v[j] * cv::v_setall_f32(0.587f) +
                                                      B.v[j] * cv::v_setall_f32(0.114f)));
     // Same as blendRgbPixel: target luma, then the largest chroma scale that stays in gamut.
-    const v_float32x4 y =
-        cv::v_min(full, cv::v_max(zero, TY.v[j] + (yi - TY.v[j]) * cv::v_setall_f32(im)));
-    const v_float32x4 db = TB.v[j] - TY.v[j], dg = TG.v[j] - TY.v[j], dr = TR.v[j] - TY.v[j];
+    v_float32x4 y, f = one;
+    if (ratio) {
+      const v_float32x4 g = cv::v_load(ratio->gain + 4 * j), mm = cv::v_setall_f32(ratio->m);
+      f = mm + (one - mm) * g;
+      const v_float32x4 h = cv::v_max(zero, yi - cv::v_setall_f32(ratio->knee));
+      y = cv::v_min(full, cv::v_max(zero, TY.v[j] * f + (one - mm) * h));
+    } else {
+      y = cv::v_min(full, cv::v_max(zero, TY.v[j] + (yi - TY.v[j]) * cv::v_setall_f32(im)));
+    }
+    const v_float32x4 db = (TB.v[j] - TY.v[j]) * f, dg = (TG.v[j] - TY.v[j]) * f,
+                      dr = (TR.v[j] - TY.v[j]) * f;
     auto bound = [&](const v_float32x4& d) {
       return cv::v_select(d > zero, full - y, y) / (cv::v_abs(d) + tiny);
     };
@@ -299,29 +314,46 @@ void blendLumaRatioRow(uint8_t* y, int step, const uint8_t* t, int tcn, int tc, 
   }
 }
 
-// RGB-family row: RGB_t times the factor plus the highlight, blended by coverage; the texture's
+// One RGB-family pixel: RGB_t times the factor plus the highlight, blended by a; the texture's
 // chroma is scaled into the gamut as in blendRgbPixel, so that the luma stays exact.
+inline void blendRgbRatioPixel(uint8_t* p, int offB, int offR, const uint8_t* t, float a,
+                               float gain, const RatioShade& rs) {
+  const int b = p[offB], g = p[1], r = p[offR];
+  const float yt = static_cast<float>(t[3]), f = rs.factor(gain);
+  const float y =
+      std::min(255.f, std::max(0.f, rs.luma(yt, static_cast<float>(rgbLuma(r, g, b)), gain)));
+  float scale = 1.f, delta[3];
+  for (int c = 0; c < 3; ++c) {
+    delta[c] = (static_cast<float>(t[c]) - yt) * f;
+    if (delta[c] > 0.f) scale = std::min(scale, (255.f - y) / delta[c]);
+    if (delta[c] < 0.f) scale = std::min(scale, y / -delta[c]);
+  }
+  p[offB] = blendScalar(b, clampByte(cvRound(y + scale * delta[0])), a);
+  p[1] = blendScalar(g, clampByte(cvRound(y + scale * delta[1])), a);
+  p[offR] = blendScalar(r, clampByte(cvRound(y + scale * delta[2])), a);
+}
+
+// RGB-family row of n pixels with ratio shading; t holds BGRY samples.
 void blendRgbRatioRow(uint8_t* p, int bpp, bool rgbOrder, const uint8_t* t, const uint8_t* cov,
                       const float* gain, int n, const RatioShade& rs) {
   const int offB = rgbOrder ? 2 : 0, offR = rgbOrder ? 0 : 2;
   const float k = 1.f / 255.f;
-  for (int x = 0; x < n; ++x, p += bpp, t += 4) {
-    if (!cov[x]) continue;
-    const int b = p[offB], g = p[1], r = p[offR];
-    const float yt = static_cast<float>(t[3]), f = rs.factor(gain[x]);
-    const float y =
-        std::min(255.f, std::max(0.f, rs.luma(yt, static_cast<float>(rgbLuma(r, g, b)), gain[x])));
-    float scale = 1.f, delta[3];
-    for (int c = 0; c < 3; ++c) {
-      delta[c] = (static_cast<float>(t[c]) - yt) * f;
-      if (delta[c] > 0.f) scale = std::min(scale, (255.f - y) / delta[c]);
-      if (delta[c] < 0.f) scale = std::min(scale, y / -delta[c]);
+  int x = 0;
+#if CV_SIMD128
+  for (; x + 16 <= n; x += 16) {
+    const int kind = coverageKind(cov + x);
+    if (kind == 0) continue;
+    if (kind == 2) {
+      for (int i = x; i < x + 16; ++i)
+        if (cov[i]) blendRgbRatioPixel(p + i * bpp, offB, offR, t + 4 * i, cov[i] * k, gain[i], rs);
+      continue;
     }
-    const float a = cov[x] * k;
-    p[offB] = blendScalar(b, clampByte(cvRound(y + scale * delta[0])), a);
-    p[1] = blendScalar(g, clampByte(cvRound(y + scale * delta[1])), a);
-    p[offR] = blendScalar(r, clampByte(cvRound(y + scale * delta[2])), a);
+    const Ratio16 r16{gain + x, rs.m, rs.field.knee()};
+    blendRgb16(p + x * bpp, bpp, rgbOrder, t + 4 * x, alpha16(cv::v_load(cov + x), k), 0.f, &r16);
   }
+#endif
+  for (; x < n; ++x)
+    if (cov[x]) blendRgbRatioPixel(p + x * bpp, offB, offR, t + 4 * x, cov[x] * k, gain[x], rs);
 }
 
 // Chroma row: C = Ci + alpha * (128 + f * (Ct - 128) - Ci), f from the gain at each block's

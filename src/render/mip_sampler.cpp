@@ -12,6 +12,8 @@ namespace retexture {
 
 namespace {
 
+constexpr float kLevelZeroMost = 1.41421356f;  // squared footprint: 2^(1/4) texels per pixel
+
 inline float noNan(float x) {
   return x == x ? x : 0.f;
 }
@@ -109,6 +111,22 @@ float footprints(const cv::Mat2f& uv, int r0, int r1, cv::Mat1f& rho2) {
   return most;
 }
 
+// The largest squared footprint on a sparse grid of rows [r0, r1) (every 4th row, 8th column):
+// uv maps are smooth, and a strip at 1:1 scale then costs no per-pixel pass.
+float sparseMost(const cv::Mat2f& uv, int r0, int r1) {
+  float most = 0.f;
+  for (int r = r0; r < r1; r += 4) {
+    const cv::Vec2f* a = uv[r];
+    const cv::Vec2f* b = r + 1 < r1 ? uv[r + 1] : r > r0 ? uv[r - 1] : uv[r];
+    for (int x = 0; x + 1 < uv.cols; x += 8) {
+      const cv::Vec2f dx = a[x + 1] - a[x], dy = b[x] - a[x];
+      const float q = std::max(dx.dot(dx), dy.dot(dy));
+      if (q == q) most = std::max(most, q);
+    }
+  }
+  return most;
+}
+
 // Folds uv rows [r0, r1), mapped onto pyramid level `lv`, and remaps that level into `dst`.
 void remapLevel(const std::vector<cv::Mat>& levels, int lv, const cv::Mat2f& uv, int r0, int r1,
                 TextureWrap wrap, cv::Mat2f& fold, cv::Mat& dst) {
@@ -147,8 +165,11 @@ void MipSampler::sampleRows(const std::vector<cv::Mat>& levels, const cv::Mat2f&
   cv::Mat2f fold;
   cv::Mat dst = sampled.rowRange(r0, r1);
   cv::Mat1f rho2;
-  const float most = trilinear && levels.size() > 1 ? footprints(uv, r0, r1, rho2) : 0.f;
-  if (!(most > 1.f)) {  // magnified (or unfiltered) everywhere: bilinear on level 0
+  float most = trilinear && levels.size() > 1 ? sparseMost(uv, r0, r1) : 0.f;
+  if (most > 0.9f * kLevelZeroMost) most = footprints(uv, r0, r1, rho2);
+  // Bilinear on level 0 where the strip is magnified, or minified by at most 2^(1/4) (aliasing
+  // is negligible there, and the Poisson map's ~1:1 scale would otherwise pay for two levels).
+  if (!(most > kLevelZeroMost)) {
     remapLevel(levels, 0, uv, r0, r1, wrap, fold, dst);
     return;
   }

@@ -24,6 +24,7 @@ class ShadeField {
   float albedo() const { return albedo_; }         // black-relative luma of the albedo
   // Black-relative luma y above the diffuse fit's knee, 0 below it.
   float highlight(float y) const { return y > knee_ ? y - knee_ : 0.f; }
+  float knee() const { return knee_; }  // black-relative
 
  private:
   cv::Mat1b halfLuma_, halfCoverage_;

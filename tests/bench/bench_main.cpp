@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
@@ -18,6 +19,7 @@
 #include "engine_method.hpp"
 #include "flow_method.hpp"
 #include "keep_freed_memory.hpp"
+#include "look_meter.hpp"
 #include "loop_check.hpp"
 #include "metrics/clip_runner.hpp"
 #include "metrics/perfect_tracker.hpp"
@@ -34,6 +36,9 @@ struct Options {
   bool quick = false;
   bool speed = true;  // 1280x720 and 1920x1080 rows
   bool loop = true;   // palindrome loop closure for the engine at 640x480
+  bool look = true;   // shading, outline, shimmer and render cost (issue 20)
+  bool lookOnly = false;
+  bool costOnly = false;  // only the look's cost rows
   int frames = 90;
   int speedFrames = 30;
   uint64_t seed = 1;
@@ -47,9 +52,14 @@ void usage() {
   std::printf(
       "usage: retexture-bench [--quick] [--out DIR] [--frames N] [--scenes a,b] [--seed S]\n"
       "                       [--no-speed] [--speed-frames N] [--no-loop] [--scene-speed X]\n"
+      "                       [--no-look | --look-only]\n"
       "       retexture-bench --palindrome DIR --mask MASK.png [--texture TEX.png] [--frames N]\n"
       "--quick: panel, cloth-plain and cylinder at 640x480, 60 frames, no speed rows or loop.\n"
       "--scene-speed: scene time per frame (default 1; 0 = a still subject, e.g. for cut reuse).\n"
+      "--look-cost-only: only the look table's cost rows.\n"
+      "--look-only: only the look table (look.md): shading error against the true shade,\n"
+      "  outline coverage error, shimmer on a still 60-degree panel, and the render stage's cost\n"
+      "  at 1280x720 before (guo, bilinear) and after (ratio, trilinear), in the same run.\n"
       "--palindrome: plays DIR's frame_%%04d.png (or its sorted PNGs) 0..N-1..0 and reports how\n"
       "  far frame 0's texture moved by the end (loop closure, no ground truth needed).\n");
 }
@@ -64,6 +74,12 @@ bool parse(int argc, char** argv, Options& o) {
       o.speed = false;
     } else if (a == "--no-loop") {
       o.loop = false;
+    } else if (a == "--no-look") {
+      o.look = false;
+    } else if (a == "--look-only") {
+      o.lookOnly = true;
+    } else if (a == "--look-cost-only") {
+      o.lookOnly = o.costOnly = true;
     } else if (a == "--out" && more) {
       o.out = argv[++i];
     } else if (a == "--frames" && more) {
@@ -124,6 +140,72 @@ void addReuseMethods(metrics::ClipRunner& runner) {
   runner.add(cutRebuild());
 }
 
+using LookRow = std::function<void(const std::string&, const std::string&, double)>;
+
+// Shading error, outline coverage error and shimmer against the rendered truth at 640x480.
+void lookAccuracy(const Options& o, const LookRow& row) {
+  const int frames = std::min(o.frames, 30);
+  for (synth::SceneKind kind : {synth::SceneKind::Panel, synth::SceneKind::ClothFabric,
+                                synth::SceneKind::ClothPlain, synth::SceneKind::Cylinder}) {
+    synth::SceneConfig c;
+    c.kind = kind, c.frames = frames, c.seed = o.seed;
+    std::vector<synth::ClipFrame> clip;
+    LookMeter::render(c, clip);
+    const std::string name = synth::sceneName(kind);
+    for (ShadingModel m : {ShadingModel::Ratio, ShadingModel::Guo})
+      row(name, std::string("shading error, ") + toString(m) + " (median rel.)",
+          LookMeter::shading(clip, m).medianError);
+    for (bool vis : {true, false}) {
+      const OutlineResult r = LookMeter::outline(clip, vis);
+      const std::string v = vis ? "visibility on" : "visibility off";
+      row(name, "outline MAE key, " + v, r.keyMae);
+      row(name, "outline MAE tracked, " + v, r.trackedMae);
+      row(name, "outline MAE tracked, thresholded, " + v, r.trackedBinaryMae);
+    }
+  }
+  synth::SceneConfig still;
+  still.kind = synth::SceneKind::Panel, still.frames = frames, still.speed = 0.0;
+  still.panelTilt = 60.0, still.seed = o.seed;
+  std::vector<synth::ClipFrame> clip;
+  LookMeter::render(still, clip);
+  const ShimmerResult tri = LookMeter::shimmer(clip, TextureFilter::Trilinear, 2.0);
+  const ShimmerResult bil = LookMeter::shimmer(clip, TextureFilter::Bilinear, 2.0);
+  row("panel-still-60", "temporal std of luma, input", tri.inputStd);
+  row("panel-still-60", "temporal std of luma, trilinear", tri.outputStd);
+  row("panel-still-60", "temporal std of luma, bilinear", bil.outputStd);
+}
+
+// The render stage (warp + composite) at 1280x720, before and after, in the same run.
+void lookCost(const Options& o, const LookRow& row) {
+  for (synth::SceneKind kind :
+       {synth::SceneKind::Panel, synth::SceneKind::ClothFabric, synth::SceneKind::Cylinder}) {
+    synth::SceneConfig c;
+    c.kind = kind, c.width = 1280, c.height = 720, c.frames = o.speedFrames, c.supersample = 1;
+    c.seed = o.seed;
+    std::vector<synth::ClipFrame> frames720;
+    LookMeter::render(c, frames720);
+    const CostResult r = LookMeter::cost(frames720);
+    const std::string name = std::string(synth::sceneName(kind)) + "-720p";
+    row(name, "warp+comp ms, before (guo, bilinear)", r.beforeMs);
+    row(name, "warp+comp ms, after (ratio, trilinear)", r.afterMs);
+  }
+}
+
+// The look table: one line per scene and measurement, printed and written to DIR/look.md.
+int runLook(const Options& o) {
+  std::ostringstream md;
+  md << "| scene | measurement | value |\n| --- | --- | ---: |\n";
+  const LookRow row = [&](const std::string& scene, const std::string& what, double v) {
+    std::printf("%-18s %-44s %8.4f\n", scene.c_str(), what.c_str(), v);
+    md << "| " << scene << " | " << what << " | " << cv::format("%.4f", v) << " |\n";
+  };
+  if (!o.costOnly) lookAccuracy(o, row);
+  lookCost(o, row);
+  std::ofstream(o.out + "/look.md") << md.str();
+  std::printf("wrote %s/look.md\n", o.out.c_str());
+  return 0;
+}
+
 int runPalindrome(const Options& o) {
   std::vector<std::string> files;
   for (int i = 0;; ++i) {
@@ -177,6 +259,11 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (!o.palindrome.empty()) return runPalindrome(o);
+  if (o.lookOnly) {
+    std::error_code made;
+    fs::create_directories(o.out, made);
+    return runLook(o);
+  }
   if (o.quick) {
     o.scenes = {synth::SceneKind::Panel, synth::SceneKind::ClothPlain, synth::SceneKind::Cylinder};
     o.frames = std::min(o.frames, 60);
@@ -273,6 +360,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::printf("wrote %s/bench.csv, frames.csv, table.md and drift*.png\n", o.out.c_str());
+  if (o.look && !o.quick) runLook(o);
   int failures = 0;
   for (const BenchRow& r : rows) failures += !r.result.error.empty();
   return failures ? 1 : 0;

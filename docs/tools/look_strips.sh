@@ -1,0 +1,33 @@
+#!/bin/sh
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Before/after strips of the look (issue 20) into docs/: a rendered cloth clip and two real clips
+# from Debian's opencv-doc (apt-get install opencv-doc; decoded with gst-launch-1.0).
+# Usage: docs/tools/look_strips.sh [BUILD_DIR]   (after cmake --build BUILD_DIR)
+set -eu
+root=$(cd "$(dirname "$0")/../.." && pwd)
+build=${1:-$root/build}
+data=/usr/share/doc/opencv-doc/examples/data
+strip=$build/samples/retexture-look-strip
+synth=$build/tests/synth/retexture-synth
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+
+# First N frames of a video as frame_%04d.png.
+decode() {
+  mkdir -p "$tmp/$2"
+  gst-launch-1.0 -q filesrc location="$1" ! decodebin ! videoconvert ! video/x-raw,format=RGB \
+    ! identity eos-after="$3" ! pngenc ! multifilesink location="$tmp/$2/frame_%04d.png" >/dev/null
+}
+
+# Rendered: the folded plain cloth (albedo x shade), its true key mask as the region.
+"$synth" --scene cloth-plain --out "$tmp/cloth" --frames 41 >/dev/null
+"$strip" --input "$tmp/cloth" --mask "$tmp/cloth/mask_0000.png" --tartan --frames 0,20,40 \
+  --panel-width 240 --out "$root/docs/look_cloth.png"
+
+# Real: a walking man's dark jacket (vtest.avi), and a sweater (Megamind.avi, from frame 120).
+decode "$data/vtest.avi" vtest 40
+"$strip" --input "$tmp/vtest" --crop 380,120,260,180 --rect 115,45,40,72 --tartan \
+  --texture-scale 0.5 --frames 0,8,16 --panel-width 260 --out "$root/docs/look_vtest.png"
+decode "$data/Megamind.avi" megamind 160
+"$strip" --input "$tmp/megamind" --first 120 --crop 300,180,420,348 --rect 125,140,150,200 \
+  --tartan --frames 0,12,24 --panel-width 240 --out "$root/docs/look_megamind.png"
