@@ -17,6 +17,7 @@ const char* kUsage =
     "Replaces the texture of the masked region of INPUT, keeping its shading (Guo et al. 2005).\n"
     "INPUT, OUTPUT, T and M are PNG or JPEG files; M is 8-bit, non-zero marks the region.\n"
     "  --shading-weight W   0..1, texture luma weight m_t (default 0.6; 1 = texture colours)\n"
+    "  --shading S          ratio (default: texture times the shading) or guo (eq. 10-12)\n"
     "  --k1 A, --k2 B       Poisson distortion gains (default 0.6, 0.3)\n"
     "  --mesh-spacing S     4..128 px between mesh nodes (default 16)\n"
     "  --texture-scale F    texture px per image px (default 1)\n"
@@ -91,6 +92,10 @@ int main(int argc, char** argv) {
       config.regionMaskPath = value;
     } else if (arg == "--debug-mesh") {
       debugMesh = value;
+    } else if (arg == "--shading") {
+      if (value != "guo" && value != "ratio") return fail("--shading: guo or ratio");
+      config.shading =
+          value == "guo" ? retexture::ShadingModel::Guo : retexture::ShadingModel::Ratio;
     } else if (arg == "--mesh-spacing") {
       if (!parseInt(value, n)) return fail("--mesh-spacing: '" + value + "' is not a whole number");
       config.meshSpacing = n;

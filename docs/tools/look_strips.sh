@@ -22,12 +22,12 @@ decode() {
 # Rendered: the folded plain cloth (albedo x shade), its true key mask as the region.
 "$synth" --scene cloth-plain --out "$tmp/cloth" --frames 41 >/dev/null
 "$strip" --input "$tmp/cloth" --mask "$tmp/cloth/mask_0000.png" --tartan --frames 0,20,40 \
-  --panel-width 240 --out "$root/docs/look_cloth.png"
+  --panel-width 200 --out "$root/docs/look_cloth.png"
 
 # Real: a walking man's dark jacket (vtest.avi), and a sweater (Megamind.avi, from frame 120).
 decode "$data/vtest.avi" vtest 40
 "$strip" --input "$tmp/vtest" --crop 380,120,260,180 --rect 115,45,40,72 --tartan \
-  --texture-scale 0.5 --frames 0,8,16 --panel-width 260 --out "$root/docs/look_vtest.png"
+  --texture-scale 0.5 --frames 0,8,16 --panel-width 220 --out "$root/docs/look_vtest.png"
 decode "$data/Megamind.avi" megamind 160
 "$strip" --input "$tmp/megamind" --first 120 --crop 300,180,420,348 --rect 125,140,150,200 \
-  --tartan --frames 0,12,24 --panel-width 240 --out "$root/docs/look_megamind.png"
+  --tartan --frames 0,12,24 --panel-width 200 --out "$root/docs/look_megamind.png"

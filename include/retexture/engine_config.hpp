@@ -75,9 +75,12 @@ struct EngineConfig {
 
   // Compositing: m_t; 1 shows the texture's own colours, 0 transfers the surface's shading fully.
   double shadingWeight = 0.6;
-  // Ratio measured better (issue 20, ground-truth shade of the rendered clips at weight 0: median
-  // relative error of output / texture luma SEE_BENCH for ratio against SEE_BENCH for eq. 12).
+  // Ratio measured better (issue 20: output / texture luma at weight 0 against the rendered
+  // clips' true shade, median relative error over 30 frames 1.3-4.6 % for ratio, 14-15 % for
+  // eq. 12, on panel, cloth-fabric, cloth-plain and cylinder).
   ShadingModel shading = ShadingModel::Ratio;
+  // Trilinear: a still 60-degree panel with a 1-texel checker at texture-scale 2 shimmers with a
+  // temporal luma std of 20.5 levels bilinear, 0.13 trilinear (input noise: 0.75).
   TextureFilter textureFilter = TextureFilter::Trilinear;
 
   // Tracking (pyramidal Lucas-Kanade).

@@ -91,21 +91,26 @@ inline int rgbLuma(int r, int g, int b) {  // BT.601, full range
 // One RGB-family pixel: RGB_t + (1 - m) * (Yi - Yt), blended by a. Where that leaves the RGB
 // gamut, the texture's chroma is scaled down instead of clipping the channels, so that the luma
 // (and hence the shading) stays exact: the result is Y' + s * (RGB_t - Yt) with s <= 1.
-inline void blendRgbPixel(uint8_t* p, int offB, int offR, const uint8_t* t, float a, float im) {
-  const int b = p[offB], g = p[1], r = p[offR];
+// Shared by both shading models: target luma y (0-255) and the texture's chroma times f.
+inline void blendRgbTarget(uint8_t* p, int offB, int offR, const uint8_t* t, float a, float y,
+                           float f) {
   const float yt = static_cast<float>(t[3]);
-  const float y =
-      std::min(255.f, std::max(0.f, yt + static_cast<float>(rgbLuma(r, g, b) - t[3]) * im));
   float scale = 1.f;
   float delta[3];
   for (int c = 0; c < 3; ++c) {
-    delta[c] = static_cast<float>(t[c]) - yt;
+    delta[c] = (static_cast<float>(t[c]) - yt) * f;
     if (delta[c] > 0.f) scale = std::min(scale, (255.f - y) / delta[c]);
     if (delta[c] < 0.f) scale = std::min(scale, y / -delta[c]);
   }
-  p[offB] = blendScalar(b, clampByte(cvRound(y + scale * delta[0])), a);
-  p[1] = blendScalar(g, clampByte(cvRound(y + scale * delta[1])), a);
-  p[offR] = blendScalar(r, clampByte(cvRound(y + scale * delta[2])), a);
+  p[offB] = blendScalar(p[offB], clampByte(cvRound(y + scale * delta[0])), a);
+  p[1] = blendScalar(p[1], clampByte(cvRound(y + scale * delta[1])), a);
+  p[offR] = blendScalar(p[offR], clampByte(cvRound(y + scale * delta[2])), a);
+}
+
+inline void blendRgbPixel(uint8_t* p, int offB, int offR, const uint8_t* t, float a, float im) {
+  const float yi = static_cast<float>(rgbLuma(p[offR], p[1], p[offB]));
+  const float yt = static_cast<float>(t[3]);
+  blendRgbTarget(p, offB, offR, t, a, std::min(255.f, std::max(0.f, yt + (yi - yt) * im)), 1.f);
 }
 
 #if CV_SIMD128
@@ -318,19 +323,9 @@ void blendLumaRatioRow(uint8_t* y, int step, const uint8_t* t, int tcn, int tc, 
 // chroma is scaled into the gamut as in blendRgbPixel, so that the luma stays exact.
 inline void blendRgbRatioPixel(uint8_t* p, int offB, int offR, const uint8_t* t, float a,
                                float gain, const RatioShade& rs) {
-  const int b = p[offB], g = p[1], r = p[offR];
-  const float yt = static_cast<float>(t[3]), f = rs.factor(gain);
-  const float y =
-      std::min(255.f, std::max(0.f, rs.luma(yt, static_cast<float>(rgbLuma(r, g, b)), gain)));
-  float scale = 1.f, delta[3];
-  for (int c = 0; c < 3; ++c) {
-    delta[c] = (static_cast<float>(t[c]) - yt) * f;
-    if (delta[c] > 0.f) scale = std::min(scale, (255.f - y) / delta[c]);
-    if (delta[c] < 0.f) scale = std::min(scale, y / -delta[c]);
-  }
-  p[offB] = blendScalar(b, clampByte(cvRound(y + scale * delta[0])), a);
-  p[1] = blendScalar(g, clampByte(cvRound(y + scale * delta[1])), a);
-  p[offR] = blendScalar(r, clampByte(cvRound(y + scale * delta[2])), a);
+  const float yi = static_cast<float>(rgbLuma(p[offR], p[1], p[offB]));
+  const float y = std::min(255.f, std::max(0.f, rs.luma(static_cast<float>(t[3]), yi, gain)));
+  blendRgbTarget(p, offB, offR, t, a, y, rs.factor(gain));
 }
 
 // RGB-family row of n pixels with ratio shading; t holds BGRY samples.

@@ -96,9 +96,11 @@ TEST_F(CliTest, RetexturesInsideAndKeepsOutsideBitForBit) {
   EXPECT_GT(checkedOut, 200000);
 }
 
+// Eq. 12 at m_t = 0 (shading=guo): Y = Yi.
 TEST_F(CliTest, ShadingWeightZeroKeepsLuma) {
-  const CliRun r = run("--texture " + path("tex.png") + " --mask " + path("mask.png") +
-                       " --shading-weight 0 " + path("in.png") + " " + path("out.png"));
+  const CliRun r =
+      run("--texture " + path("tex.png") + " --mask " + path("mask.png") +
+          " --shading guo --shading-weight 0 " + path("in.png") + " " + path("out.png"));
   ASSERT_EQ(r.status, 0) << r.err;
   cv::Mat1b yin, yout;
   cv::cvtColor(cv::imread(path("in.png")), yin, cv::COLOR_BGR2GRAY);
