@@ -472,7 +472,7 @@ void chromaStrip(const Pass& p, cv::Mat2f& chromaUv, cv::Mat1b& chromaCoverage,
                chromaCoverage[c]);
   }
   cv::Mat sampled = chromaSampled;
-  MipSampler::sampleRows(*p.levels, chromaUv, c0, c1, p.options.wrap,
+  MipSampler::sampleRows(*p.levels, chromaUv, chromaCoverage, c0, c1, p.options.wrap,
                          p.options.filter == TextureFilter::Trilinear, sampled);
   for (int c = c0; c < c1; ++c) {
     uint8_t* cb = cl.cb + static_cast<size_t>(p.cy0 + c) * cl.stride + p.cx0 * cl.step;
@@ -551,7 +551,8 @@ void Compositor::composite(const UvMap& map, Texture& texture, const CompositeOp
     forStrips(ch, kStripRows / p.cl.sy, roi.area(), [&](int c0, int c1) {
       const int r0 = std::max((p.cy0 + c0) * p.cl.sy - roi.y, 0);
       const int r1 = std::min((p.cy0 + c1) * p.cl.sy - roi.y, roi.height);
-      MipSampler::sampleRows(*p.levels, p.uv, r0, r1, options.wrap, trilinear, sampled_);
+      MipSampler::sampleRows(*p.levels, p.uv, p.coverage, r0, r1, options.wrap, trilinear,
+                             sampled_);
       lumaStrip(p, sampled_, r0, r1);
       if (p.yuv) chromaStrip(p, chromaUv_, chromaCoverage_, chromaSampled_, c0, c1);
     });

@@ -92,14 +92,19 @@ inline float fastLog2(float x) {
 
 // Squared footprint per pixel of rows [r0, r1): max(|duv/dx|^2, |duv/dy|^2), forward
 // differences (backward at the last column / row of the range). Returns the largest.
-float footprints(const cv::Mat2f& uv, int r0, int r1, cv::Mat1f& rho2) {
+float footprints(const cv::Mat2f& uv, const cv::Mat1b& coverage, int r0, int r1, cv::Mat1f& rho2) {
   rho2.create(r1 - r0, uv.cols);
   float most = 0.f;
   for (int r = r0; r < r1; ++r) {
     const cv::Vec2f* a = uv[r];
     const cv::Vec2f* b = r + 1 < r1 ? uv[r + 1] : r > r0 ? uv[r - 1] : uv[r];
     float* out = rho2[r - r0];
+    const uint8_t* c = coverage[r];
     for (int x = 0; x < uv.cols; ++x) {
+      if (!c[x]) {  // never drawn: the extrapolated margin must not pull in more levels
+        out[x] = 0.f;
+        continue;
+      }
       const int xn = x + 1 < uv.cols ? x + 1 : std::max(x - 1, 0);
       const float dxu = a[xn][0] - a[x][0], dxv = a[xn][1] - a[x][1];
       const float dyu = b[x][0] - a[x][0], dyv = b[x][1] - a[x][1];
@@ -113,12 +118,14 @@ float footprints(const cv::Mat2f& uv, int r0, int r1, cv::Mat1f& rho2) {
 
 // The largest squared footprint on a sparse grid of rows [r0, r1) (every 4th row, 8th column):
 // uv maps are smooth, and a strip at 1:1 scale then costs no per-pixel pass.
-float sparseMost(const cv::Mat2f& uv, int r0, int r1) {
+float sparseMost(const cv::Mat2f& uv, const cv::Mat1b& coverage, int r0, int r1) {
   float most = 0.f;
   for (int r = r0; r < r1; r += 4) {
     const cv::Vec2f* a = uv[r];
     const cv::Vec2f* b = r + 1 < r1 ? uv[r + 1] : r > r0 ? uv[r - 1] : uv[r];
+    const uint8_t* c = coverage[r];
     for (int x = 0; x + 1 < uv.cols; x += 8) {
+      if (!c[x]) continue;
       const cv::Vec2f dx = a[x + 1] - a[x], dy = b[x] - a[x];
       const float q = std::max(dx.dot(dx), dy.dot(dy));
       if (q == q) most = std::max(most, q);
@@ -159,14 +166,16 @@ float MipSampler::level(cv::Vec2f ddx, cv::Vec2f ddy) {
   return q > 0.f ? 0.5f * fastLog2(q) : -100.f;
 }
 
-void MipSampler::sampleRows(const std::vector<cv::Mat>& levels, const cv::Mat2f& uv, int r0, int r1,
-                            TextureWrap wrap, bool trilinear, cv::Mat& sampled) {
+void MipSampler::sampleRows(const std::vector<cv::Mat>& levels, const cv::Mat2f& uv,
+                            const cv::Mat1b& coverage, int r0, int r1, TextureWrap wrap,
+                            bool trilinear, cv::Mat& sampled) {
   if (levels.empty() || r0 >= r1) return;
   cv::Mat2f fold;
   cv::Mat dst = sampled.rowRange(r0, r1);
   cv::Mat1f rho2;
-  float most = trilinear && levels.size() > 1 ? sparseMost(uv, r0, r1) : 0.f;
-  if (most > 0.9f * kLevelZeroMost) most = footprints(uv, r0, r1, rho2);
+  const bool filtered = trilinear && levels.size() > 1 && coverage.size() == uv.size();
+  float most = filtered ? sparseMost(uv, coverage, r0, r1) : 0.f;
+  if (most > 0.9f * kLevelZeroMost) most = footprints(uv, coverage, r0, r1, rho2);
   // Bilinear on level 0 where the strip is magnified, or minified by at most 2^(1/4) (aliasing
   // is negligible there, and the Poisson map's ~1:1 scale would otherwise pay for two levels).
   if (!(most > kLevelZeroMost)) {

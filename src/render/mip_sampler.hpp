@@ -19,12 +19,15 @@ class MipSampler {
 
   // Samples `levels` (a Texture pyramid; 8-bit, 3 or 4 channels) at rows [r0, r1) of `uv`
   // (level-0 texel coordinates) into the same rows of `sampled` (levels[0]'s type, uv's size).
+  // `coverage` (uv's size) marks the pixels that will be drawn; the others sample level 0 and do
+  // not count towards the levels a strip needs.
   // Bilinear at level 0 where `trilinear` is false or no footprint of the rows exceeds 2^(1/4)
   // texels per pixel (the result is then exactly today's bilinear sampling); otherwise bilinear
   // in levels floor(L) and floor(L) + 1, blended by L's fraction. Derivatives are taken within
   // the rows [r0, r1).
-  static void sampleRows(const std::vector<cv::Mat>& levels, const cv::Mat2f& uv, int r0, int r1,
-                         TextureWrap wrap, bool trilinear, cv::Mat& sampled);
+  static void sampleRows(const std::vector<cv::Mat>& levels, const cv::Mat2f& uv,
+                         const cv::Mat1b& coverage, int r0, int r1, TextureWrap wrap,
+                         bool trilinear, cv::Mat& sampled);
 };
 
 }  // namespace retexture

@@ -216,8 +216,10 @@ TEST(MipLevel, MinifiedCheckerSamplesItsLevel) {
   for (const float scale : {2.f, 4.f}) {
     const UvMap map = identityMap({0, 0, 24, 24}, scale);
     cv::Mat tri(24, 24, CV_8UC4), bil(24, 24, CV_8UC4);
-    MipSampler::sampleRows(texture.bgryLevels(), map.uv, 0, 24, TextureWrap::Repeat, true, tri);
-    MipSampler::sampleRows(texture.bgryLevels(), map.uv, 0, 24, TextureWrap::Repeat, false, bil);
+    MipSampler::sampleRows(texture.bgryLevels(), map.uv, map.coverage, 0, 24, TextureWrap::Repeat,
+                           true, tri);
+    MipSampler::sampleRows(texture.bgryLevels(), map.uv, map.coverage, 0, 24, TextureWrap::Repeat,
+                           false, bil);
     double triMin, triMax;
     cv::minMaxLoc(tri.reshape(1), &triMin, &triMax);
     EXPECT_GE(triMin, 115) << scale;
@@ -227,7 +229,9 @@ TEST(MipLevel, MinifiedCheckerSamplesItsLevel) {
   }
   const UvMap unit = identityMap({0, 0, 24, 24}, 1.f);
   cv::Mat tri(24, 24, CV_8UC4), bil(24, 24, CV_8UC4);
-  MipSampler::sampleRows(texture.bgryLevels(), unit.uv, 0, 24, TextureWrap::Repeat, true, tri);
-  MipSampler::sampleRows(texture.bgryLevels(), unit.uv, 0, 24, TextureWrap::Repeat, false, bil);
+  MipSampler::sampleRows(texture.bgryLevels(), unit.uv, unit.coverage, 0, 24, TextureWrap::Repeat,
+                         true, tri);
+  MipSampler::sampleRows(texture.bgryLevels(), unit.uv, unit.coverage, 0, 24, TextureWrap::Repeat,
+                         false, bil);
   EXPECT_EQ(cv::norm(tri, bil, cv::NORM_INF), 0.0);
 }
