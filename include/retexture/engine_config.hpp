@@ -25,6 +25,18 @@ enum class TrackerKind {
   Dense,  // every region pixel registered to the key frame through the mesh (DenseRegistrar)
 };
 
+// How the surface's shading reaches the texture (see Compositor).
+enum class ShadingModel {
+  Guo,    // Guo et al. eq. 10-12: a share of the image's luma replaces the texture's
+  Ratio,  // the texture times the shade (image luma / albedo estimate), plus highlights
+};
+
+// How the texture is sampled where the surface shows it smaller than 1 texel per pixel.
+enum class TextureFilter {
+  Bilinear,   // level 0 only: aliases (shimmers) under minification
+  Trilinear,  // mip pyramid, levels picked by the UV map's derivatives
+};
+
 struct RectI {
   int x = 0, y = 0, width = 0, height = 0;
   bool empty() const { return width <= 0 || height <= 0; }
@@ -67,8 +79,15 @@ struct EngineConfig {
   double textureOffsetY = 0.0;
   TextureWrap textureWrap = TextureWrap::Repeat;
 
-  // Compositing (eq. 10-12): m_t; 1 shows the texture's own colours, 0 keeps the image's luma.
+  // Compositing: m_t; 1 shows the texture's own colours, 0 transfers the surface's shading fully.
   double shadingWeight = 0.6;
+  // Ratio measured better (issue 20: output / texture luma at weight 0 against the rendered
+  // clips' true shade, median relative error over 30 frames 1.3-4.6 % for ratio, 14-15 % for
+  // eq. 12, on panel, cloth-fabric, cloth-plain and cylinder).
+  ShadingModel shading = ShadingModel::Ratio;
+  // Trilinear: a still 60-degree panel with a 1-texel checker at texture-scale 2 shimmers with a
+  // temporal luma std of 20.5 levels bilinear, 0.13 trilinear (input noise: 0.75).
+  TextureFilter textureFilter = TextureFilter::Trilinear;
 
   TrackerKind tracker = TrackerKind::Lk;
 
@@ -118,5 +137,7 @@ struct EngineConfig {
 const char* toString(RegionSource source);
 const char* toString(TextureWrap wrap);
 const char* toString(TrackerKind tracker);
+const char* toString(ShadingModel shading);
+const char* toString(TextureFilter filter);
 
 }  // namespace retexture

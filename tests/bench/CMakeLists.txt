@@ -5,7 +5,8 @@ add_library(retexture_bench_support STATIC engine_method.cpp flow_method.cpp loo
                                            result_table.cpp drift_plot.cpp
                                            contact_sheet.cpp real_clip_list.cpp mask_score.cpp
                                            engine_options.cpp stage_timing.cpp real_result.cpp
-                                           real_table.cpp real_bench.cpp)
+                                           real_table.cpp real_bench.cpp
+                                           look_meter.cpp)
 target_include_directories(retexture_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(retexture_bench_support PUBLIC retexture_metrics retexture ${OpenCV_LIBS})
 
@@ -54,3 +55,8 @@ target_include_directories(retexture-soak-bench PRIVATE ${PROJECT_SOURCE_DIR}/te
 target_include_directories(retexture-soak-bench SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(retexture-soak-bench PRIVATE PkgConfig::GSTCHECK PkgConfig::GST
   ${OpenCV_LIBS})
+
+# Shading, outline and shimmer against the rendered truth (issue 20): label "gate".
+add_executable(test_look_gate test_look_gate.cpp)
+target_link_libraries(test_look_gate PRIVATE retexture_bench_support GTest::gtest_main)
+gtest_discover_tests(test_look_gate DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gate TIMEOUT 300)

@@ -18,6 +18,7 @@ struct ClipFrame {
   cv::Mat1f highlight;      // specular sheen at the pixel centre (0-1, added to albedo * shade)
   cv::Vec3f gain{1, 1, 1};  // exposure and white balance per channel (B, G, R) of this frame
   // image = gain * 255 * (albedo(gt) * shade + highlight) + noise, before any compression.
+  cv::Mat1f coverage;  // fraction of the pixel's sub-samples showing the region (0-1)
 };
 
 }  // namespace retexture::synth

@@ -92,11 +92,13 @@ void SceneRenderer::renderInstant(double time, cv::Mat3f& accum, float weight, C
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
       cv::Vec3f sum(0, 0, 0);
+      int inRegion = 0;
       for (int j = 0; j < ss; ++j) {
         const int yy = y * ss + j;
         for (int i = 0; i < ss; ++i) {
           const int xx = x * ss + i;
           const uint8_t m = mat(yy, xx);
+          inRegion += m == 0;
           if (m == MeshRasterizer::kNone)
             sum += assets_.background(y, x);
           else if (m == 0 && sheen)
@@ -119,6 +121,7 @@ void SceneRenderer::renderInstant(double time, cv::Mat3f& accum, float weight, C
         const uint8_t front = mat(cy, cx);
         truth->occluder(y, x) =
             front != 0 && front != MeshRasterizer::kNone && behind(cy, cx) ? 255 : 0;
+        truth->coverage(y, x) = static_cast<float>(inRegion) / static_cast<float>(ss * ss);
       }
     }
   }
@@ -163,6 +166,7 @@ ClipFrame SceneRenderer::renderUncompressed(int index) {
   f.shade.create(h, w);
   f.highlight.create(h, w);
   f.occluder.create(h, w);
+  f.coverage.create(h, w);
   cv::Mat3f accum = cv::Mat3f::zeros(h, w);
   int samples = config_.effectiveBlurSamples();
   if (samples % 2 == 0) ++samples;  // the centre instant carries the ground truth
