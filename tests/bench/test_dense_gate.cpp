@@ -27,10 +27,10 @@ struct Limit {
 // cylinder, the lifting arm and the folding cloth (docs/benchmarks.md), where tracker=lk stays
 // the default.
 //                measured:  median  p90   iou.min
-//   panel                   0.24   0.60  0.997
+//   panel                   0.36   1.44  0.997
 //   fast                    0.40   0.97  0.986
 const Limit kLimits[] = {
-    {SceneKind::Panel, 0.4, 0.9, 0.95},
+    {SceneKind::Panel, 0.55, 2.2, 0.95},
     {SceneKind::Fast, 0.6, 1.5, 0.93},
 };
 

@@ -75,7 +75,8 @@ TEST_F(ConventionTest, ControllerFadesShadingWeight) {
   const cv::Rect r = square_.rect(0);
   const std::string rect = std::to_string(r.x - 10) + "," + std::to_string(r.y - 10) + "," +
                            std::to_string(r.width + 20) + "," + std::to_string(r.height + 20);
-  GstElement* e = makeElement({{"texture", texture_}, {"region-rect", rect}});
+  // Eq. 12 (shading=guo) keeps the image's luma at weight 0, which is what the fade ends on.
+  GstElement* e = makeElement({{"texture", texture_}, {"region-rect", rect}, {"shading", "guo"}});
   ASSERT_NE(e, nullptr);
   GstControlSource* cs = gst_interpolation_control_source_new();
   g_object_set(cs, "mode", GST_INTERPOLATION_MODE_LINEAR, nullptr);

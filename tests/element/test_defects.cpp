@@ -98,9 +98,11 @@ TEST_F(DefectTest, TextureAndPlacementChangesKeepTheTrackedMesh) {
 // Defect 2: the re-placed map is the map a key frame with that placement would have had.
 TEST_F(DefectTest, LivePlacementEqualsPlacementFromTheStart) {
   const std::string rect = rectAround(0, 10);
-  GstElement* live = makeElement({{"texture", texture_}, {"region-rect", rect}});
+  GstElement* live =
+      makeElement({{"texture", texture_}, {"region-rect", rect}, {"shading", "guo"}});
   GstElement* fresh = makeElement({{"texture", texture_},
                                    {"region-rect", rect},
+                                   {"shading", "guo"},
                                    {"texture-angle", "25"},
                                    {"texture-scale", "1.5"},
                                    {"texture-offset-y", "-11"}});
