@@ -28,7 +28,7 @@ struct Limit {
 // the default.
 //                measured:  median  p90   iou.min
 //   panel                   0.36   1.44  0.997
-//   fast                    0.40   0.97  0.986
+//   fast                    0.45   1.11  0.987
 const Limit kLimits[] = {
     {SceneKind::Panel, 0.55, 2.2, 0.95},
     {SceneKind::Fast, 0.6, 1.5, 0.93},
