@@ -6,6 +6,7 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
+#include "region/pinned_rng.hpp"
 #include "region/region_mask.hpp"
 
 namespace retexture {
@@ -50,7 +51,10 @@ Status RectRegion::select(const cv::Mat3b& bgr, const RectI& rect, cv::Mat1b& re
                   cv::Rect(1, 1, small.cols - 2, small.rows - 2);
     }
     cv::Mat labels, bgdModel, fgdModel;
-    cv::grabCut(small, labels, smallRect, bgdModel, fgdModel, 5, cv::GC_INIT_WITH_RECT);
+    {
+      const PinnedRng pinned;  // GrabCut's k-means: the same region whatever ran before
+      cv::grabCut(small, labels, smallRect, bgdModel, fgdModel, 5, cv::GC_INIT_WITH_RECT);
+    }
     cv::Mat1b fg = (labels == cv::GC_FGD) | (labels == cv::GC_PR_FGD);
     if (scale < 1.0) {
       cv::Mat1b up, inRect(crop.size(), uchar(0));

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "region/pinned_rng.hpp"
+
 namespace retexture {
 
 bool Gmm::fit(const cv::Mat1f& samples, int components, double regularisation) {
@@ -14,14 +16,12 @@ bool Gmm::fit(const cv::Mat1f& samples, int components, double regularisation) {
   const int k = std::max(1, std::min({components, n / 2, 16}));  // negLogLikelihood holds 16
   cv::Mat1i labels;
   cv::Mat1f centres;
-  // k-means++ draws from cv::theRNG(): pin it so the model (and every test) is reproducible.
-  cv::RNG& rng = cv::theRNG();
-  const uint64 saved = rng.state;
-  rng.state = 0x5eed5eedULL;
-  cv::kmeans(samples, k, labels,
-             cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 20, 0.25), 1,
-             cv::KMEANS_PP_CENTERS, centres);
-  rng.state = saved;
+  {
+    const PinnedRng pinned;  // k-means++ draws from cv::theRNG(): the model is reproducible
+    cv::kmeans(samples, k, labels,
+               cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 20, 0.25), 1,
+               cv::KMEANS_PP_CENTERS, centres);
+  }
 
   std::vector<cv::Vec3d> sum(k, cv::Vec3d::all(0.0));
   std::vector<cv::Matx33d> outer(k, cv::Matx33d::zeros());

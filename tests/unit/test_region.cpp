@@ -172,6 +172,32 @@ TEST(RectRegionTest, GrabCutRecoversATexturedSquare) {
   EXPECT_GT(iou(region, truth), 0.9) << iou(region, truth);
 }
 
+// GrabCut's k-means starts from cv::theRNG(). Whatever drew from it before (another engine in the
+// process, a test) must not change the region: two engines on one clip would otherwise key
+// differently, and a re-acquisition could not be reproduced.
+TEST(RectRegionTest, GrabCutDoesNotDependOnTheSharedRandomState) {
+  // A square whose colours overlap the background's: where k-means starts matters.
+  const cv::Rect square(110, 70, 90, 80);
+  cv::Mat3b image(240, 320);
+  cv::RNG rng(11);
+  for (int y = 0; y < image.rows; ++y)
+    for (int x = 0; x < image.cols; ++x) {
+      const int n = rng.uniform(-70, 71), m = rng.uniform(-70, 71);
+      const cv::Vec3i c =
+          square.contains({x, y}) ? cv::Vec3i(100, 90, 150) : cv::Vec3i(130, 120, 110);
+      image(y, x) =
+          cv::Vec3b(cv::saturate_cast<uint8_t>(c[0] + n), cv::saturate_cast<uint8_t>(c[1] + m),
+                    cv::saturate_cast<uint8_t>(c[2] - n));
+    }
+  cv::Mat1b first, second;
+  cv::theRNG().state = 1;
+  ASSERT_TRUE(RectRegion::select(image, {80, 60, 160, 120}, first).ok());
+  cv::theRNG().state = 0x123456789ULL;
+  ASSERT_TRUE(RectRegion::select(image, {80, 60, 160, 120}, second).ok());
+  EXPECT_EQ(cv::countNonZero(first != second), 0);
+  EXPECT_EQ(cv::theRNG().state, 0x123456789ULL);  // and the caller's random state is left alone
+}
+
 TEST(RectRegionTest, RectOutsideOrTooSmallIsAnError) {
   const cv::Mat3b image = squareScene({110, 70, 90, 80});
   cv::Mat1b region;
