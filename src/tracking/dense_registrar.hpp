@@ -52,7 +52,7 @@ struct RegistrationResult {
   // level's samples in view: a mesh with hundreds of nodes can fit a fair share of the pixels of
   // an unrelated textured patch, but not correlate with it.
   double correlation = 0.0;
-  double sigma = 0.0;              // robust residual scale at the finest level, gray levels
+  double sigma = 0.0;  // robust residual scale at the finest level, gray levels
   int iterations = 0;
 };
 
@@ -90,10 +90,6 @@ class DenseRegistrar {
   }
   // positions: in, the prediction (full-resolution px); out, the registered positions.
   RegistrationResult run(const BoxPyramid& current, std::vector<cv::Point2f>& positions);
-
-  const std::vector<SampleLevel>& levels() const { return levels_; }
-  const std::vector<double>& gains() const { return gain_; }
-  const std::vector<double>& biases() const { return bias_; }
 
  private:
   struct Observed {  // the current frame at one sample's warped position

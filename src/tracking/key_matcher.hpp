@@ -26,7 +26,6 @@ class KeyMatcher {
 
   void setKey(const cv::Mat1b& keyLuma, const cv::Mat1b& region);
   bool ready() const { return keyPoints_.size() >= static_cast<size_t>(options_.minInliers); }
-  size_t keyFeatures() const { return keyPoints_.size(); }
 
   // key -> frame homography; false if the region was not found.
   bool match(const cv::Mat1b& luma, cv::Matx33d& homography, int* inliers = nullptr);

@@ -38,11 +38,6 @@ add_executable(test_hard_scene_gate test_hard_scene_gate.cpp)
 target_link_libraries(test_hard_scene_gate PRIVATE retexture_bench_support GTest::gtest_main)
 gtest_discover_tests(test_hard_scene_gate DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gate TIMEOUT 300)
 
-# tracker=dense on the scenes it holds (label "gate").
-add_executable(test_dense_gate test_dense_gate.cpp)
-target_link_libraries(test_dense_gate PRIVATE retexture_bench_support GTest::gtest_main)
-gtest_discover_tests(test_dense_gate DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gate TIMEOUT 300)
-
 # Element passthrough cost and soak (element-hardening issue): built, not tests. Run with
 # GST_PLUGIN_PATH=build/gst-plugin build/tests/bench/retexture-passthrough-bench (or -soak-bench).
 add_executable(retexture-passthrough-bench passthrough_bench.cpp)

@@ -21,6 +21,7 @@ struct Limit {
   double driftMedian;  // mean over frames of the per-frame median, texture px: at most
   double driftP90;     // mean over frames of the per-frame 90th percentile: at most
   double iouMin;       // worst frame: at least
+  TrackerKind tracker = TrackerKind::Lk;
 };
 
 // 40 frames at 640x480, scene time as in the bench (the first 40 frames of its clips). Limits are
@@ -43,6 +44,17 @@ const Limit kLimits[] = {
     {SceneKind::Arm, 1.1, 6.0, 0.94},        {SceneKind::Fast, 1.2, 2.4, 0.93},
 };
 
+// tracker=dense on the scenes it already holds, same 40 frames, measured + about 1.5x. The other
+// scenes are not gated for it yet: it drifts on the turning cylinder, the lifting arm and the
+// folding cloth (docs/benchmarks.md), where tracker=lk stays the default.
+//                measured:  median  p90   iou.min
+//   panel                   0.36   1.44  0.997
+//   fast                    0.45   1.11  0.987
+const Limit kDenseLimits[] = {
+    {SceneKind::Panel, 0.55, 2.2, 0.95, TrackerKind::Dense},
+    {SceneKind::Fast, 0.6, 1.5, 0.93, TrackerKind::Dense},
+};
+
 // Names the parameter in test output instead of dumping its bytes.
 void PrintTo(const Limit& l, std::ostream* os) {
   *os << synth::sceneName(l.kind);
@@ -58,16 +70,18 @@ TEST_P(Gate, EngineHoldsTheTexture) {
   c.kind = limit.kind;
   c.frames = 40;
   metrics::ClipRunner runner(c);
-  runner.add(std::make_unique<bench::EngineMethod>("engine"));
+  const TrackerKind tracker = limit.tracker;
+  runner.add(std::make_unique<bench::EngineMethod>(
+      "engine", [tracker](EngineConfig& e) { e.tracker = tracker; }));
   ASSERT_TRUE(runner.run());
   const metrics::MethodResult& r = runner.results()[0];
   ASSERT_TRUE(r.error.empty()) << r.error;
   const metrics::ClipMetrics& m = r.metrics;
   std::printf(
-      "gate %s: drift median %.2f p90 %.2f (last %.2f / %.2f), iou min %.3f mean %.3f, "
+      "gate %s %s: drift median %.2f p90 %.2f (last %.2f / %.2f), iou min %.3f mean %.3f, "
       "measured %.0f%%\n",
-      synth::sceneName(limit.kind), m.driftMedianMean, m.driftP90Mean, m.driftMedianLast,
-      m.driftP90Last, m.iouMin, m.iouMean, 100 * m.measuredMean);
+      toString(tracker), synth::sceneName(limit.kind), m.driftMedianMean, m.driftP90Mean,
+      m.driftMedianLast, m.driftP90Last, m.iouMin, m.iouMean, 100 * m.measuredMean);
   EXPECT_EQ(r.untrackedFrames, 0);
   EXPECT_GT(m.measuredMean, 0.5);  // the numbers below describe most of the region
   EXPECT_LE(m.driftMedianMean, limit.driftMedian);
@@ -76,6 +90,11 @@ TEST_P(Gate, EngineHoldsTheTexture) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, Gate, ::testing::ValuesIn(kLimits), [](const auto& info) {
+  std::string n = synth::sceneName(info.param.kind);
+  std::replace(n.begin(), n.end(), '-', '_');
+  return n;
+});
+INSTANTIATE_TEST_SUITE_P(Dense, Gate, ::testing::ValuesIn(kDenseLimits), [](const auto& info) {
   std::string n = synth::sceneName(info.param.kind);
   std::replace(n.begin(), n.end(), '-', '_');
   return n;

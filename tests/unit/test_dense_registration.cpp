@@ -216,6 +216,16 @@ TEST(DenseRegistrar, ConvergesFrom40PxAwayWithBlur) {
   EXPECT_LT(e.max, 2.0);
 }
 
+TEST(RegistrationOptions, CheckExplainsWhatIsWrong) {
+  EXPECT_TRUE(RegistrationOptions().check().ok());
+  RegistrationOptions o;
+  o.finestLevel = o.levels;
+  EXPECT_NE(o.check().message().find("finest"), std::string::npos);
+  o = RegistrationOptions();
+  o.minGain = 1.5;
+  EXPECT_NE(o.check().message().find("gain"), std::string::npos);
+}
+
 TEST(DenseRegistrar, FailsVisiblyOnTheWrongImage) {
   const Scene s = makeScene(7);
   std::vector<cv::Point2f> p;
