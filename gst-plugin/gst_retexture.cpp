@@ -32,7 +32,7 @@
 #include <memory>
 #include <string>
 
-#include "property_syntax.hpp"
+#include "option_properties.hpp"
 #include "retexture_state.hpp"
 #include "translate.hpp"
 
@@ -48,36 +48,13 @@ struct _GstRetexture {
   RetextureState* state;  // C++ state; new in _init, delete in _finalize
 };
 
-namespace {
-
-const EngineConfig kDefaults;  // the engine's in-class defaults are the element's defaults
-
-}  // namespace
-
 #define DEFAULT_TEXTURE nullptr
 #define DEFAULT_REGION_MASK nullptr
 #define DEFAULT_REGION_RECT nullptr
 #define DEFAULT_REGION_COLOR nullptr
-#define DEFAULT_REGION_TOLERANCE (static_cast<guint>(kDefaults.regionTolerance))
-#define DEFAULT_KEY_FRAME (static_cast<guint64>(kDefaults.keyFrame))
-#define DEFAULT_SHADING_WEIGHT (kDefaults.shadingWeight)
-#define DEFAULT_SHADING (static_cast<gint>(kDefaults.shading))
-#define DEFAULT_TEXTURE_FILTER (static_cast<gint>(kDefaults.textureFilter))
-#define DEFAULT_K1 (kDefaults.k1)
-#define DEFAULT_K2 (kDefaults.k2)
-#define DEFAULT_MESH_SPACING (kDefaults.meshSpacing)
-#define DEFAULT_TEXTURE_SCALE (kDefaults.textureScale)
-#define DEFAULT_TEXTURE_ANGLE (kDefaults.textureAngle)
-#define DEFAULT_TEXTURE_OFFSET_X (kDefaults.textureOffsetX)
-#define DEFAULT_TEXTURE_OFFSET_Y (kDefaults.textureOffsetY)
-#define DEFAULT_TEXTURE_WRAP (wrapToGst(kDefaults.textureWrap))
-#define DEFAULT_TRACKER (static_cast<GstRetextureTracker>(kDefaults.tracker))
-#define DEFAULT_STABILIZE (kDefaults.stabilize)
-#define DEFAULT_VISIBILITY (kDefaults.visibility)
-#define DEFAULT_MATCH_THRESHOLD (kDefaults.matchThreshold)
-#define DEFAULT_MOTION_THRESHOLD (kDefaults.motionThreshold)
-#define DEFAULT_DEBUG_OVERLAY (kDefaults.debugOverlay)
 #define DEFAULT_STATS_INTERVAL 0u
+// Every other property's default, range and blurb is the engine's option table's
+// (retexture/engine_options.hpp): the element, retexture-clip and the tests read the same rows.
 
 enum {
   PROP_0,
@@ -85,26 +62,8 @@ enum {
   PROP_REGION_MASK,
   PROP_REGION_RECT,
   PROP_REGION_COLOR,
-  PROP_REGION_TOLERANCE,
-  PROP_KEY_FRAME,
-  PROP_SHADING_WEIGHT,
-  PROP_SHADING,
-  PROP_TEXTURE_FILTER,
-  PROP_K1,
-  PROP_K2,
-  PROP_MESH_SPACING,
-  PROP_TEXTURE_SCALE,
-  PROP_TEXTURE_ANGLE,
-  PROP_TEXTURE_OFFSET_X,
-  PROP_TEXTURE_OFFSET_Y,
-  PROP_TEXTURE_WRAP,
-  PROP_STABILIZE,
-  PROP_VISIBILITY,
-  PROP_TRACKER,
-  PROP_MATCH_THRESHOLD,
-  PROP_MOTION_THRESHOLD,
-  PROP_DEBUG_OVERLAY,
   PROP_STATS_INTERVAL,
+  PROP_FIRST_OPTION,  // engineOptions()[i] is property PROP_FIRST_OPTION + i
 };
 
 enum { SIGNAL_REINIT, LAST_SIGNAL };
@@ -127,91 +86,12 @@ G_DEFINE_TYPE_WITH_CODE(GstRetexture, gst_retexture, GST_TYPE_VIDEO_FILTER,
                                                 "retexture video retexturing element"));
 GST_ELEMENT_REGISTER_DEFINE(retexture, "retexture", GST_RANK_NONE, GST_TYPE_RETEXTURE);
 
-GType gst_retexture_wrap_get_type(void) {
-  static GType type = 0;
-  static const GEnumValue values[] = {
-      {GST_RETEXTURE_WRAP_REPEAT, "Tile the texture", "repeat"},
-      {GST_RETEXTURE_WRAP_MIRROR, "Tile the texture, mirroring every other tile", "mirror"},
-      {GST_RETEXTURE_WRAP_CLAMP, "Repeat the texture's edge pixels", "clamp"},
-      {0, nullptr, nullptr},
-  };
-  if (g_once_init_enter(&type))
-    g_once_init_leave(&type, g_enum_register_static("GstRetextureWrap", values));
-  return type;
-}
-
-GType gst_retexture_tracker_get_type(void) {
-  static GType type = 0;
-  static const GEnumValue values[] = {
-      {GST_RETEXTURE_TRACKER_LK,
-       "LK at the mesh nodes with unstable-node repair (Guo et al.), re-keys after a loss", "lk"},
-      {GST_RETEXTURE_TRACKER_DENSE,
-       "Every region pixel registered to the key frame; a loss recovers the key frame's texture",
-       "dense"},
-      {0, nullptr, nullptr},
-  };
-  if (g_once_init_enter(&type))
-    g_once_init_leave(&type, g_enum_register_static("GstRetextureTracker", values));
-  return type;
-}
-
 namespace {
 
 void resetWarnings(RetextureState& s) {
   s.warnedEmpty = false;
   s.warnedError = false;
   s.lastWarning.clear();
-}
-
-// The engine's own enum values are the GEnum values: nothing to translate.
-GType shadingGetType() {
-  static GType type = 0;
-  static const GEnumValue values[] = {
-      {static_cast<gint>(retexture::ShadingModel::Guo),
-       "Guo et al. eq. 10-12: a share of the image's luma replaces the texture's", "guo"},
-      {static_cast<gint>(retexture::ShadingModel::Ratio),
-       "The texture times the surface's shading (luma over albedo), plus highlights", "ratio"},
-      {0, nullptr, nullptr},
-  };
-  if (g_once_init_enter(&type))
-    g_once_init_leave(&type, g_enum_register_static("GstRetextureShading", values));
-  return type;
-}
-
-GType textureFilterGetType() {
-  static GType type = 0;
-  static const GEnumValue values[] = {
-      {static_cast<gint>(retexture::TextureFilter::Bilinear),
-       "Bilinear at full resolution (aliases where the texture is minified)", "bilinear"},
-      {static_cast<gint>(retexture::TextureFilter::Trilinear),
-       "Trilinear in a mip pyramid at the texture's footprint", "trilinear"},
-      {0, nullptr, nullptr},
-  };
-  if (g_once_init_enter(&type))
-    g_once_init_leave(&type, g_enum_register_static("GstRetextureTextureFilter", values));
-  return type;
-}
-
-GstRetextureWrap wrapToGst(retexture::TextureWrap wrap) {
-  switch (wrap) {
-    case retexture::TextureWrap::Mirror:
-      return GST_RETEXTURE_WRAP_MIRROR;
-    case retexture::TextureWrap::Clamp:
-      return GST_RETEXTURE_WRAP_CLAMP;
-    default:
-      return GST_RETEXTURE_WRAP_REPEAT;
-  }
-}
-
-retexture::TextureWrap wrapFromGst(gint wrap) {
-  switch (wrap) {
-    case GST_RETEXTURE_WRAP_MIRROR:
-      return retexture::TextureWrap::Mirror;
-    case GST_RETEXTURE_WRAP_CLAMP:
-      return retexture::TextureWrap::Clamp;
-    default:
-      return retexture::TextureWrap::Repeat;
-  }
 }
 
 std::string stringOf(const GValue* value) {
@@ -233,16 +113,17 @@ std::string setRegion(RetextureState& s, EngineConfig& c, RegionSource source,
     if (source == RegionSource::Mask) c.regionMaskPath.clear();
     return "";
   }
-  std::string error;
   if (source == RegionSource::Rect) {
     retexture::RectI rect;
-    if (!retexture_gst::parseRegionRect(text, &rect, &error)) return error;
+    const retexture::Status st = retexture::parseRegionRect(text, rect);
+    if (!st) return st.message();
     c.regionRect = rect;
     s.rectText = text;
   }
   if (source == RegionSource::Color) {
     retexture::ColorRgb color;
-    if (!retexture_gst::parseRegionColor(text, &color, &error)) return error;
+    const retexture::Status st = retexture::parseRegionColor(text, color);
+    if (!st) return st.message();
     c.regionColor = color;
     s.colorText = text;
   }
@@ -374,60 +255,14 @@ bool report(GstRetexture* self, const retexture::FrameStats& stats) {
 
 namespace {
 
-// The texture placement and the rest of the look, tracking and overlay settings.
-bool assignLook(RetextureState& s, EngineConfig& c, guint id, const GValue* value) {
-  switch (id) {
-    case PROP_TEXTURE_SCALE:
-      c.textureScale = g_value_get_double(value);
-      break;
-    case PROP_TEXTURE_ANGLE:
-      c.textureAngle = g_value_get_double(value);
-      break;
-    case PROP_TEXTURE_OFFSET_X:
-      c.textureOffsetX = g_value_get_double(value);
-      break;
-    case PROP_TEXTURE_OFFSET_Y:
-      c.textureOffsetY = g_value_get_double(value);
-      break;
-    case PROP_TEXTURE_WRAP:
-      c.textureWrap = wrapFromGst(g_value_get_enum(value));
-      break;
-    case PROP_STABILIZE:
-      c.stabilize = g_value_get_boolean(value);
-      break;
-    case PROP_VISIBILITY:
-      c.visibility = g_value_get_boolean(value);
-      break;
-    case PROP_TRACKER:
-      c.tracker = g_value_get_enum(value) == GST_RETEXTURE_TRACKER_DENSE
-                      ? retexture::TrackerKind::Dense
-                      : retexture::TrackerKind::Lk;
-      break;
-    case PROP_MATCH_THRESHOLD:
-      c.matchThreshold = g_value_get_double(value);
-      break;
-    case PROP_MOTION_THRESHOLD:
-      c.motionThreshold = g_value_get_double(value);
-      break;
-    case PROP_DEBUG_OVERLAY:
-      c.debugOverlay = g_value_get_boolean(value);
-      break;
-    case PROP_STATS_INTERVAL:
-      s.statsInterval = g_value_get_uint(value);
-      break;
-    default:
-      return false;
-  }
-  return true;
-}
-
-}  // namespace
-
-namespace {
-
 // Sets one property on a copy of the config (under the object lock). False: not ours.
 bool assign(RetextureState& s, EngineConfig& c, guint id, const GValue* value,
             std::string* refused) {
+  if (const retexture::EngineOption* option =
+          retexture_gst::optionForProperty(id, PROP_FIRST_OPTION)) {
+    retexture_gst::setOption(*option, c, value);
+    return true;
+  }
   switch (id) {
     case PROP_TEXTURE:
       c.texturePath = stringOf(value);
@@ -441,32 +276,11 @@ bool assign(RetextureState& s, EngineConfig& c, guint id, const GValue* value,
     case PROP_REGION_COLOR:
       *refused = setRegion(s, c, RegionSource::Color, stringOf(value));
       break;
-    case PROP_REGION_TOLERANCE:
-      c.regionTolerance = static_cast<int>(g_value_get_uint(value));
-      break;
-    case PROP_KEY_FRAME:
-      c.keyFrame = g_value_get_uint64(value);
-      break;
-    case PROP_SHADING_WEIGHT:
-      c.shadingWeight = g_value_get_double(value);
-      break;
-    case PROP_SHADING:
-      c.shading = static_cast<retexture::ShadingModel>(g_value_get_enum(value));
-      break;
-    case PROP_TEXTURE_FILTER:
-      c.textureFilter = static_cast<retexture::TextureFilter>(g_value_get_enum(value));
-      break;
-    case PROP_K1:
-      c.k1 = g_value_get_double(value);
-      break;
-    case PROP_K2:
-      c.k2 = g_value_get_double(value);
-      break;
-    case PROP_MESH_SPACING:
-      c.meshSpacing = g_value_get_int(value);
+    case PROP_STATS_INTERVAL:
+      s.statsInterval = g_value_get_uint(value);
       break;
     default:
-      return assignLook(s, c, id, value);
+      return false;
   }
   return true;
 }
@@ -515,6 +329,12 @@ static void gst_retexture_get_property(GObject* object, guint id, GValue* value,
   const RetextureState& s = *self->state;
   const EngineConfig& c = s.config;
   GST_OBJECT_LOCK(self);
+  if (const retexture::EngineOption* option =
+          retexture_gst::optionForProperty(id, PROP_FIRST_OPTION)) {
+    retexture_gst::getOption(*option, c, value);
+    GST_OBJECT_UNLOCK(self);
+    return;
+  }
   switch (id) {
     case PROP_TEXTURE:
       g_value_set_string(value, nullIfEmpty(c.texturePath));
@@ -527,63 +347,6 @@ static void gst_retexture_get_property(GObject* object, guint id, GValue* value,
       break;
     case PROP_REGION_COLOR:
       g_value_set_string(value, nullIfEmpty(s.colorText));
-      break;
-    case PROP_REGION_TOLERANCE:
-      g_value_set_uint(value, static_cast<guint>(c.regionTolerance));
-      break;
-    case PROP_KEY_FRAME:
-      g_value_set_uint64(value, c.keyFrame);
-      break;
-    case PROP_SHADING_WEIGHT:
-      g_value_set_double(value, c.shadingWeight);
-      break;
-    case PROP_SHADING:
-      g_value_set_enum(value, static_cast<gint>(c.shading));
-      break;
-    case PROP_TEXTURE_FILTER:
-      g_value_set_enum(value, static_cast<gint>(c.textureFilter));
-      break;
-    case PROP_K1:
-      g_value_set_double(value, c.k1);
-      break;
-    case PROP_K2:
-      g_value_set_double(value, c.k2);
-      break;
-    case PROP_MESH_SPACING:
-      g_value_set_int(value, c.meshSpacing);
-      break;
-    case PROP_TEXTURE_SCALE:
-      g_value_set_double(value, c.textureScale);
-      break;
-    case PROP_TEXTURE_ANGLE:
-      g_value_set_double(value, c.textureAngle);
-      break;
-    case PROP_TEXTURE_OFFSET_X:
-      g_value_set_double(value, c.textureOffsetX);
-      break;
-    case PROP_TEXTURE_OFFSET_Y:
-      g_value_set_double(value, c.textureOffsetY);
-      break;
-    case PROP_TEXTURE_WRAP:
-      g_value_set_enum(value, wrapToGst(c.textureWrap));
-      break;
-    case PROP_STABILIZE:
-      g_value_set_boolean(value, c.stabilize);
-      break;
-    case PROP_VISIBILITY:
-      g_value_set_boolean(value, c.visibility);
-      break;
-    case PROP_TRACKER:
-      g_value_set_enum(value, static_cast<gint>(c.tracker));
-      break;
-    case PROP_MATCH_THRESHOLD:
-      g_value_set_double(value, c.matchThreshold);
-      break;
-    case PROP_MOTION_THRESHOLD:
-      g_value_set_double(value, c.motionThreshold);
-      break;
-    case PROP_DEBUG_OVERLAY:
-      g_value_set_boolean(value, c.debugOverlay);
       break;
     case PROP_STATS_INTERVAL:
       g_value_set_uint(value, s.statsInterval);
@@ -837,8 +600,6 @@ static void gst_retexture_class_init(GstRetextureClass* klass) {
 
   const auto flags = static_cast<GParamFlags>(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
                                               GST_PARAM_MUTABLE_PLAYING);
-  // The look can follow a GstController (fades, animated placement): synced before every frame.
-  const auto controllable = static_cast<GParamFlags>(flags | GST_PARAM_CONTROLLABLE);
   install(gobject_class, PROP_TEXTURE,
           g_param_spec_string("texture", "Texture", "PNG or JPEG image to put on the region",
                               DEFAULT_TEXTURE, flags));
@@ -858,83 +619,7 @@ static void gst_retexture_class_init(GstRetextureClass* klass) {
                               "\"#RRGGBB\": the largest connected region of this colour at the "
                               "key frame. The last region-* set is used",
                               DEFAULT_REGION_COLOR, flags));
-  install(gobject_class, PROP_REGION_TOLERANCE,
-          g_param_spec_uint("region-tolerance", "Region tolerance",
-                            "Chroma distance accepted around region-color", 0, 255,
-                            DEFAULT_REGION_TOLERANCE, flags));
-  install(gobject_class, PROP_KEY_FRAME,
-          g_param_spec_uint64("key-frame", "Key frame",
-                              "Index of the key frame; earlier frames pass through", 0, G_MAXUINT64,
-                              DEFAULT_KEY_FRAME, flags));
-  install(gobject_class, PROP_SHADING_WEIGHT,
-          g_param_spec_double("shading-weight", "Shading weight",
-                              "1 shows the texture's own colours, 0 transfers the surface's "
-                              "shading fully",
-                              0.0, 1.0, DEFAULT_SHADING_WEIGHT, controllable));
-  install(gobject_class, PROP_SHADING,
-          g_param_spec_enum("shading", "Shading",
-                            "How the surface's shading reaches the texture: ratio multiplies the "
-                            "texture by it (folds, fall-off, highlights), guo is eq. 10-12",
-                            shadingGetType(), DEFAULT_SHADING, flags));
-  install(gobject_class, PROP_TEXTURE_FILTER,
-          g_param_spec_enum("texture-filter", "Texture filter",
-                            "How a minified texture is sampled: trilinear (mip pyramid, no "
-                            "shimmer) or bilinear",
-                            textureFilterGetType(), DEFAULT_TEXTURE_FILTER, flags));
-  install(gobject_class, PROP_K1,
-          g_param_spec_double("k1", "k1",
-                              "Image-gradient weight along a texture axis (Guo et al. eq. 2, 4)",
-                              0.0, 10.0, DEFAULT_K1, flags));
-  install(gobject_class, PROP_K2,
-          g_param_spec_double("k2", "k2",
-                              "Image-gradient weight across a texture axis (Guo et al. eq. 3, 5)",
-                              0.0, 10.0, DEFAULT_K2, flags));
-  install(gobject_class, PROP_MESH_SPACING,
-          g_param_spec_int("mesh-spacing", "Mesh spacing",
-                           "Pixels between mesh nodes on the boundary and inside", 4, 128,
-                           DEFAULT_MESH_SPACING, flags));
-  install(gobject_class, PROP_TEXTURE_SCALE,
-          g_param_spec_double("texture-scale", "Texture scale", "Texture pixels per image pixel",
-                              0.01, 100.0, DEFAULT_TEXTURE_SCALE, controllable));
-  install(gobject_class, PROP_TEXTURE_ANGLE,
-          g_param_spec_double("texture-angle", "Texture angle",
-                              "Texture rotation in degrees about the region's centre", -360.0,
-                              360.0, DEFAULT_TEXTURE_ANGLE, controllable));
-  install(gobject_class, PROP_TEXTURE_OFFSET_X,
-          g_param_spec_double("texture-offset-x", "Texture offset x",
-                              "Horizontal texture shift in texture pixels", -1e6, 1e6,
-                              DEFAULT_TEXTURE_OFFSET_X, controllable));
-  install(gobject_class, PROP_TEXTURE_OFFSET_Y,
-          g_param_spec_double("texture-offset-y", "Texture offset y",
-                              "Vertical texture shift in texture pixels", -1e6, 1e6,
-                              DEFAULT_TEXTURE_OFFSET_Y, controllable));
-  install(
-      gobject_class, PROP_TEXTURE_WRAP,
-      g_param_spec_enum("texture-wrap", "Texture wrap", "What the texture does outside its image",
-                        GST_TYPE_RETEXTURE_WRAP, DEFAULT_TEXTURE_WRAP, flags));
-  install(gobject_class, PROP_STABILIZE,
-          g_param_spec_boolean("stabilize", "Stabilize", "Detect and repair unstable mesh nodes",
-                               DEFAULT_STABILIZE, flags));
-  install(gobject_class, PROP_VISIBILITY,
-          g_param_spec_boolean("visibility", "Visibility",
-                               "Update the region boundary for occlusion and disocclusion",
-                               DEFAULT_VISIBILITY, flags));
-  install(gobject_class, PROP_TRACKER,
-          g_param_spec_enum("tracker", "Tracker", "How the mesh follows the surface",
-                            GST_TYPE_RETEXTURE_TRACKER, DEFAULT_TRACKER, flags));
-  install(gobject_class, PROP_MATCH_THRESHOLD,
-          g_param_spec_double("match-threshold", "Match threshold",
-                              "Mean YCbCr patch difference above which a node is unstable", 0.0,
-                              255.0, DEFAULT_MATCH_THRESHOLD, flags));
-  install(gobject_class, PROP_MOTION_THRESHOLD,
-          g_param_spec_double("motion-threshold", "Motion threshold",
-                              "Pixels from the neighbours' median motion above which a node is "
-                              "unstable",
-                              0.0, 1000.0, DEFAULT_MOTION_THRESHOLD, flags));
-  install(gobject_class, PROP_DEBUG_OVERLAY,
-          g_param_spec_boolean("debug-overlay", "Debug overlay",
-                               "Draw the mesh, unstable nodes and the boundary on the output",
-                               DEFAULT_DEBUG_OVERLAY, flags));
+  retexture_gst::installOptionProperties(gobject_class, PROP_FIRST_OPTION, flags);
   install(gobject_class, PROP_STATS_INTERVAL,
           g_param_spec_uint("stats-interval", "Stats interval",
                             "Post a \"retexture-stats\" element message every N frames (0: never)",
@@ -960,8 +645,4 @@ static void gst_retexture_class_init(GstRetextureClass* klass) {
   trans_class->transform_ip_on_passthrough = FALSE;
   filter_class->set_info = GST_DEBUG_FUNCPTR(gst_retexture_set_info);
   filter_class->transform_frame_ip = GST_DEBUG_FUNCPTR(gst_retexture_transform_frame_ip);
-
-  gst_type_mark_as_plugin_api(GST_TYPE_RETEXTURE_WRAP, static_cast<GstPluginAPIFlags>(0));
-  gst_type_mark_as_plugin_api(shadingGetType(), static_cast<GstPluginAPIFlags>(0));
-  gst_type_mark_as_plugin_api(textureFilterGetType(), static_cast<GstPluginAPIFlags>(0));
 }

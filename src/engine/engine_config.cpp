@@ -4,14 +4,10 @@
 #include <sstream>
 
 #include "retexture/engine_config.hpp"
+#include "retexture/engine_options.hpp"
 
 namespace retexture {
 namespace {
-
-template <typename T>
-bool outside(T value, T lo, T hi) {
-  return !(value >= lo && value <= hi);  // also catches NaN
-}
 
 template <typename T>
 Status range(const char* name, T value, T lo, T hi) {
@@ -85,48 +81,15 @@ Status EngineConfig::check() const {
     case RegionSource::Color:
       break;
   }
-  if (outside(regionTolerance, 0, 255)) return range("region-tolerance", regionTolerance, 0, 255);
-  if (outside(meshSpacing, 4, 128)) return range("mesh-spacing", meshSpacing, 4, 128);
-  if (outside(cannyLow, 0.0, 1000.0)) return range("canny-low", cannyLow, 0.0, 1000.0);
-  if (outside(cannyHigh, cannyLow, 1000.0)) return range("canny-high", cannyHigh, cannyLow, 1000.0);
-  if (outside(k1, 0.0, 10.0)) return range("k1", k1, 0.0, 10.0);
-  if (outside(k2, 0.0, 10.0)) return range("k2", k2, 0.0, 10.0);
-  if (outside(solverTolerance, 1e-14, 1e-2))
-    return range("solver-tolerance", solverTolerance, 1e-14, 1e-2);
-  if (outside(solverMaxIterations, 1, 100000))
-    return range("solver-max-iterations", solverMaxIterations, 1, 100000);
-  if (outside(textureScale, 0.01, 100.0)) return range("texture-scale", textureScale, 0.01, 100.0);
-  if (outside(textureAngle, -360.0, 360.0))
-    return range("texture-angle", textureAngle, -360.0, 360.0);
-  if (outside(textureOffsetX, -1e6, 1e6))
-    return range("texture-offset-x", textureOffsetX, -1e6, 1e6);
-  if (outside(textureOffsetY, -1e6, 1e6))
-    return range("texture-offset-y", textureOffsetY, -1e6, 1e6);
-  if (outside(shadingWeight, 0.0, 1.0)) return range("shading-weight", shadingWeight, 0.0, 1.0);
-  if (shading != ShadingModel::Guo && shading != ShadingModel::Ratio)
-    return Status::error("shading must be guo or ratio");
-  if (textureFilter != TextureFilter::Bilinear && textureFilter != TextureFilter::Trilinear)
-    return Status::error("texture-filter must be bilinear or trilinear");
-  if (outside(lkWindow, 5, 101) || lkWindow % 2 == 0)
+  // Every range is the option table's, so that the element, the tools and check() agree.
+  for (const EngineOption& option : engineOptions()) {
+    const Status st = option.checkRange(option.get(*this));
+    if (!st) return st;
+  }
+  if (cannyHigh < cannyLow) return range("canny-high", cannyHigh, cannyLow, 1000.0);
+  if (lkWindow % 2 == 0)
     return Status::error("lk-window is " + std::to_string(lkWindow) +
                          "; it must be an odd number between 5 and 101");
-  if (outside(lkLevels, 0, 8)) return range("lk-levels", lkLevels, 0, 8);
-  if (outside(fbThreshold, 0.01, 100.0)) return range("fb-threshold", fbThreshold, 0.01, 100.0);
-  if (outside(minTrackedFraction, 0.0, 1.0))
-    return range("min-tracked-fraction", minTrackedFraction, 0.0, 1.0);
-  if (outside(reacquireInterval, 1, 10000))
-    return range("reacquire-interval", reacquireInterval, 1, 10000);
-  if (outside(rekeyAfter, 0, 1000000)) return range("rekey-after", rekeyAfter, 0, 1000000);
-  if (outside(matchThreshold, 0.0, 255.0))
-    return range("match-threshold", matchThreshold, 0.0, 255.0);
-  if (outside(motionThreshold, 0.0, 1000.0))
-    return range("motion-threshold", motionThreshold, 0.0, 1000.0);
-  if (outside(stiffness, 0.0, 1000.0)) return range("stiffness", stiffness, 0.0, 1000.0);
-  if (outside(anchorInterval, 1, 1000)) return range("anchor-interval", anchorInterval, 1, 1000);
-  if (outside(anchorLevel, 0, 3)) return range("anchor-level", anchorLevel, 0, 3);
-  if (outside(trackHighPass, 0.0, 50.0)) return range("track-high-pass", trackHighPass, 0.0, 50.0);
-  if (outside(maxNodeMotion, 1.0, 10000.0))
-    return range("max-node-motion", maxNodeMotion, 1.0, 10000.0);
   return Status::success();
 }
 

@@ -7,6 +7,7 @@
 
 #include "element_fixture.hpp"
 #include "retexture/engine_config.hpp"
+#include "retexture/engine_options.hpp"
 
 namespace {
 
@@ -250,4 +251,44 @@ TEST_F(PropertyTest, ElementShape) {
   EXPECT_TRUE(query.signal_flags & G_SIGNAL_ACTION);
   EXPECT_TRUE(query.signal_flags & G_SIGNAL_RUN_LAST);
   EXPECT_EQ(query.n_params, 0u);
+}
+
+// The element's properties are the engine's option table: every row is a property with the
+// row's default, range, blurb and choices.
+TEST_F(PropertyTest, EveryTableOptionIsAPropertyWithItsDefaultRangeAndChoices) {
+  GstElement* e = makeElement({});
+  ASSERT_NE(e, nullptr);
+  const retexture::EngineConfig d;
+  for (const retexture::EngineOption& o : retexture::engineOptions()) {
+    GParamSpec* pspec = g_object_class_find_property(G_OBJECT_GET_CLASS(e), o.name);
+    ASSERT_NE(pspec, nullptr) << o.name;
+    EXPECT_STREQ(g_param_spec_get_blurb(pspec), o.blurb) << o.name;
+    EXPECT_TRUE(pspec->flags & GST_PARAM_MUTABLE_PLAYING) << o.name;
+    EXPECT_EQ(bool(pspec->flags & GST_PARAM_CONTROLLABLE), o.animatable) << o.name;
+    if (o.kind == retexture::OptionKind::Choice) {
+      ASSERT_TRUE(G_IS_PARAM_SPEC_ENUM(pspec)) << o.name;
+      GEnumClass* klass = G_PARAM_SPEC_ENUM(pspec)->enum_class;
+      ASSERT_EQ(klass->n_values, o.choices.size()) << o.name;
+      for (guint i = 0; i < klass->n_values; ++i)
+        EXPECT_STREQ(g_enum_get_value(klass, gint(i))->value_nick, o.choices[i].nick) << o.name;
+      gint now = -1;
+      g_object_get(e, o.name, &now, nullptr);
+      EXPECT_EQ(now, gint(o.get(d))) << o.name;
+      continue;
+    }
+    if (o.kind == retexture::OptionKind::Bool) {
+      gboolean now = FALSE;
+      g_object_get(e, o.name, &now, nullptr);
+      EXPECT_EQ(bool(now), o.get(d) != 0.0) << o.name;
+      continue;
+    }
+    EXPECT_DOUBLE_EQ(getNumber(G_OBJECT(e), o.name), o.get(d)) << o.name;
+    if (G_IS_PARAM_SPEC_DOUBLE(pspec)) {
+      EXPECT_DOUBLE_EQ(G_PARAM_SPEC_DOUBLE(pspec)->minimum, o.min) << o.name;
+      EXPECT_DOUBLE_EQ(G_PARAM_SPEC_DOUBLE(pspec)->maximum, o.max) << o.name;
+    } else if (G_IS_PARAM_SPEC_INT(pspec)) {
+      EXPECT_DOUBLE_EQ(G_PARAM_SPEC_INT(pspec)->minimum, o.min) << o.name;
+      EXPECT_DOUBLE_EQ(G_PARAM_SPEC_INT(pspec)->maximum, o.max) << o.name;
+    }
+  }
 }

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-# libFuzzer targets (clang only): the texture and mask loaders, the element's property parsers and
+# libFuzzer targets (clang only): the texture and mask loaders, the option table's and region parsers and
 # the engine fed random frames. CTest runs each briefly from its seeds; README.md says how to run longer.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "RETEXTURE_FUZZ needs clang (CXX=clang++): libFuzzer is part of clang")
@@ -13,8 +13,6 @@ foreach(name fuzz_loaders fuzz_properties fuzz_engine)
   target_link_libraries(${name} PRIVATE retexture_internal)
   add_dependencies(fuzz_targets ${name})
 endforeach()
-target_sources(fuzz_properties PRIVATE ${PROJECT_SOURCE_DIR}/gst-plugin/property_syntax.cpp)
-target_include_directories(fuzz_properties PRIVATE ${PROJECT_SOURCE_DIR}/gst-plugin)
 
 # The loaders decode images from files and the engine takes a key frame per input: fewer runs
 # (about 70 and 5 a second under the sanitizers).

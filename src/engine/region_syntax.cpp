@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Parsers for region-rect and region-color; strict, so that a typo is reported instead of guessed.
-#include "property_syntax.hpp"
-
 #include <cctype>
 #include <cerrno>
 #include <cstdlib>
 
-namespace retexture_gst {
+#include "retexture/engine_options.hpp"
+
+namespace retexture {
 namespace {
 
 // One base-10 integer, optional surrounding spaces; advances *p past it.
@@ -24,7 +24,7 @@ bool readInt(const char** p, long* out) {
 
 }  // namespace
 
-bool parseRegionRect(const std::string& text, retexture::RectI* rect, std::string* error) {
+Status parseRegionRect(const std::string& text, RectI& rect) {
   const char* p = text.c_str();
   long v[4] = {0, 0, 0, 0};
   bool ok = true;
@@ -33,30 +33,27 @@ bool parseRegionRect(const std::string& text, retexture::RectI* rect, std::strin
     if (ok && i < 3) ok = *p++ == ',';
   }
   ok = ok && *p == '\0' && v[0] >= 0 && v[1] >= 0 && v[2] > 0 && v[3] > 0;
-  if (!ok) {
-    *error = "region-rect \"" + text +
-             "\" is not valid: expected x,y,w,h in pixels with x, y >= 0 and w, h > 0 "
-             "(e.g. 200,120,240,240)";
-    return false;
-  }
-  *rect = retexture::RectI{static_cast<int>(v[0]), static_cast<int>(v[1]), static_cast<int>(v[2]),
-                           static_cast<int>(v[3])};
-  return true;
+  if (!ok)
+    return Status::error("region-rect \"" + text +
+                         "\" is not valid: expected x,y,w,h in pixels with x, y >= 0 and w, h > 0 "
+                         "(e.g. 200,120,240,240)");
+  rect = RectI{static_cast<int>(v[0]), static_cast<int>(v[1]), static_cast<int>(v[2]),
+               static_cast<int>(v[3])};
+  return Status::success();
 }
 
-bool parseRegionColor(const std::string& text, retexture::ColorRgb* color, std::string* error) {
+Status parseRegionColor(const std::string& text, ColorRgb& color) {
   const size_t start = !text.empty() && text[0] == '#' ? 1 : 0;
   bool ok = text.size() == start + 6;
   for (size_t i = start; ok && i < text.size(); ++i)
     ok = std::isxdigit(static_cast<unsigned char>(text[i])) != 0;
-  if (!ok) {
-    *error = "region-color \"" + text + "\" is not valid: expected #RRGGBB (e.g. #2060c0)";
-    return false;
-  }
+  if (!ok)
+    return Status::error("region-color \"" + text +
+                         "\" is not valid: expected #RRGGBB (e.g. #2060c0)");
   const unsigned long rgb = std::strtoul(text.c_str() + start, nullptr, 16);
-  *color = retexture::ColorRgb{static_cast<uint8_t>(rgb >> 16), static_cast<uint8_t>(rgb >> 8),
-                               static_cast<uint8_t>(rgb)};
-  return true;
+  color = ColorRgb{static_cast<uint8_t>(rgb >> 16), static_cast<uint8_t>(rgb >> 8),
+                   static_cast<uint8_t>(rgb)};
+  return Status::success();
 }
 
-}  // namespace retexture_gst
+}  // namespace retexture
