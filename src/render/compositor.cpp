@@ -230,9 +230,11 @@ inline int coverageKind(const uint8_t* cov) {
 }
 #endif
 
-// Luma row: y[i * step] = Yi + alpha * m * (Yt - Yi); Yt is channel `tc` of `tcn`-channel t.
-void blendLumaRow(uint8_t* y, int step, const uint8_t* t, int tcn, int tc, const uint8_t* cov,
-                  int n, float k) {
+// The walk over one luma row shared by both shading models: pixel(i) blends pixel i alone,
+// lanes(yi, yt, x) the 16 pixels from x (all covered) given their image and texture luma.
+template <typename Pixel, typename Lanes>
+void forLumaRow(uint8_t* y, int step, const uint8_t* t, int tcn, int tc, const uint8_t* cov, int n,
+                Pixel&& pixel, [[maybe_unused]] Lanes&& lanes) {
   int x = 0;
 #if CV_SIMD128
   for (; x + 16 <= n; x += 16) {
@@ -240,22 +242,36 @@ void blendLumaRow(uint8_t* y, int step, const uint8_t* t, int tcn, int tc, const
     if (kind == 0) continue;
     if (kind == 2) {
       for (int i = x; i < x + 16; ++i)
-        if (cov[i]) y[i * step] = blendScalar(y[i * step], t[i * tcn + tc], cov[i] * k);
+        if (cov[i]) pixel(i);
       continue;
     }
-    const F16 a = alpha16(cv::v_load(cov + x), k);
     const v_uint8x16 tv = loadChannel(t + x * tcn, tcn, tc);
     if (step == 1) {
-      cv::v_store(y + x, blend16(cv::v_load(y + x), tv, a));
+      cv::v_store(y + x, lanes(cv::v_load(y + x), tv, x));
     } else {  // YUY2: chroma bytes pass through unchanged
       v_uint8x16 yy, cc;
       cv::v_load_deinterleave(y + 2 * x, yy, cc);
-      cv::v_store_interleave(y + 2 * x, blend16(yy, tv, a), cc);
+      cv::v_store_interleave(y + 2 * x, lanes(yy, tv, x), cc);
     }
   }
 #endif
   for (; x < n; ++x)
-    if (cov[x]) y[x * step] = blendScalar(y[x * step], t[x * tcn + tc], cov[x] * k);
+    if (cov[x]) pixel(x);
+}
+
+// Luma row: y[i * step] = Yi + alpha * m * (Yt - Yi); Yt is channel `tc` of `tcn`-channel t.
+void blendLumaRow(uint8_t* y, int step, const uint8_t* t, int tcn, int tc, const uint8_t* cov,
+                  int n, float k) {
+#if CV_SIMD128
+  auto lanes = [&](const v_uint8x16& yi, const v_uint8x16& yt, int x) {
+    return blend16(yi, yt, alpha16(cv::v_load(cov + x), k));
+  };
+#else
+  auto lanes = nullptr;
+#endif
+  forLumaRow(
+      y, step, t, tcn, tc, cov, n,
+      [&](int i) { y[i * step] = blendScalar(y[i * step], t[i * tcn + tc], cov[i] * k); }, lanes);
 }
 
 // RGB-family row of n pixels; t holds BGRY samples.
@@ -306,17 +322,46 @@ struct RatioShade {
   }
 };
 
+#if CV_SIMD128
+// 16 lanes of blendLumaRatioRow's expression, evaluated in the same order.
+inline v_uint8x16 ratioLuma16(const v_uint8x16& yi8, const v_uint8x16& yt8, const float* gain,
+                              const F16& a, const RatioShade& rs) {
+  const F16 YI = toFloat(yi8), YT = toFloat(yt8);
+  const v_float32x4 m = cv::v_setall_f32(rs.m), im = cv::v_setall_f32(1.f - rs.m),
+                    black = cv::v_setall_f32(rs.black), knee = cv::v_setall_f32(rs.field.knee()),
+                    zero = cv::v_setzero_f32();
+  v_int32x4 r[4];
+  for (int j = 0; j < 4; ++j) {
+    const v_float32x4 f = m + im * cv::v_load(gain + 4 * j);
+    const v_float32x4 h = cv::v_max(zero, (YI.v[j] - black) - knee);
+    const v_float32x4 target = black + (YT.v[j] - black) * f + im * h;
+    const v_float32x4 t = cv::v_cvt_f32(clampInt(cv::v_round(target)));
+    r[j] = cv::v_round(YI.v[j] + (t - YI.v[j]) * a.v[j]);
+  }
+  return toBytes(r[0], r[1], r[2], r[3]);
+}
+#endif
+
+inline void ratioLumaPixel(uint8_t* y, const uint8_t* t, uint8_t cov, float gain,
+                           const RatioShade& rs) {
+  const int yi = *y;
+  const float target = rs.luma(static_cast<float>(*t), static_cast<float>(yi), gain);
+  *y = blendScalar(yi, clampByte(cvRound(target)), cov * (1.f / 255.f));
+}
+
 // Luma row: Y = Yi + alpha * (target - Yi); Yt is channel `tc` of `tcn`-channel t.
 void blendLumaRatioRow(uint8_t* y, int step, const uint8_t* t, int tcn, int tc, const uint8_t* cov,
                        const float* gain, int n, const RatioShade& rs) {
-  const float k = 1.f / 255.f;
-  for (int x = 0; x < n; ++x) {
-    if (!cov[x]) continue;
-    const int yi = y[x * step];
-    const float target =
-        rs.luma(static_cast<float>(t[x * tcn + tc]), static_cast<float>(yi), gain[x]);
-    y[x * step] = blendScalar(yi, clampByte(cvRound(target)), cov[x] * k);
-  }
+#if CV_SIMD128
+  auto lanes = [&](const v_uint8x16& yi, const v_uint8x16& yt, int x) {
+    return ratioLuma16(yi, yt, gain + x, alpha16(cv::v_load(cov + x), 1.f / 255.f), rs);
+  };
+#else
+  auto lanes = nullptr;
+#endif
+  forLumaRow(
+      y, step, t, tcn, tc, cov, n,
+      [&](int i) { ratioLumaPixel(y + i * step, t + i * tcn + tc, cov[i], gain[i], rs); }, lanes);
 }
 
 // One RGB-family pixel: RGB_t times the factor plus the highlight, blended by a; the texture's

@@ -29,9 +29,14 @@ float quantile(const int* hist, int total, double q) {
 void ShadeField::estimate(const cv::Mat1b& luma, const cv::Mat1b& coverage, int black) {
   albedo_ = 0.f;
   if (luma.empty() || luma.size() != coverage.size()) return;
-  const cv::Size half((luma.cols + 1) / 2, (luma.rows + 1) / 2);
-  cv::resize(luma, halfLuma_, half, 0, 0, cv::INTER_AREA);
-  cv::resize(coverage, halfCoverage_, half, 0, 0, cv::INTER_AREA);
+  // Exactly half of the box's even part: OpenCV's 2x area and 2x linear resizes take their
+  // fast paths only at an integer scale (an odd box's generic path cost 4x the whole estimate).
+  // An odd last row or column takes the gain of its neighbour.
+  const cv::Size half(luma.cols / 2, luma.rows / 2);
+  if (half.width < 1 || half.height < 1) return;
+  const cv::Rect even(0, 0, 2 * half.width, 2 * half.height);
+  cv::resize(luma(even), halfLuma_, half, 0, 0, cv::INTER_AREA);
+  cv::resize(coverage(even), halfCoverage_, half, 0, 0, cv::INTER_AREA);
   // Normalised convolution: blur(luma * c) / blur(c), so that the background never counts.
   halfCoverage_.convertTo(den_, CV_32F, 1.0 / 255.0);
   halfLuma_.convertTo(num_, CV_32F, 1.0, -black);
@@ -61,7 +66,11 @@ void ShadeField::estimate(const cv::Mat1b& luma, const cv::Mat1b& coverage, int 
   // gain = min(smooth, knee) / albedo, brought back to the box's full resolution.
   cv::min(smooth_, knee_, smooth_);
   smooth_ *= 1.f / level;
-  cv::resize(smooth_, gain_, luma.size(), 0, 0, cv::INTER_LINEAR);
+  gain_.create(luma.size());
+  cv::Mat1f evenGain = gain_(even);
+  cv::resize(smooth_, evenGain, even.size(), 0, 0, cv::INTER_LINEAR);
+  if (luma.cols > even.width) gain_.col(even.width - 1).copyTo(gain_.col(even.width));
+  if (luma.rows > even.height) gain_.row(even.height - 1).copyTo(gain_.row(even.height));
   albedo_ = level;
 }
 

@@ -99,6 +99,53 @@ TEST(RatioShading, TransfersAKnownShadeField) {
   EXPECT_EQ(cv::countNonZero(again != 120), 0);
 }
 
+// Every pixel, whatever path draws it (16-lane groups with full coverage, groups with a gap,
+// the row's tail) and on an odd-sized box, equals the ratio formula evaluated per pixel from the
+// same ShadeField: Y = Yi + a * (Yt * f + (1 - m) * max(0, Yi - knee) - Yi), f = m + (1 - m) g.
+TEST(RatioShading, EveryPixelFollowsTheFormulaOnAnOddBox) {
+  cv::Mat1b image(121, 173);
+  cv::RNG rng(7);
+  for (int y = 0; y < image.rows; ++y)
+    for (int x = 0; x < image.cols; ++x)
+      image(y, x) = cv::saturate_cast<uint8_t>(230.f * shadeAt(x, y) + rng.uniform(-6, 6));
+  cv::Mat3b pattern(64, 64);
+  rng.fill(pattern, cv::RNG::UNIFORM, 0, 256);
+  Texture texture;
+  ASSERT_TRUE(texture.fromBgr(pattern));
+  const cv::Rect box(3, 2, 167, 117);  // odd width and height
+  UvMap map = identityMap(box, 1.f);
+  for (int y = 0; y < box.height; y += 3) map.coverage(y, 37) = 0;   // mixed 16-lane groups
+  for (int y = 1; y < box.height; y += 4) map.coverage(y, 70) = 90;  // fractional coverage
+  CompositeOptions o;
+  o.shading = ShadingModel::Ratio;
+  o.shadingWeight = 0.3;
+  o.filter = TextureFilter::Bilinear;
+  ShadeField field;
+  field.estimate(image(box).clone(), map.coverage, 0);
+  ASSERT_TRUE(field.valid());
+  ASSERT_EQ(field.gain().size(), box.size());
+  cv::Mat1b out = image.clone();
+  FrameView v = grayView(out);
+  Compositor().composite(map, texture, o, v);
+  const float m = 0.3f;
+  int wrong = 0;
+  for (int y = 0; y < box.height; ++y)
+    for (int x = 0; x < box.width; ++x) {
+      const int yi = image(box.y + y, box.x + x);
+      const float yt = texture.bgryLevels()[0].at<cv::Vec4b>(y % 64, x % 64)[3];
+      const float f = m + (1.f - m) * field.gain()(y, x);
+      const float target = yt * f + (1.f - m) * field.highlight(static_cast<float>(yi));
+      const float a = map.coverage(y, x) / 255.f;
+      const int expected = cvRound(yi + (std::min(std::max(cvRound(target), 0), 255) - yi) * a);
+      wrong += std::abs(out(box.y + y, box.x + x) - expected) > 1;
+    }
+  EXPECT_EQ(wrong, 0);
+  // Outside the box nothing changed.
+  cv::Mat1b outside = out != image;
+  outside(box).setTo(0);
+  EXPECT_EQ(cv::countNonZero(outside), 0);
+}
+
 TEST(RatioShading, AFinePrintStaysOutOfTheShade) {
   // A 2 px weave of +-20 % on a flat shade: the low-pass keeps it out of the gain.
   cv::Mat1b luma(80, 80);
@@ -234,4 +281,53 @@ TEST(MipLevel, MinifiedCheckerSamplesItsLevel) {
   MipSampler::sampleRows(texture.bgryLevels(), unit.uv, unit.coverage, 0, 24, TextureWrap::Repeat,
                          false, bil);
   EXPECT_EQ(cv::norm(tri, bil, cv::NORM_INF), 0.0);
+}
+
+// Trilinear sampling of a strip whose scale varies from 1.3 to 6 texels per pixel (several levels,
+// 16-pixel groups that share a level and groups that straddle two): every drawn pixel equals the
+// blend, at its footprint's level, of bilinear samples of the two levels around it.
+TEST(MipLevel, EveryDrawnPixelBlendsTheTwoLevelsAroundItsFootprint) {
+  cv::Mat3b pattern(128, 128);
+  cv::RNG(3).fill(pattern, cv::RNG::UNIFORM, 0, 256);
+  cv::GaussianBlur(pattern, pattern, cv::Size(3, 3), 0.8);
+  Texture texture;
+  ASSERT_TRUE(texture.fromBgr(pattern));
+  const auto& levels = texture.bgryLevels();
+  const cv::Size size(101, 9);
+  cv::Mat2f uv(size);
+  cv::Mat1b coverage(size, 255);
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x) {
+      const float s = 1.3f + 4.7f * x / (size.width - 1);  // texels per pixel along x and y
+      uv(y, x) = cv::Vec2f(2.f + 1.3f * x + 4.7f * x * x / (2.f * (size.width - 1)), 3.f + s * y);
+    }
+  for (int x = 5; x < size.width; x += 23) coverage.col(x).setTo(0);
+  cv::Mat tri(size, CV_8UC4);
+  MipSampler::sampleRows(levels, uv, coverage, 0, size.height, TextureWrap::Clamp, true, tri);
+  int wrong = 0, checked = 0;
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x + 1 < size.width; ++x) {
+      if (!coverage(y, x) || !coverage(y, x + 1)) continue;
+      const int yn = y + 1 < size.height ? y + 1 : y - 1;
+      const cv::Vec2f ddx = uv(y, x + 1) - uv(y, x), ddy = uv(yn, x) - uv(y, x);
+      const float lambda = std::max(MipSampler::level(ddx, ddy), 0.f);
+      const int a = std::min(static_cast<int>(lambda), static_cast<int>(levels.size()) - 2);
+      const float f = std::min(lambda - a, 1.f);
+      cv::Vec4f sample[2];
+      for (int k = 0; k < 2; ++k) {
+        const cv::Mat& lv = levels[a + k];
+        const float sx = float(lv.cols) / levels[0].cols, sy = float(lv.rows) / levels[0].rows;
+        cv::Mat1f mx(1, 1, (uv(y, x)[0] + 0.5f) * sx - 0.5f),
+            my(1, 1, (uv(y, x)[1] + 0.5f) * sy - 0.5f);
+        cv::Mat out;
+        cv::remap(lv, out, mx, my, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+        sample[k] = cv::Vec4f(out.at<cv::Vec4b>(0, 0));
+      }
+      const uint8_t* got = tri.ptr<uint8_t>(y) + 4 * x;
+      for (int c = 0; c < 4; ++c)
+        wrong += std::abs(got[c] - (sample[0][c] + (sample[1][c] - sample[0][c]) * f)) > 2.f;
+      ++checked;
+    }
+  EXPECT_GT(checked, 700);
+  EXPECT_EQ(wrong, 0);
 }
