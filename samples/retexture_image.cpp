@@ -13,9 +13,12 @@
 namespace {
 
 const char* kUsage =
-    "Usage: retexture-image --texture T --mask M [options] INPUT OUTPUT\n"
+    "Usage: retexture-image (--texture T | --texture-swatch S) --mask M [options] INPUT OUTPUT\n"
     "Replaces the texture of the masked region of INPUT, keeping its shading (Guo et al. 2005).\n"
     "INPUT, OUTPUT, T and M are PNG or JPEG files; M is 8-bit, non-zero marks the region.\n"
+    "  --texture-swatch S   synthesize the texture from the small swatch S (16..256 px a side)\n"
+    "                       by graph-cut quilting instead of using an image as it is\n"
+    "  --swatch-seed N      random seed of that synthesis (default 1; the same seed, the same)\n"
     "  --shading-weight W   0..1, texture luma weight m_t (default 0.6; 1 = texture colours)\n"
     "  --shading S          ratio (default: texture times the shading) or guo (eq. 10-12)\n"
     "  --k1 A, --k2 B       Poisson distortion gains (default 0.6, 0.3)\n"
@@ -88,6 +91,12 @@ int main(int argc, char** argv) {
     int n = 0;
     if (arg == "--texture") {
       config.texturePath = value;
+    } else if (arg == "--texture-swatch") {
+      config.textureSwatchPath = value;
+    } else if (arg == "--swatch-seed") {
+      if (!parseInt(value, n) || n < 0)
+        return fail("--swatch-seed: '" + value + "' is not a whole number >= 0");
+      config.swatchSeed = static_cast<uint64_t>(n);
     } else if (arg == "--mask") {
       config.regionMaskPath = value;
     } else if (arg == "--debug-mesh") {
@@ -111,7 +120,8 @@ int main(int argc, char** argv) {
       return fail("unknown option " + arg + " (see --help)");
     }
   }
-  if (config.texturePath.empty()) return fail("--texture is required (see --help)");
+  if (config.texturePath.empty() == config.textureSwatchPath.empty())
+    return fail("give one of --texture and --texture-swatch (see --help)");
   if (config.regionMaskPath.empty()) return fail("--mask is required (see --help)");
   if (positional.size() != 2) return fail("give exactly one INPUT and one OUTPUT (see --help)");
   const std::string& input = positional[0];

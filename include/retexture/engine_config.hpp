@@ -49,6 +49,13 @@ struct ColorRgb {
 struct EngineConfig {
   // Texture: a PNG or JPEG file.
   std::string texturePath;
+  // Or a small swatch (PNG or JPEG, 16-256 px a side; exclusive with texturePath) to synthesize
+  // the texture from, by graph-cut quilting (Kwatra et al. 2003). It is made at each key frame,
+  // as large as the region's texture coordinates reach at the placement (at most swatchMaxSize
+  // px a side, beyond which it repeats); with TextureWrap::Repeat it tiles without a seam.
+  std::string textureSwatchPath;
+  uint64_t swatchSeed = 1;   // the same seed, swatch and region: the same texture
+  int swatchMaxSize = 1024;  // px, 128-4096
 
   // Region at the key frame: exactly one source.
   RegionSource regionSource = RegionSource::None;

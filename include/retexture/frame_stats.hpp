@@ -28,6 +28,7 @@ enum class FrameEvent {
 
 struct StageTimes {
   int64_t init = 0;        // key-frame initialisation: region + mesh + Poisson
+  int64_t synthesis = 0;   // key frame, within init: the texture synthesized from a swatch
   int64_t pyramid = 0;     // luma + pyramid
   int64_t track = 0;       // LK + forward-backward
   int64_t stabilize = 0;   // unstable-node detection and repair

@@ -71,7 +71,13 @@ const char* toString(TextureFilter filter) {
 }
 
 Status EngineConfig::check() const {
-  if (texturePath.empty()) return Status::error("no texture: set the path of a PNG or JPEG image");
+  if (!texturePath.empty() && !textureSwatchPath.empty())
+    return Status::error("texture and texture-swatch are exclusive: set only one of them");
+  if (texturePath.empty() && textureSwatchPath.empty())
+    return Status::error(
+        "no texture: set the path of a PNG or JPEG image (texture) or of a swatch to synthesize "
+        "one from (texture-swatch)");
+  if (outside(swatchMaxSize, 128, 4096)) return range("swatch-max-size", swatchMaxSize, 128, 4096);
   switch (regionSource) {
     case RegionSource::None:
       return Status::error("no region: set one of region-mask, region-rect or region-color");

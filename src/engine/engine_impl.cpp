@@ -13,6 +13,7 @@
 #include "region/region_mask.hpp"
 #include "render/debug_overlay.hpp"
 #include "render/frame_luma.hpp"
+#include "render/swatch_synthesizer.hpp"
 #include "tracking/node_repair.hpp"
 #include "visibility/feather.hpp"
 
@@ -83,15 +84,37 @@ bool structural(const EngineConfig& a, const EngineConfig& b) {
          a.lkLevels != b.lkLevels || a.trackHighPass != b.trackHighPass;
 }
 
-// The placement part of the Poisson options for a config and a loaded texture.
-PoissonOptions placementOf(const EngineConfig& c, const Texture& texture) {
+// The placement part of the Poisson options for a config and a texture's texel scale.
+PoissonOptions placementOf(const EngineConfig& c, double texelScale) {
   PoissonOptions po;
   po.scale = c.textureScale;
   po.angleDeg = c.textureAngle;
   po.offsetX = c.textureOffsetX;
   po.offsetY = c.textureOffsetY;
-  po.texelScale = texture.texelScale();
+  po.texelScale = texelScale;
   return po;
+}
+
+// The texture a swatch must be synthesized to for this map: as far as the region's coordinates
+// reach (with Repeat, their extent, since the texture tiles; otherwise [0, the largest]), from
+// 128 px (two patches) to `cap` a side.
+cv::Size coverSize(const UvMap& map, bool repeat, int cap) {
+  cv::Vec2f lo(1e9f, 1e9f), hi(-1e9f, -1e9f);
+  for (int y = 0; y < map.uv.rows; ++y) {
+    const cv::Vec2f* uv = map.uv[y];
+    const uint8_t* in = map.coverage[y];
+    for (int x = 0; x < map.uv.cols; ++x) {
+      if (!in[x]) continue;
+      for (int k = 0; k < 2; ++k)
+        lo[k] = std::min(lo[k], uv[x][k]), hi[k] = std::max(hi[k], uv[x][k]);
+    }
+  }
+  int side[2] = {128, 128};
+  for (int k = 0; k < 2 && lo[k] <= hi[k]; ++k) {
+    const double reach = repeat ? hi[k] - lo[k] : std::max(hi[k], hi[k] - lo[k]);
+    side[k] = static_cast<int>(std::clamp(std::ceil(reach) + 2.0, 128.0, double(cap)));
+  }
+  return cv::Size(side[0], side[1]);
 }
 
 }  // namespace
@@ -108,11 +131,18 @@ EngineImpl::EngineImpl(const EngineConfig& config)
 
 Status EngineImpl::loadInputs(const EngineConfig& config, bool texture, bool mask) {
   try {
-    if (texture) {
+    if (texture && !config.textureSwatchPath.empty()) {
+      cv::Mat3b swatch;
+      Status st = SwatchSynthesizer::load(config.textureSwatchPath, swatch);
+      if (!st) return st;
+      swatch_ = swatch;
+      synthesized_ = SwatchKey{};  // the texture is made at the key frame (or by update())
+    } else if (texture) {
       Texture loaded;
       Status st = loaded.load(config.texturePath);
       if (!st) return st;
       texture_ = std::move(loaded);
+      swatch_.release();
       pendingWarning_ = texture_.warning();
     }
     if (mask && config.regionSource == RegionSource::Mask) {
@@ -133,18 +163,24 @@ Status EngineImpl::loadInputs(const EngineConfig& config, bool texture, bool mas
 Status EngineImpl::update(const EngineConfig& config) {
   Status st = config.check();
   if (!st) return st;
-  const bool reloadTexture = !error_.ok() || config.texturePath != config_.texturePath;
+  const bool reloadTexture = !error_.ok() || config.texturePath != config_.texturePath ||
+                             config.textureSwatchPath != config_.textureSwatchPath;
   const bool reloadMask = !error_.ok() || config.regionMaskPath != config_.regionMaskPath ||
                           config.regionSource != config_.regionSource;
-  const PoissonOptions placed = placementOf(config_, texture_);
+  const PoissonOptions placed = placementOf(config_, texelScale());
   st = loadInputs(config, reloadTexture, reloadMask);
   if (!st) return st;
   const bool reinitNeeded = !error_.ok() || structural(config, config_);
   // A new texture or placement on the live mesh: the key map is re-placed, the mesh, the tracking
   // and the key frame stay.
-  const PoissonOptions placing = placementOf(config, texture_);
+  const PoissonOptions placing = placementOf(config, texelScale());
   if (!reinitNeeded && !keyMap_.empty() && !PoissonMapper::samePlacement(placed, placing))
     PoissonMapper::replace(placed, placing, keyMap_, mesh_.uvs);
+  // A swatch (new, or another seed, cap, wrap or placement) is synthesized for the live map.
+  if (!swatch_.empty() && !reinitNeeded && !keyMap_.empty()) {
+    st = synthesizeTexture(config, keyMap_);
+    if (!st) return st;
+  }
   // A new pyramid shape needs a new key frame (structural); the threshold keeps the pyramids.
   if (config.lkWindow != config_.lkWindow || config.lkLevels != config_.lkLevels ||
       config.trackHighPass != config_.trackHighPass)
@@ -289,13 +325,24 @@ void EngineImpl::initialise(FrameView& frame, FrameStats& stats, const cv::Mat1b
     po.angleDeg = config_.textureAngle;
     po.offsetX = config_.textureOffsetX;
     po.offsetY = config_.textureOffsetY;
-    po.texelScale = texture_.texelScale();
+    po.texelScale = texelScale();
     // With visibility, nodes appended later take key positions extrapolated beyond the region:
     // the key map reaches that far, continuing the coordinates smoothly.
     const int margin = config_.visibility ? 4 * config_.meshSpacing : 4;
     st = PoissonMapper(po).compute(luma, region, mesh, map, nullptr, margin);
     // Anti-aliased outline: the region's staircase feathered across its edge, as the cut's is.
     if (st) st = Feather().apply(map.coverage, map.coverage);
+    if (st && !swatch_.empty()) {
+      const Clock::time_point t = Clock::now();
+      st = synthesizeTexture(config_, map);
+      stats.us.synthesis = since(t);
+      if (!st) {
+        state_ = EngineState::Idle;
+        stats.event = FrameEvent::Error;
+        stats.message = st.message();
+        return;
+      }
+    }
   }
   if (!st) {
     state_ = EngineState::Idle;
@@ -336,6 +383,20 @@ void EngineImpl::initialise(FrameView& frame, FrameStats& stats, const cv::Mat1b
   stats.trackedNodes = stats.nodes;
   stats.event = state_ == EngineState::Lost ? FrameEvent::Rekeyed : FrameEvent::Initialised;
   state_ = EngineState::Tracking;
+}
+
+Status EngineImpl::synthesizeTexture(const EngineConfig& config, const UvMap& map) {
+  const bool repeat = config.textureWrap == TextureWrap::Repeat;
+  const SwatchKey key{coverSize(map, repeat, config.swatchMaxSize), config.swatchSeed, repeat};
+  if (key == synthesized_ && !texture_.empty()) return Status::success();  // it would be the same
+  SwatchOptions options;
+  options.seed = config.swatchSeed;
+  options.tileable = repeat;
+  cv::Mat3b texture;
+  Status st = SwatchSynthesizer(options).synthesize(swatch_, key.size, texture);
+  if (st) st = texture_.fromBgr(texture);
+  synthesized_ = st ? key : SwatchKey{};
+  return st;
 }
 
 void EngineImpl::track(FrameView& frame, FrameStats& stats) {

@@ -49,6 +49,10 @@ class EngineImpl {
   // Key frame: region -> mesh -> Poisson -> composite. `region` overrides the config's source.
   void initialise(FrameView& frame, FrameStats& stats, const cv::Mat1b* region = nullptr);
   void track(FrameView& frame, FrameStats& stats);
+  // The texture from the swatch for this map and config, unless the last one is it already.
+  Status synthesizeTexture(const EngineConfig& config, const UvMap& map);
+  // Loaded texels per file texel: 1 for a synthesized texture.
+  double texelScale() const { return swatch_.empty() ? texture_.texelScale() : 1.0; }
   // Node positions for this frame; false: tracking was lost on it.
   bool trackLk(const cv::Mat1b& luma, FrameView& frame, FrameStats& stats);
   bool trackDense(const cv::Mat1b& luma, FrameStats& stats);
@@ -81,6 +85,17 @@ class EngineImpl {
   EngineConfig config_;
   Status error_;
   Texture texture_;
+  // A swatch to synthesize texture_ from, and what the current texture_ was made for.
+  struct SwatchKey {
+    cv::Size size;
+    uint64_t seed = 0;
+    bool tileable = false;
+    bool operator==(const SwatchKey& o) const {
+      return size == o.size && seed == o.seed && tileable == o.tileable;
+    }
+  };
+  cv::Mat3b swatch_;
+  SwatchKey synthesized_;
   std::string pendingWarning_;  // from loading (a downscaled texture), posted with the next frame
   cv::Mat1b rawMask_;
 

@@ -55,3 +55,11 @@ target_link_libraries(retexture-soak-bench PRIVATE PkgConfig::GSTCHECK PkgConfig
 add_executable(test_look_gate test_look_gate.cpp)
 target_link_libraries(test_look_gate PRIVATE retexture_bench_support GTest::gtest_main)
 gtest_discover_tests(test_look_gate DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gate TIMEOUT 300)
+
+# Texture synthesis from a swatch (issue 17): built, not a test. Run
+# build/tests/bench/retexture-swatch-bench [PHOTO...] (--help for the columns).
+add_library(retexture_swatch_kinds STATIC swatch_kinds.cpp)
+target_include_directories(retexture_swatch_kinds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(retexture_swatch_kinds PUBLIC ${OpenCV_LIBS})
+add_executable(retexture-swatch-bench swatch_bench.cpp)
+target_link_libraries(retexture-swatch-bench PRIVATE retexture_swatch_kinds retexture_internal)

@@ -9,3 +9,5 @@ foreach(source ${UNIT_TEST_SOURCES})
     RETEXTURE_IMAGE_BIN="$<TARGET_FILE:retexture-image>")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endforeach()
+# The swatch tests share the bench's generated swatches.
+target_link_libraries(test_swatch PRIVATE retexture_swatch_kinds)

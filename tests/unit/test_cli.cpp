@@ -159,6 +159,35 @@ TEST_F(CliTest, EmptyMask) {
                 "empty");
 }
 
+TEST_F(CliTest, TextureSwatchIsSynthesizedOverTheRegion) {
+  // A striped swatch: the region shows its two colours, half and half, the outside stays.
+  cv::Mat3b swatch(48, 48, cv::Vec3b(20, 40, 200));
+  for (int x = 0; x < 48; x += 8) swatch(cv::Rect(x, 0, 4, 48)).setTo(cv::Vec3b(200, 220, 30));
+  cv::imwrite(path("swatch.png"), swatch);
+  const CliRun r =
+      run("--texture-swatch " + path("swatch.png") + " --swatch-seed 3 --mask " + path("mask.png") +
+          " --shading-weight 1.0 " + path("in.png") + " " + path("out.png"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const cv::Mat3b in = cv::imread(path("in.png")), out = cv::imread(path("out.png"));
+  cv::Mat1b mask = cv::imread(path("mask.png"), cv::IMREAD_GRAYSCALE), core;
+  cv::erode(mask, core, cv::Mat(), cv::Point(-1, -1), 3);
+  EXPECT_NEAR(cv::mean(out, core)[0], cv::mean(swatch)[0], 10.0);
+  EXPECT_NEAR(cv::mean(out, core)[2], cv::mean(swatch)[2], 10.0);
+  cv::Mat1b far;
+  cv::dilate(mask, far, cv::Mat(), cv::Point(-1, -1), 3);
+  cv::Mat diff;
+  cv::absdiff(in, out, diff);
+  diff.setTo(cv::Scalar::all(0), far);
+  EXPECT_EQ(cv::norm(diff, cv::NORM_INF), 0.0);
+  std::remove(path("out.png").c_str());
+  expectFailure("--texture " + path("tex.png") + " --texture-swatch " + path("swatch.png") +
+                    " --mask " + path("mask.png") + " " + path("in.png") + " " + path("out.png"),
+                "--texture-swatch");
+  expectFailure("--texture-swatch " + path("tex.png") + " --swatch-seed x --mask " +
+                    path("mask.png") + " " + path("in.png") + " " + path("out.png"),
+                "--swatch-seed");
+}
+
 TEST_F(CliTest, ValuesOutOfRange) {
   const std::string files = " --texture " + path("tex.png") + " --mask " + path("mask.png") + " " +
                             path("in.png") + " " + path("out.png");
