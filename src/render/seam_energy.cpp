@@ -2,6 +2,9 @@
 // SeamEnergy: squared colour steps across patch borders and across the swatch.
 #include "render/seam_energy.hpp"
 
+#include <algorithm>
+#include <opencv2/imgproc.hpp>
+
 namespace retexture {
 namespace {
 
@@ -35,7 +38,7 @@ double SeamEnergy::meanGradientEnergy(const cv::Mat3b& image, bool wrap) {
 }
 
 SeamEnergyReport SeamEnergy::measure(const cv::Mat3b& texture, const cv::Mat1i& patches,
-                                     const cv::Mat3b& swatch, bool wrap) {
+                                     const cv::Mat3b& swatch, bool wrap, int band) {
   SeamEnergyReport r;
   if (texture.empty() || patches.size() != texture.size()) return r;
   double sum = 0.0;
@@ -49,6 +52,24 @@ SeamEnergyReport SeamEnergy::measure(const cv::Mat3b& texture, const cv::Mat1i& 
   r.seam = count ? sum / double(count) : 0.0;
   r.swatch = meanGradientEnergy(swatch, false);
   r.ratio = r.swatch > 0.0 ? r.seam / r.swatch : 0.0;
+  // The band: seam pixels dilated by `band` (wrapping like the texture).
+  cv::Mat1b seams(texture.size(), uchar(0));
+  forPairs(texture.size(), wrap, [&](cv::Point p, cv::Point q) {
+    if (patches(p) != patches(q)) seams(p) = seams(q) = 255;
+  });
+  const int b = std::max(band, 0);
+  cv::Mat1b padded, wide;
+  cv::copyMakeBorder(seams, padded, b, b, b, b, wrap ? cv::BORDER_WRAP : cv::BORDER_CONSTANT, 0);
+  cv::dilate(padded, wide, cv::getStructuringElement(cv::MORPH_RECT, {2 * b + 1, 2 * b + 1}));
+  const cv::Mat1b near = wide(cv::Rect(b, b, texture.cols, texture.rows));
+  double bandSum = 0.0;
+  int64_t bandCount = 0;
+  forPairs(texture.size(), wrap, [&](cv::Point p, cv::Point q) {
+    if (!near(p) && !near(q)) return;
+    bandSum += step(texture(p), texture(q));
+    ++bandCount;
+  });
+  if (bandCount && r.swatch > 0.0) r.bandRatio = bandSum / double(bandCount) / r.swatch;
   return r;
 }
 

@@ -12,6 +12,9 @@ struct SeamEnergyReport {
   double swatch = 0.0;  // the same over every neighbour pair of the swatch
   double ratio = 0.0;   // seam / swatch: about 1 where seams look like the texture itself
   int seamPairs = 0;
+  // Mean over every neighbour pair within `band` px of a seam, / the swatch's: a seam smoothed
+  // over a few pixels scores lower here, one only moved off the patch border does not.
+  double bandRatio = 0.0;
 };
 
 class SeamEnergy {
@@ -19,7 +22,7 @@ class SeamEnergy {
   // texture, patches: as SwatchSynthesizer returns them. wrap: also the pairs across the
   // texture's opposite edges (a tileable texture must hide those seams too).
   static SeamEnergyReport measure(const cv::Mat3b& texture, const cv::Mat1i& patches,
-                                  const cv::Mat3b& swatch, bool wrap);
+                                  const cv::Mat3b& swatch, bool wrap, int band = 2);
   // Mean squared RGB difference of 4-neighbours (pairs across the edges too if wrap).
   static double meanGradientEnergy(const cv::Mat3b& image, bool wrap);
 };

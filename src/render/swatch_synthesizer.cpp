@@ -86,6 +86,9 @@ Status SwatchOptions::check() const {
   if (!(overlap >= 0.1 && overlap <= 0.5))
     return Status::error("swatch patch overlap is " + std::to_string(overlap) +
                          "; it must be between 0.1 and 0.5 of the patch side");
+  if (!(reconcile >= 0.0 && reconcile <= 16.0))
+    return Status::error("swatch seam reconcile sigma is " + std::to_string(reconcile) +
+                         " px; it must be between 0 (off) and 16");
   if (!(tolerance >= 0.0 && tolerance <= 10.0))
     return Status::error("swatch match tolerance is " + std::to_string(tolerance) +
                          "; it must be between 0 and 10");
@@ -182,8 +185,45 @@ Status SwatchSynthesizer::place(const cv::Mat3b& swatch, cv::Point at, int side,
   const cv::Mat3b patch = swatch(cv::Rect(from, cv::Size(side, side)));
   Status st = cut_.cut(old_, state_, patch, take_);
   if (!st) return st;
-  canvas.scatter(patch, take_, id);
+  if (options_.reconcile > 0.0) {
+    reconcile(patch, take_, corrected_);
+    canvas.scatter(corrected_, take_, id);
+  } else {
+    canvas.scatter(patch, take_, id);
+  }
   return Status::success();
+}
+
+void SwatchSynthesizer::reconcile(const cv::Mat3b& patch, const cv::Mat1b& take, cv::Mat3b& out) {
+  // Where the patch meets kept texture (overlap cells within 1 px of the seam, either side),
+  // the colour mismatch old - new; spread smoothly over the patch by normalised convolution.
+  const int side = patch.rows;
+  cv::Mat1b kept;
+  cv::compare(state_(cv::Rect(1, 1, side, side)), SeamCut::kFilled, kept, cv::CMP_EQ);
+  cv::Mat1b away = kept & ~take, seam;
+  cv::dilate(away, seam, cv::Mat());
+  cv::Mat1b near;
+  cv::dilate(take, near, cv::Mat());
+  seam &= near & kept;
+  cv::Mat3f mismatch;
+  cv::subtract(old_(cv::Rect(1, 1, side, side)), patch, mismatch, seam, CV_32F);
+  mismatch.setTo(cv::Scalar::all(0), ~seam);
+  cv::Mat1f weight;
+  seam.convertTo(weight, CV_32F, 1.0 / 255.0);
+  const double sigma = options_.reconcile;
+  cv::GaussianBlur(mismatch, mismatch, cv::Size(), sigma, sigma, cv::BORDER_CONSTANT);
+  cv::GaussianBlur(weight, weight, cv::Size(), sigma, sigma, cv::BORDER_CONSTANT);
+  out.create(patch.size());
+  for (int y = 0; y < side; ++y) {
+    for (int x = 0; x < side; ++x) {
+      const float w = weight(y, x);
+      const cv::Vec3f c = w > 1e-4f ? mismatch(y, x) / w : cv::Vec3f();
+      const cv::Vec3b p = patch(y, x);
+      out(y, x) = cv::Vec3b(cv::saturate_cast<uint8_t>(p[0] + c[0]),
+                            cv::saturate_cast<uint8_t>(p[1] + c[1]),
+                            cv::saturate_cast<uint8_t>(p[2] + c[2]));
+    }
+  }
 }
 
 cv::Point SwatchSynthesizer::choose(const cv::Mat3b& templ, const cv::Mat1b& overlap,

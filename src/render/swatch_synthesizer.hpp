@@ -22,6 +22,10 @@ struct SwatchOptions {
   // Candidates: swatch places whose overlap SSD is within (1 + tolerance) of the best; one is
   // drawn at random, so that the result does not repeat the same patch (Efros-Freeman: 0.1).
   double tolerance = 0.1;
+  // Gaussian sigma (px) of a smooth colour correction of each patch that cancels its mismatch
+  // with the texture along the seam: a cheap stand-in for gradient-domain blending, for what the
+  // cut cannot hide (noise-128: seam ratio 2.1 -> 1.0; see docs/swatch.md). 0 = off, to 16.
+  double reconcile = 2.0;
   // The canvas wraps around: the result tiles without a seam (for TextureWrap::Repeat).
   bool tileable = true;
   uint64_t seed = 1;  // same seed, swatch and size: the same texture, bit for bit
@@ -61,6 +65,8 @@ class SwatchSynthesizer {
   // Places patch `id` with its top-left corner at canvas pixel `at`.
   Status place(const cv::Mat3b& swatch, cv::Point at, int side, int id, cv::RNG& rng,
                Canvas& canvas);
+  // out = patch plus a smooth correction that cancels its low-frequency mismatch at the seam.
+  void reconcile(const cv::Mat3b& patch, const cv::Mat1b& take, cv::Mat3b& out);
   // A swatch place for the patch, given the overlap mask (255 = placed texture) of its window.
   cv::Point choose(const cv::Mat3b& templ, const cv::Mat1b& overlap, cv::RNG& rng);
 
@@ -68,6 +74,7 @@ class SwatchSynthesizer {
   SeamCut cut_;
   cv::Mat3b old_;
   cv::Mat1b state_, overlap_, take_;
+  cv::Mat3b corrected_;
   OverlapMatcher matcher_;
   cv::Mat1f cost_;
   std::vector<cv::Point> candidates_;

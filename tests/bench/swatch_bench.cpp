@@ -21,15 +21,18 @@ using retexture::SwatchSynthesizer;
 
 constexpr const char* kUsage =
     "Usage: retexture-swatch-bench [--size N] [--runs R] [--out DIR] [--sheet FILE]\n"
-    "                              [--patch P] [--overlap F] [--tolerance T] [PHOTO...]\n"
+    "                              [--patch P] [--overlap F] [--tolerance T] [--reconcile S]\n"
+    "                              [PHOTO...]\n"
     "Synthesizes an N x N (default 1024) tileable texture from generated swatches (bricks,\n"
-    "noise, pebbles, grain at 64 and 128 px) and from a 64 and a 128 px centre crop of each\n"
-    "PHOTO, and prints per swatch the seam energy ratio (gradient energy across patch seams /\n"
-    "the swatch's mean gradient energy, wrap-around seams included), the median wall-clock and\n"
-    "CPU time of R runs (default 5) and whether the runs agreed bit for bit. DIR (default "
-    "/tmp/retexture-swatch):\n"
-    "one PNG per row. --sheet: a before/after picture (swatch | part of the result) for docs/.\n"
-    "--patch, --overlap, --tolerance: SwatchOptions (defaults: automatic, 0.25, 0.1).\n";
+    "fine-noise, noise, coarse-noise, pebbles, grain at 64 and 128 px) and from a 64 and a\n"
+    "128 px crop of each PHOTO (FILE, or FILE@X,Y to crop at X,Y rather than the centre), and\n"
+    "prints per swatch the seam energy ratio (gradient energy across patch seams / the swatch's\n"
+    "mean gradient energy, wrap-around seams included), the median wall-clock and CPU time of\n"
+    "R runs (default 5) and whether the runs agreed bit for bit. DIR (default\n"
+    "/tmp/retexture-swatch): a PNG of each result and a band (swatch | part of the result).\n"
+    "--sheet: the 128 px bands of bricks, pebbles, grain and the photos, stacked, for docs/.\n"
+    "--patch, --overlap, --tolerance, --reconcile: SwatchOptions (defaults: automatic, 0.25,\n"
+    "0.1, 2 px).\n";
 
 struct Case {
   std::string name;
@@ -85,16 +88,22 @@ std::vector<Case> cases(const std::vector<std::string>& photos) {
     for (const char* kind : {"bricks", "fine-noise", "noise", "coarse-noise", "pebbles", "grain"})
       all.push_back({std::string(kind) + "-" + std::to_string(side),
                      retexture::SwatchKinds::byName(kind, side, 7)});
-  for (const std::string& path : photos) {
+  for (const std::string& spec : photos) {
+    // FILE or FILE@X,Y: crops at (X, Y), else at the centre.
+    const size_t at = spec.find('@');
+    const std::string path = spec.substr(0, at);
     const cv::Mat3b photo = cv::imread(path, cv::IMREAD_COLOR);
     if (photo.empty()) {
       std::fprintf(stderr, "cannot read %s\n", path.c_str());
       continue;
     }
+    int x = -1, y = -1;
+    if (at != std::string::npos) std::sscanf(spec.c_str() + at + 1, "%d,%d", &x, &y);
     const std::string base = path.substr(path.find_last_of('/') + 1);
     for (int side : {64, 128}) {
-      if (photo.cols < side || photo.rows < side) continue;
-      const cv::Rect crop((photo.cols - side) / 2, (photo.rows - side) / 2, side, side);
+      const cv::Rect crop(x >= 0 ? x : (photo.cols - side) / 2,
+                          y >= 0 ? y : (photo.rows - side) / 2, side, side);
+      if ((crop & cv::Rect(0, 0, photo.cols, photo.rows)) != crop) continue;
       all.push_back({"photo:" + base + "-" + std::to_string(side), photo(crop).clone()});
     }
   }
@@ -138,14 +147,16 @@ int main(int argc, char** argv) {
       options.overlap = std::atof(argv[++i]);
     else if (arg == "--tolerance" && hasValue)
       options.tolerance = std::atof(argv[++i]);
+    else if (arg == "--reconcile" && hasValue)
+      options.reconcile = std::atof(argv[++i]);
     else if (arg.rfind("--", 0) == 0)
       return std::fputs(kUsage, stderr), 2;
     else
       photos.push_back(arg);
   }
   std::system(("mkdir -p '" + outDir + "'").c_str());
-  std::printf("%-24s %5s %5s %7s %9s %9s %7s %7s %7s\n", "swatch", "side", "patch", "patches",
-              "seam", "swatch", "ratio", "ms", "cpu-ms");
+  std::printf("%-24s %5s %5s %7s %9s %9s %7s %7s %7s %7s\n", "swatch", "side", "patch", "patches",
+              "seam", "swatch", "ratio", "band2", "ms", "cpu-ms");
   std::vector<cv::Mat3b> bands;
   for (const Case& c : cases(photos)) {
     const Outcome o = run(c.swatch, size, runs, options);
@@ -153,15 +164,16 @@ int main(int argc, char** argv) {
         retexture::SeamEnergy::measure(o.texture, o.patches, c.swatch, true);
     double maxId = 0.0;
     cv::minMaxLoc(o.patches, nullptr, &maxId);
-    std::printf("%-24s %5d %5d %7d %9.1f %9.1f %7.3f %7.1f %7.1f%s\n", c.name.c_str(),
+    std::printf("%-24s %5d %5d %7d %9.1f %9.1f %7.3f %7.3f %7.1f %7.1f%s\n", c.name.c_str(),
                 c.swatch.cols, SwatchSynthesizer(options).patchSide(c.swatch.size()),
-                int(maxId) + 1, e.seam, e.swatch, e.ratio, o.ms, o.cpuMs,
+                int(maxId) + 1, e.seam, e.swatch, e.ratio, e.bandRatio, o.ms, o.cpuMs,
                 o.same ? "" : "  NOT DETERMINISTIC");
     std::string file = c.name;
     std::replace(file.begin(), file.end(), ':', '_');
     cv::imwrite(outDir + "/" + file + ".png", o.texture);
     cv::imwrite(outDir + "/" + file + "-band.png", band(c.swatch, o.texture, c.swatch.rows, 520));
-    if (c.swatch.cols == 128 && c.name.rfind("noise", 0) != 0)
+    if (c.swatch.cols == 128 && c.name.find("noise") == std::string::npos &&
+        c.name.rfind("photo", 0) != 0)
       bands.push_back(band(c.swatch, o.texture, 128, 520));
   }
   if (!sheet.empty() && !bands.empty()) {

@@ -59,22 +59,34 @@ TEST_P(SeamRatio, SeamsAreNoStrongerThanTheSwatchsOwnEdges) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Kinds, SeamRatio,
-                         ::testing::Combine(::testing::Values("bricks", "pebbles", "grain"),
+                         ::testing::Combine(::testing::Values("bricks", "noise", "pebbles",
+                                                              "grain"),
                                             ::testing::Values(64, 128)));
 
-// Stochastic noise: the cut alone leaves seams that measure about twice the noise's own gradient
-// energy (retexture-swatch-bench: 2.2-2.4 for blur sigma 1.5, worse for smoother noise), above
-// acceptance 4's 1.2: they want blending across the seam, not done yet. This holds the level
-// measured so that it cannot get worse unnoticed.
-TEST(SwatchSynthesizer, NoiseSeamsStayAtTheMeasuredLevel) {
-  for (int side : {64, 128}) {
-    const cv::Mat3b swatch = SwatchKinds::noise(side, 11);
-    const Synthesized s = synthesize(swatch, 3);
-    const SeamEnergyReport e = SeamEnergy::measure(s.texture, s.patches, swatch, true);
-    EXPECT_LE(e.ratio, 2.6) << side;
-    // Still far below seams between unmatched patches (about 9 for this noise).
-    EXPECT_GT(e.seamPairs, kOutput * 20);
-  }
+// The cut alone leaves noise seams at about twice the noise's own gradient energy; the seam
+// reconciliation brings them to the texture's level without flattening the band around them.
+TEST(SwatchSynthesizer, ReconcilingHidesNoiseSeamsTheCutLeaves) {
+  const cv::Mat3b swatch = SwatchKinds::noise(64, 11);
+  SwatchOptions off;
+  off.reconcile = 0.0;
+  Synthesized raw;
+  ASSERT_TRUE(
+      SwatchSynthesizer(off).synthesize(swatch, {512, 512}, raw.texture, &raw.patches).ok());
+  const Synthesized on = synthesize(swatch, 1, true, 512);
+  const SeamEnergyReport a = SeamEnergy::measure(raw.texture, raw.patches, swatch, true);
+  const SeamEnergyReport b = SeamEnergy::measure(on.texture, on.patches, swatch, true);
+  EXPECT_GT(a.ratio, 1.8);
+  EXPECT_LT(b.ratio, a.ratio / 1.6);
+  EXPECT_GT(b.bandRatio, 0.9) << "the seams' surroundings keep the texture's contrast";
+}
+
+// Smooth noise (blur sigma 3 px) is what the cut and the reconciliation hide worst: 1.9 from a
+// 64 px swatch, 1.3 from a 128 px one (retexture-swatch-bench), above acceptance 4's 1.2. This
+// holds the measured level so that it cannot get worse unnoticed.
+TEST(SwatchSynthesizer, SmoothNoiseSeamsStayAtTheMeasuredLevel) {
+  const cv::Mat3b swatch = SwatchKinds::noise(128, 11, 3.0);
+  const Synthesized s = synthesize(swatch, 3);
+  EXPECT_LE(SeamEnergy::measure(s.texture, s.patches, swatch, true).ratio, 1.6);
 }
 
 TEST(SeamEnergy, ASeamBetweenUnrelatedPatchesIsMeasuredAsVisible) {
@@ -131,6 +143,9 @@ TEST(SwatchSynthesizer, OptionsCheckExplainsBadValues) {
   o = SwatchOptions{};
   o.tolerance = -0.1;
   EXPECT_NE(o.check().message().find("tolerance"), std::string::npos);
+  o = SwatchOptions{};
+  o.reconcile = 20.0;
+  EXPECT_NE(o.check().message().find("reconcile"), std::string::npos);
   o = SwatchOptions{};
   o.patchSize = 300;
   EXPECT_FALSE(o.check().ok());
