@@ -9,6 +9,7 @@ namespace retexture {
 void OverlapMatcher::setSwatch(const cv::Mat3b& swatch, int side) {
   side_ = side;
   swatch_ = swatch.size();
+  lastMask_.release();
   // Circular correlation is exact for every place the template fits: no padding beyond S.
   dft_ = cv::Size(cv::getOptimalDFTSize(swatch.cols), cv::getOptimalDFTSize(swatch.rows));
   cv::Mat1f planes[3], squares(swatch.size(), 0.f);
@@ -36,9 +37,14 @@ void OverlapMatcher::spectrum(const cv::Mat1f& image, cv::Mat& out) {
 void OverlapMatcher::match(const cv::Mat3b& templ, const cv::Mat1b& mask, cv::Mat1f& cost) {
   CV_Assert(templ.rows == side_ && templ.cols == side_ && mask.size() == templ.size());
   cv::compare(mask, 0, binary_, cv::CMP_NE);
-  binary_.convertTo(mask_, CV_32F, 1.0 / 255.0);
-  spectrum(mask_, spectrum_);
-  cv::mulSpectrums(square_, spectrum_, sum_, 0, true);  // corr(I^2, M)
+  // Most patches of a raster overlap the same way: corr(I^2, M) is kept for the last mask.
+  if (lastMask_.size() != binary_.size() || cv::norm(lastMask_, binary_, cv::NORM_INF) != 0.0) {
+    binary_.copyTo(lastMask_);
+    binary_.convertTo(mask_, CV_32F, 1.0 / 255.0);
+    spectrum(mask_, spectrum_);
+    cv::mulSpectrums(square_, spectrum_, maskTerm_, 0, true);  // corr(I^2, M)
+  }
+  maskTerm_.copyTo(sum_);
   double constant = 0.0;
   for (int c = 0; c < 3; ++c) {
     cv::extractChannel(templ, binary_, c);

@@ -25,9 +25,9 @@ class OverlapMatcher {
   int side_ = 0;
   cv::Size swatch_, dft_;
   cv::Mat channel_[3], square_;  // spectra of the swatch's channels and of their squares' sum
-  cv::Mat1b binary_;
+  cv::Mat1b binary_, lastMask_;
   cv::Mat1f mask_, plane_, masked_, padded_, result_;
-  cv::Mat spectrum_, product_, sum_;
+  cv::Mat spectrum_, product_, sum_, maskTerm_;
 };
 
 }  // namespace retexture
