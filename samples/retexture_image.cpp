@@ -19,6 +19,8 @@ const char* kUsage =
     "  --shading-weight W   0..1, texture luma weight m_t (default 0.6; 1 = texture colours)\n"
     "  --shading S          ratio (default: texture times the shading) or guo (eq. 10-12)\n"
     "  --k1 A, --k2 B       Poisson distortion gains (default 0.6, 0.3)\n"
+    "  --mapping M          poisson (default) or spring (RotoTexture: foreshortened by the\n"
+    "                       normals recovered from shading)\n"
     "  --mesh-spacing S     4..128 px between mesh nodes (default 16)\n"
     "  --texture-scale F    texture px per image px (default 1)\n"
     "  --texture-angle D    texture rotation in degrees (default 0)\n"
@@ -96,6 +98,10 @@ int main(int argc, char** argv) {
       if (value != "guo" && value != "ratio") return fail("--shading: guo or ratio");
       config.shading =
           value == "guo" ? retexture::ShadingModel::Guo : retexture::ShadingModel::Ratio;
+    } else if (arg == "--mapping") {
+      if (value != "poisson" && value != "spring") return fail("--mapping: poisson or spring");
+      config.mapping =
+          value == "spring" ? retexture::MappingKind::Spring : retexture::MappingKind::Poisson;
     } else if (arg == "--mesh-spacing") {
       if (!parseInt(value, n)) return fail("--mesh-spacing: '" + value + "' is not a whole number");
       config.meshSpacing = n;

@@ -37,6 +37,12 @@ enum class TextureFilter {
   Trilinear,  // mip pyramid, levels picked by the UV map's derivatives
 };
 
+// Where the key frame's texture coordinates come from.
+enum class MappingKind {
+  Poisson,  // Guo et al. eq. 2-9: luma gradients stretch the coordinates
+  Spring,   // Fang & Hart: a spring network foreshortened by the normals recovered from shading
+};
+
 struct RectI {
   int x = 0, y = 0, width = 0, height = 0;
   bool empty() const { return width <= 0 || height <= 0; }
@@ -71,6 +77,16 @@ struct EngineConfig {
   PoissonBoundary poissonBoundary = PoissonBoundary::MeshEdges;
   double solverTolerance = 1e-8;  // relative residual of the conjugate-gradient solve
   int solverMaxIterations = 4000;
+
+  // Texture coordinates: Poisson (above) or the RotoTexture spring network.
+  MappingKind mapping = MappingKind::Poisson;
+  double springCoarseSpacing = 32.0;  // px, the paper's first stage
+  double springFineSpacing = 6.0;     // px, the second
+  int springIterations = 5;           // Gauss-Newton steps per stage
+  // Shape from shading for the spring mapping: the light (towards it; x right, y down, z to the
+  // viewer), all zero = estimated from the occluding contour; normals never tilt past maxSlant.
+  double lightX = 0.0, lightY = 0.0, lightZ = 0.0;
+  double maxSlant = 75.0;  // degrees from the viewer, 0-89
 
   // Initial texture placement.
   double textureScale = 1.0;    // texture px per image px, > 0
@@ -139,5 +155,6 @@ const char* toString(TextureWrap wrap);
 const char* toString(TrackerKind tracker);
 const char* toString(ShadingModel shading);
 const char* toString(TextureFilter filter);
+const char* toString(MappingKind mapping);
 
 }  // namespace retexture

@@ -36,6 +36,7 @@ struct StageTimes {
   int64_t visibility = 0;  // trimap + graph cut + mesh update
   int64_t warp = 0;        // UV transfer from the key frame
   int64_t composite = 0;   // texture sampling + YCbCr compositing
+  int64_t mapping = 0;     // key frame: the texture coordinates (Poisson, or normals + spring)
   int64_t total = 0;
 };
 

@@ -70,6 +70,35 @@ const char* toString(TextureFilter filter) {
                                               : "unknown";
 }
 
+const char* toString(MappingKind mapping) {
+  return mapping == MappingKind::Poisson  ? "poisson"
+         : mapping == MappingKind::Spring ? "spring"
+                                          : "unknown";
+}
+
+namespace {
+// The spring mapping's fields (kept apart so that check() stays readable).
+Status checkSpring(const EngineConfig& c) {
+  if (c.mapping != MappingKind::Poisson && c.mapping != MappingKind::Spring)
+    return Status::error("mapping must be poisson or spring");
+  if (outside(c.springFineSpacing, 2.0, 64.0))
+    return range("spring-fine-spacing", c.springFineSpacing, 2.0, 64.0);
+  if (outside(c.springCoarseSpacing, c.springFineSpacing, 256.0))
+    return range("spring-coarse-spacing", c.springCoarseSpacing, c.springFineSpacing, 256.0);
+  if (outside(c.springIterations, 0, 100))
+    return range("spring-iterations", c.springIterations, 0, 100);
+  for (double v : {c.lightX, c.lightY, c.lightZ})
+    if (outside(v, -1.0, 1.0)) return range("light-x, light-y and light-z", v, -1.0, 1.0);
+  const bool lightSet = c.lightX != 0.0 || c.lightY != 0.0 || c.lightZ != 0.0;
+  if (lightSet && !(c.lightZ > 0.0))
+    return Status::error(
+        "light-z must be > 0 (the light faces the surface we see) when the "
+        "light is set; all three 0 = estimate it");
+  if (outside(c.maxSlant, 0.0, 89.0)) return range("max-slant", c.maxSlant, 0.0, 89.0);
+  return Status::success();
+}
+}  // namespace
+
 Status EngineConfig::check() const {
   if (texturePath.empty()) return Status::error("no texture: set the path of a PNG or JPEG image");
   switch (regionSource) {
@@ -127,7 +156,7 @@ Status EngineConfig::check() const {
   if (outside(trackHighPass, 0.0, 50.0)) return range("track-high-pass", trackHighPass, 0.0, 50.0);
   if (outside(maxNodeMotion, 1.0, 10000.0))
     return range("max-node-motion", maxNodeMotion, 1.0, 10000.0);
-  return Status::success();
+  return checkSpring(*this);
 }
 
 }  // namespace retexture

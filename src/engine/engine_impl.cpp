@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "mapping/poisson_mapper.hpp"
+#include "mapping/spring_mapper.hpp"
 #include "mesh/mesh_builder.hpp"
 #include "region/color_region.hpp"
 #include "region/rect_region.hpp"
@@ -80,7 +81,21 @@ bool structural(const EngineConfig& a, const EngineConfig& b) {
          a.regionTolerance != b.regionTolerance || a.meshSpacing != b.meshSpacing ||
          a.cannyLow != b.cannyLow || a.cannyHigh != b.cannyHigh || a.k1 != b.k1 || a.k2 != b.k2 ||
          a.poissonBoundary != b.poissonBoundary || a.lkWindow != b.lkWindow ||
-         a.lkLevels != b.lkLevels || a.trackHighPass != b.trackHighPass;
+         a.lkLevels != b.lkLevels || a.trackHighPass != b.trackHighPass || a.mapping != b.mapping ||
+         a.springCoarseSpacing != b.springCoarseSpacing ||
+         a.springFineSpacing != b.springFineSpacing || a.springIterations != b.springIterations ||
+         a.lightX != b.lightX || a.lightY != b.lightY || a.lightZ != b.lightZ ||
+         a.maxSlant != b.maxSlant;
+}
+
+SpringOptions springOptions(const EngineConfig& c) {
+  SpringOptions o;
+  o.coarseSpacing = c.springCoarseSpacing;
+  o.fineSpacing = c.springFineSpacing;
+  o.iterations = c.springIterations;
+  o.shape.light = cv::Vec3d(c.lightX, c.lightY, c.lightZ);
+  o.shape.maxSlantDeg = c.maxSlant;
+  return o;
 }
 
 // The placement part of the Poisson options for a config and a loaded texture.
@@ -293,7 +308,15 @@ void EngineImpl::initialise(FrameView& frame, FrameStats& stats, const cv::Mat1b
     // With visibility, nodes appended later take key positions extrapolated beyond the region:
     // the key map reaches that far, continuing the coordinates smoothly.
     const int margin = config_.visibility ? 4 * config_.meshSpacing : 4;
-    st = PoissonMapper(po).compute(luma, region, mesh, map, nullptr, margin);
+    const Clock::time_point mapStart = Clock::now();
+    if (config_.mapping == MappingKind::Spring) {
+      spring_ = std::make_unique<SpringMapper>(springOptions(config_), po);
+      st = spring_->compute(luma, region, mesh, map, nullptr, margin);
+    } else {
+      spring_.reset();
+      st = PoissonMapper(po).compute(luma, region, mesh, map, nullptr, margin);
+    }
+    stats.us.mapping = since(mapStart);
     // Anti-aliased outline: the region's staircase feathered across its edge, as the cut's is.
     if (st) st = Feather().apply(map.coverage, map.coverage);
   }
@@ -577,8 +600,13 @@ void EngineImpl::render(FrameView& frame, FrameStats& stats, const UvMap& map) {
   compositor_.composite(map, texture_, options, frame);
   stats.us.composite = since(t);
   stats.modified = true;
-  if (config_.debugOverlay)
+  if (config_.debugOverlay) {
+    if (spring_) {
+      const NormalField& n = spring_->normals();
+      DebugOverlay::drawNormals(frame, n.normals(), n.box(), std::max(8, config_.meshSpacing / 2));
+    }
     DebugOverlay::draw(frame, positions_, mesh_.triangles, stable_, mesh_.onBoundary);
+  }
 }
 
 void EngineImpl::enterLost(FrameStats& stats, const char* why) {

@@ -2,9 +2,11 @@
 // EngineImpl: the per-frame orchestration and the WaitingForKeyFrame -> Tracking -> Lost machine.
 #pragma once
 
+#include <memory>
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "mapping/spring_mapper.hpp"
 #include "mapping/uv_map.hpp"
 #include "mesh/mesh.hpp"
 #include "render/compositor.hpp"
@@ -103,6 +105,7 @@ class EngineImpl {
   MeshStabilizer stabilizer_;
   KeyAnchor anchor_;
   UvMap keyMap_, currentMap_;
+  std::unique_ptr<SpringMapper> spring_;  // mapping=spring: the key frame's normals and lattice
   double keyArea_ = 0.0;
   cv::Rect lastBox_;
   cv::Mat keyHistogram_;

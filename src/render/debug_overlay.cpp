@@ -16,6 +16,7 @@ const Ink kWhite{{255, 255, 255}, 235, 128, 128};
 const Ink kRed{{255, 0, 0}, 81, 90, 240};
 const Ink kGreen{{0, 255, 0}, 145, 54, 34};
 const Ink kYellow{{255, 255, 0}, 210, 16, 146};
+const Ink kCyan{{0, 255, 255}, 170, 166, 16};
 
 cv::Scalar colourFor(PixelFormat f, const Ink& ink) {
   const bool bgr = f == PixelFormat::BGR || f == PixelFormat::BGRx || f == PixelFormat::BGRA;
@@ -60,6 +61,22 @@ void dot(FrameView& f, cv::Point2f p, const Ink& ink) {
 }
 
 }  // namespace
+
+void DebugOverlay::drawNormals(FrameView& frame, const cv::Mat3f& normals, cv::Rect box, int step) {
+  if (normals.empty() || step < 1) return;
+  const cv::Rect frameRect(0, 0, frame.width, frame.height);
+  const float len = 2.f * static_cast<float>(step);
+  for (int y = step / 2; y < normals.rows; y += step)
+    for (int x = step / 2; x < normals.cols; x += step) {
+      const cv::Vec3f n = normals(y, x);
+      const cv::Point2f a(static_cast<float>(box.x + x), static_cast<float>(box.y + y));
+      const cv::Point2f b = a + len * cv::Point2f(n[0], n[1]);
+      if (!frameRect.contains(a) || !frameRect.contains(b)) continue;
+      // Flat (viewer-facing) normals outside the region are not drawn at all.
+      if (n[2] > 0.999f) continue;
+      line(frame, a, b, kCyan);
+    }
+}
 
 void DebugOverlay::drawBand(FrameView& frame, const cv::Mat1b& labels, cv::Rect box, int scale) {
   if (labels.empty() || scale < 1) return;

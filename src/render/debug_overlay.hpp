@@ -19,6 +19,11 @@ class DebugOverlay {
 
   // The outline of the visibility band (cells of `labels` equal to 128, each `scale` px square,
   // labels(0, 0) at frame pixel box.tl()) in yellow.
+  // The normal field (box-sized, unit, x right, y down, z to the viewer; box in frame
+  // coordinates) as cyan needles every `step` px, each the normal's image-plane part at 2 step
+  // px per unit, and a dot where it faces the viewer.
+  static void drawNormals(FrameView& frame, const cv::Mat3f& normals, cv::Rect box, int step);
+
   static void drawBand(FrameView& frame, const cv::Mat1b& labels, cv::Rect box, int scale);
 };
 

@@ -26,6 +26,7 @@
 #include "metrics/static_paste.hpp"
 #include "real_bench.hpp"
 #include "result_table.hpp"
+#include "shape_bench.hpp"
 
 using namespace retexture;
 using namespace retexture::bench;
@@ -40,7 +41,9 @@ struct Options {
   int frames = 0;     // 0: each scene's own length (90; turn-back 120)
   bool look = true;   // shading, outline, shimmer and render cost (issue 20)
   bool lookOnly = false;
-  bool costOnly = false;  // only the look's cost rows
+  bool costOnly = false;     // only the look's cost rows
+  bool shapeOnly = false;    // only the RotoTexture rows (shape.md)
+  std::string shapePicture;  // write the Poisson vs spring picture there and stop
   int speedFrames = 30;
   uint64_t seed = 1;
   double sceneSpeed = 1.0;  // 0: a still subject (only the sensor noise changes)
@@ -64,6 +67,11 @@ void usage() {
       "--frames: default each scene's own length (90; turn-back 120).\n"
       "--scene-speed: scene time per frame (default 1; 0 = a still subject, e.g. for cut reuse).\n"
       "--look-cost-only: only the look table's cost rows.\n"
+      "--shape-only: only the RotoTexture table (shape.md): key-frame distortion of "
+      "mapping=poisson\n"
+      "  vs spring against the true surface metric, drift with mapping=spring, and the key\n"
+      "  frame's mapping cost at 1280x720.\n"
+      "--shape-picture FILE: the cylinder's key frame with a checker, Poisson | spring (PNG).\n"
       "--look-only: only the look table (look.md): shading error against the true shade,\n"
       "  outline coverage error, shimmer on a still 60-degree panel, and the render stage's cost\n"
       "  at 1280x720 before (guo, bilinear) and after (ratio, trilinear), in the same run.\n"
@@ -121,6 +129,10 @@ bool parse(int argc, char** argv, Options& o) {
       o.look = false;
     } else if (a == "--look-only") {
       o.lookOnly = true;
+    } else if (a == "--shape-only") {
+      o.shapeOnly = true;
+    } else if (a == "--shape-picture" && more) {
+      o.shapePicture = argv[++i];
     } else if (a == "--look-cost-only") {
       o.lookOnly = o.costOnly = true;
     } else if (a == "--out" && more) {
@@ -258,6 +270,21 @@ int runLook(const Options& o) {
   return 0;
 }
 
+// The RotoTexture table: printed and written to DIR/shape.md.
+int runShape(const Options& o) {
+  std::ostringstream md;
+  md << "| scene | measurement | value |\n| --- | --- | ---: |\n";
+  const ShapeBench::Row row = [&](const std::string& scene, const std::string& what, double v) {
+    std::printf("%-18s %-52s %8.4f\n", scene.c_str(), what.c_str(), v);
+    std::fflush(stdout);
+    md << "| " << scene << " | " << what << " | " << cv::format("%.4f", v) << " |\n";
+  };
+  ShapeBench::run(row, o.frames, o.seed, true, o.speed);
+  std::ofstream(o.out + "/shape.md") << md.str();
+  std::printf("wrote %s/shape.md\n", o.out.c_str());
+  return 0;
+}
+
 int runPalindrome(const Options& o) {
   std::vector<std::string> files;
   for (int i = 0;; ++i) {
@@ -315,6 +342,16 @@ int main(int argc, char** argv) {
     if (o.outGiven) o.realOptions.out = o.out;
     o.realOptions.frames = o.framesGiven ? o.frames : 0;
     return RealBench::run(o.realOptions);
+  }
+  if (!o.shapePicture.empty()) {
+    const Status st = ShapeBench::picture(o.shapePicture, o.seed);
+    if (!st) std::fprintf(stderr, "%s\n", st.message().c_str());
+    return st ? 0 : 1;
+  }
+  if (o.shapeOnly) {
+    std::error_code made;
+    fs::create_directories(o.out, made);
+    return runShape(o);
   }
   if (o.lookOnly) {
     std::error_code made;
@@ -422,6 +459,7 @@ int main(int argc, char** argv) {
   std::printf("wrote %s/bench.csv, frames.csv, table.md, events.md and drift*.png\n",
               o.out.c_str());
   if (o.look && !o.quick) runLook(o);
+  if (!o.quick) runShape(o);
   int failures = 0;
   for (const BenchRow& r : rows) failures += !r.result.error.empty();
   return failures ? 1 : 0;

@@ -8,6 +8,7 @@
 #include <set>
 #include <utility>
 
+#include "grid_mesh.hpp"
 #include "mapping/poisson_mapper.hpp"
 #include "mapping/poisson_system.hpp"
 
@@ -17,27 +18,6 @@ namespace {
 // sqrt(1 + t^2) - 1, computed independently of the library's form.
 double excess(double t) {
   return std::sqrt(1.0 + t * t) - 1.0;
-}
-
-// Nodes every `spacing` px over r (inclusive corners), two triangles per cell.
-Mesh gridMesh(const cv::Rect& r, int spacing) {
-  Mesh m;
-  const int nx = r.width / spacing + 1, ny = r.height / spacing + 1;
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) {
-      m.positions.emplace_back(static_cast<float>(r.x + i * spacing),
-                               static_cast<float>(r.y + j * spacing));
-      m.ids.push_back(m.nextId++);
-      m.onBoundary.push_back(0);
-    }
-  for (int j = 0; j + 1 < ny; ++j)
-    for (int i = 0; i + 1 < nx; ++i) {
-      const int a = j * nx + i;
-      m.triangles.emplace_back(a, a + 1, a + nx + 1);
-      m.triangles.emplace_back(a, a + nx + 1, a + nx);
-    }
-  m.uvs.assign(m.positions.size(), cv::Point2f(0.f, 0.f));
-  return m;
 }
 
 // Smooth shading with strong gradients, so that the eq. 2-5 offsets are clearly measurable.

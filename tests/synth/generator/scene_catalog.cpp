@@ -11,6 +11,7 @@
 #include "generator/hand_surface.hpp"
 #include "generator/lookalike_surface.hpp"
 #include "generator/panel_surface.hpp"
+#include "generator/sphere_surface.hpp"
 
 namespace retexture::synth {
 
@@ -119,6 +120,9 @@ SceneAssets SceneCatalog::make(const SceneConfig& config) {
     case SceneKind::Cylinder:
       a.model = std::make_unique<CylinderSurface>(k);
       break;
+    case SceneKind::Sphere:
+      a.model = std::make_unique<SphereSurface>(k);
+      break;
     case SceneKind::Arm:
       a.model = std::make_unique<ArmSurface>(k);
       a.occluders.push_back({0.30f, 0.25f, 0.24f});  // shoulder: dark grey
@@ -152,6 +156,7 @@ SceneAssets SceneCatalog::make(const SceneConfig& config) {
       a.albedo = AlbedoPainter::tint({0.45f, 0.60f, 0.85f}, mod);
       break;
     case SceneKind::Cylinder:  // smooth, nearly textureless
+    case SceneKind::Sphere:
       // Like the plain cloth: shading dominates; a faint weave and a few marks are all a tracker
       // can follow (without them no tracker could see the turn at all).
       mod = 0.03f * paint.noise(size, 80 * k) + 0.01f * paint.weave(size, 4 * k) +

@@ -23,7 +23,8 @@ enum class SceneKind {
   TurnBack,
   Exposure,
   H264,
-  Lookalike
+  Lookalike,
+  Sphere,  // shape scenes (shapeScenes()): a sphere patch, for the mapping's distortion
 };
 
 struct SceneConfig {
@@ -50,6 +51,8 @@ bool parseScene(const std::string& name, SceneKind& kind);
 std::vector<SceneKind> allScenes();
 // The harder scenes of the dense-tracking and visibility issues, listed separately.
 std::vector<SceneKind> hardScenes();
+// Scenes only for the mapping's distortion rows (the sphere), in neither list above.
+std::vector<SceneKind> shapeScenes();
 // Frames of the scene's clip as designed (90; the turn away and back takes 120).
 int sceneFrames(SceneKind kind);
 // Scenes whose surface moves enough that a static paste must drift (all of them).

@@ -102,6 +102,7 @@ Status ClipRunner::runFrames() {
       if (stats.state != EngineState::Tracking) ++r.untrackedFrames;
       if (i == 0) {
         r.initUs = stats.us.init;
+        r.mappingUs = stats.us.mapping;
       } else {
         accumulate(sums[m], stats.us);
         double* n = &nodeSums[m * 6];

@@ -14,10 +14,11 @@ namespace retexture::metrics {
 
 struct MethodResult {
   std::string name;
-  std::string error;    // the first failure; the method was dropped from then on
-  ClipMetrics metrics;  // empty unless measuring
-  StageTimes meanUs;    // per frame, frames 1..N-1
-  int64_t initUs = 0;   // frame 0's initialisation
+  std::string error;      // the first failure; the method was dropped from then on
+  ClipMetrics metrics;    // empty unless measuring
+  StageTimes meanUs;      // per frame, frames 1..N-1
+  int64_t initUs = 0;     // frame 0's initialisation
+  int64_t mappingUs = 0;  // of which the texture coordinates
   double nodes = 0, trackedNodes = 0, unstable = 0, repaired = 0, bandPixels = 0;  // means
   double cutUs = 0;                      // mean graph-cut time
   int nodesAdded = 0, nodesRemoved = 0;  // totals
