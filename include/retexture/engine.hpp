@@ -39,8 +39,17 @@ class Engine {
   // frame, or re-key. Before the key frame it does nothing.
   void resync();
 
-  // Retextures the frame in place. Never throws.
+  // Retextures the frame in place. Never throws. With latencyFrames() == 1 the frame's pixels
+  // are replaced by the previous frame's result (stats.outputFrame says which; -1 on the first
+  // frame or after a size change, whose pixels are left as they came and should not be shown).
   FrameStats process(FrameView& frame);
+
+  // Frames between a frame's input and its result: 1 with mapping=spring, spring-per-frame and
+  // temporal-smoothing > 0 (the smoothing needs the next frame), else 0.
+  int latencyFrames() const;
+  // The held frame's result into `frame` (same size and format as the stream) at the end of the
+  // stream or before a flush or seek; stats.outputFrame = -1 and nothing written if none is held.
+  FrameStats flush(FrameView& frame);
 
  private:
   std::unique_ptr<EngineImpl> impl_;

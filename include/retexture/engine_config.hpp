@@ -87,6 +87,16 @@ struct EngineConfig {
   // viewer), all zero = estimated from the occluding contour; normals never tilt past maxSlant.
   double lightX = 0.0, lightY = 0.0, lightZ = 0.0;
   double maxSlant = 75.0;  // degrees from the viewer, 0-89
+  // Per frame (mapping=spring): the spring network re-deforms to the frame's normal field at the
+  // coarse spacing, the tracked mesh nodes holding it as feature points (weight featureWeight,
+  // the paper's alpha; a tapered neighbourhood around each) so it does not swim.
+  bool springPerFrame = false;
+  double featureWeight = 50.0;
+  int springFrameIterations = 1;  // Gauss-Newton steps per frame
+  // Per-frame mode: X(t) += w/2 (X(t-1) - 2 X(t) + X(t+1)) on the texture coordinates and the
+  // mesh nodes, w = temporalSmoothing (0 = off). It needs the next frame, so the engine then
+  // holds one frame: Engine::latencyFrames() is 1.
+  double temporalSmoothing = 0.1;
 
   // Initial texture placement.
   double textureScale = 1.0;    // texture px per image px, > 0

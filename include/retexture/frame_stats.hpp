@@ -37,6 +37,7 @@ struct StageTimes {
   int64_t warp = 0;        // UV transfer from the key frame
   int64_t composite = 0;   // texture sampling + YCbCr compositing
   int64_t mapping = 0;     // key frame: the texture coordinates (Poisson, or normals + spring)
+  int64_t spring = 0;      // per-frame spring mode: normals + solve + smoothing + new key map
   int64_t total = 0;
 };
 
@@ -47,6 +48,9 @@ struct FrameStats {
   std::string warning;  // non-fatal, e.g. a mask scaled to the frame size
   uint64_t frameIndex = 0;
   bool modified = false;  // the frame's pixels were changed
+  // The frame whose result the pixels now hold: frameIndex, or with one frame of latency
+  // (Engine::latencyFrames()) the previous frame, -1 when there was none to give.
+  int64_t outputFrame = -1;
 
   int nodes = 0;
   int trackedNodes = 0;  // LK succeeded and passed the forward-backward check

@@ -29,6 +29,12 @@ void Engine::resync() {
 FrameStats Engine::process(FrameView& frame) {
   return impl_->process(frame);
 }
+int Engine::latencyFrames() const {
+  return impl_->latencyFrames();
+}
+FrameStats Engine::flush(FrameView& frame) {
+  return impl_->flush(frame);
+}
 
 const char* toString(EngineState state) {
   switch (state) {
@@ -47,6 +53,7 @@ const char* toString(EngineState state) {
 Status retextureImage(const EngineConfig& config, FrameView& image, FrameStats* stats) {
   EngineConfig still = config;
   still.keyFrame = 0;
+  still.temporalSmoothing = 0.0;  // one image: nothing to wait for
   Engine engine(still);
   if (!engine.valid()) return engine.error();
   const FrameStats result = engine.process(image);

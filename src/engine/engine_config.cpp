@@ -95,6 +95,11 @@ Status checkSpring(const EngineConfig& c) {
         "light-z must be > 0 (the light faces the surface we see) when the "
         "light is set; all three 0 = estimate it");
   if (outside(c.maxSlant, 0.0, 89.0)) return range("max-slant", c.maxSlant, 0.0, 89.0);
+  if (outside(c.featureWeight, 0.0, 1e6)) return range("feature-weight", c.featureWeight, 0.0, 1e6);
+  if (outside(c.springFrameIterations, 0, 20))
+    return range("spring-frame-iterations", c.springFrameIterations, 0, 20);
+  if (outside(c.temporalSmoothing, 0.0, 1.0))
+    return range("temporal-smoothing", c.temporalSmoothing, 0.0, 1.0);
   return Status::success();
 }
 }  // namespace

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <new>
 #include <opencv2/imgproc.hpp>
+#include <unordered_map>
 
 #include "mapping/poisson_mapper.hpp"
 #include "mapping/spring_mapper.hpp"
@@ -85,7 +86,19 @@ bool structural(const EngineConfig& a, const EngineConfig& b) {
          a.springCoarseSpacing != b.springCoarseSpacing ||
          a.springFineSpacing != b.springFineSpacing || a.springIterations != b.springIterations ||
          a.lightX != b.lightX || a.lightY != b.lightY || a.lightZ != b.lightZ ||
-         a.maxSlant != b.maxSlant;
+         a.maxSlant != b.maxSlant || a.springPerFrame != b.springPerFrame;
+}
+
+FrameSpringOptions frameSpringOptions(const EngineConfig& c) {
+  FrameSpringOptions o;
+  o.coarseSpacing = c.springCoarseSpacing;
+  o.iterations = c.springFrameIterations;
+  o.featureWeight = c.featureWeight;
+  // The paper tracks a few feature points: one node per 4 x 4 mesh cells.
+  o.featureSpacing = 4.0 * c.meshSpacing;
+  o.shape.light = cv::Vec3d(c.lightX, c.lightY, c.lightZ);
+  o.shape.maxSlantDeg = c.maxSlant;
+  return o;
 }
 
 SpringOptions springOptions(const EngineConfig& c) {
@@ -199,7 +212,13 @@ FrameStats EngineImpl::process(FrameView& frame) {
     return stats;
   }
   try {
-    runFrame(frame, stats);
+    if (delayed(config_))
+      processDelayed(frame, stats);
+    else {
+      held_.clear();  // smoothing was switched off: the held frame is dropped
+      runFrame(frame, stats);
+      stats.outputFrame = static_cast<int64_t>(stats.frameIndex);
+    }
   } catch (const cv::Exception& e) {
     state_ = EngineState::Idle;
     stats.event = FrameEvent::Error;
@@ -328,6 +347,15 @@ void EngineImpl::initialise(FrameView& frame, FrameStats& stats, const cv::Mat1b
   }
   mesh_ = std::move(mesh);
   keyMap_ = std::move(map);
+  ++epoch_;
+  frameSpring_ = SpringFrameSolver();
+  if (spring_ && config_.springPerFrame) {
+    const Status fs = frameSpring_.setKey(spring_->lattice(), spring_->normals().light(), luma,
+                                          region, mesh_, frameSpringOptions(config_));
+    if (!fs)
+      stats.warning += (stats.warning.empty() ? "" : "; ") +
+                       std::string("spring per frame off for this key frame: ") + fs.message();
+  }
   positions_ = mesh_.positions;
   stable_.assign(positions_.size(), 1);
   flags_.assign(positions_.size(), kStable);
@@ -354,7 +382,9 @@ void EngineImpl::initialise(FrameView& frame, FrameStats& stats, const cv::Mat1b
   }
   stats.us.init = since(start);
 
+  drawNormals_ = true;
   render(frame, stats, keyMap_);
+  drawNormals_ = false;
   stats.nodes = static_cast<int>(positions_.size());
   stats.trackedNodes = stats.nodes;
   stats.event = state_ == EngineState::Lost ? FrameEvent::Rekeyed : FrameEvent::Initialised;
@@ -498,9 +528,10 @@ void EngineImpl::finishFrame(FrameView& frame, FrameStats& stats) {
   if (lk && config_.stabilize)
     PatchSampler::sampleAll(frame, positions_, patches_);  // before compositing
 
+  const bool perFrame = springFrame(frame, stats);
   const Clock::time_point t = Clock::now();
-  warper_.warp(keyMap_, mesh_.positions, positions_, mesh_.triangles, size_, currentMap_,
-               cut ? visibility_.coverageBox() : cv::Rect());
+  warper_.warp(perFrame ? frameMap_ : keyMap_, mesh_.positions, positions_, mesh_.triangles, size_,
+               currentMap_, cut ? visibility_.coverageBox() : cv::Rect());
   if (cut) visibility_.applyCoverage(currentMap_);
   stats.us.warp = since(t);
   render(frame, stats, currentMap_);
@@ -569,6 +600,7 @@ void EngineImpl::meshChanged() {
   for (size_t t = 0; t < mesh_.triangles.size(); ++t)
     keyAreas_[t] = Mesh::signedArea(mesh_.positions, mesh_.triangles[t]);
   stabilizer_.setMesh(mesh_.triangles, rings_, keyAreas_, mesh_.onBoundary, flags_);
+  if (frameSpring_.ready()) frameSpring_.setMesh(mesh_);
 }
 
 void EngineImpl::anchorNodes(const cv::Mat1b& luma, std::vector<cv::Point2f>& positions) {
@@ -590,7 +622,136 @@ void EngineImpl::anchorNodes(const cv::Mat1b& luma, std::vector<cv::Point2f>& po
   }
 }
 
+bool EngineImpl::springFrame(const FrameView& frame, FrameStats& stats) {
+  if (!config_.springPerFrame || !frameSpring_.ready()) return false;
+  const Clock::time_point t = Clock::now();
+  const cv::Mat1b luma = FrameLuma::luma(frame, lumaScratch_);
+  // The region's coverage as the last frame showed it: this frame's is known only after the warp.
+  const UvMap& cover = currentMap_.empty() ? keyMap_ : currentMap_;
+  const Status st = frameSpring_.solve(luma, cover.coverage, cover.box, positions_, stable_);
+  if (st) buildFrameMap(frameSpring_.v());
+  stats.us.spring = since(t);
+  return static_cast<bool>(st);
+}
+
+void EngineImpl::buildFrameMap(const std::vector<cv::Vec2d>& v) {
+  SpringLattice lattice;
+  frameSpring_.fineFor(v, lattice);
+  frameMap_.box = keyMap_.box;
+  frameMap_.coverage = keyMap_.coverage;
+  SpringMapper::writeMap(lattice, keyMap_.placementCentre, placementOf(config_, texture_),
+                         frameMap_);
+}
+
+void EngineImpl::processDelayed(FrameView& frame, FrameStats& stats) {
+  FrameHold incoming;
+  incoming.store(frame);
+  job_ = Job();
+  deferRender_ = true;
+  runFrame(frame, stats);
+  deferRender_ = false;
+  const uint64_t index = stats.frameIndex;
+  stats.modified = false;
+  stats.outputFrame = -1;
+  if (held_.matches(frame)) outputHeld(frame, stats, true);
+  before_ = std::move(heldJob_);
+  heldJob_ = std::move(job_);
+  heldJob_.index = index;
+  held_ = std::move(incoming);
+  heldIndex_ = index;
+}
+
+FrameStats EngineImpl::flush(FrameView& frame) {
+  FrameStats stats;
+  stats.state = state_;
+  stats.frameIndex = frameIndex_;
+  if (!frame.valid() || !held_.matches(frame)) return stats;
+  try {
+    outputHeld(frame, stats, false);
+  } catch (const cv::Exception& e) {
+    stats.event = FrameEvent::Error;
+    stats.message = std::string("OpenCV error: ") + e.what();
+  }
+  held_.clear();
+  heldJob_ = Job();
+  before_ = Job();
+  return stats;
+}
+
+void EngineImpl::outputHeld(FrameView& out, FrameStats& stats, bool haveNext) {
+  stats.outputFrame = static_cast<int64_t>(heldIndex_);
+  const Job& j = heldJob_;
+  if (!j.rendered) {
+    held_.copyTo(out);
+    return;
+  }
+  const Clock::time_point t = Clock::now();
+  // X(t) += w/2 (X(t-1) - 2 X(t) + X(t+1)); a missing neighbour (the first or last tracked
+  // frame of a key frame) counts as X(t) itself.
+  const double w = 0.5 * config_.temporalSmoothing;
+  auto same = [&](const Job& o) { return o.rendered && o.epoch == j.epoch; };
+  const Job* prev = same(before_) ? &before_ : nullptr;
+  const Job* next = haveNext && same(job_) ? &job_ : nullptr;
+  std::vector<cv::Vec2d> v = j.v;
+  for (size_t i = 0; i < v.size(); ++i) {
+    const cv::Vec2d a = prev && prev->v.size() == v.size() ? prev->v[i] : j.v[i];
+    const cv::Vec2d b = next && next->v.size() == v.size() ? next->v[i] : j.v[i];
+    v[i] += w * (a - 2.0 * j.v[i] + b);
+  }
+  std::vector<cv::Point2f> p = j.positions;
+  const float wf = static_cast<float>(w);
+  // A node's neighbours in time by its identity (visibility edits add, drop and renumber nodes).
+  auto indexOf = [](const Job* o) {
+    std::unordered_map<int, size_t> m;
+    if (o)
+      for (size_t k = 0; k < o->ids.size() && k < o->positions.size(); ++k) m[o->ids[k]] = k;
+    return m;
+  };
+  const std::unordered_map<int, size_t> prevIndex = indexOf(prev), nextIndex = indexOf(next);
+  auto positionOf = [](const Job* o, const std::unordered_map<int, size_t>& index, int id,
+                       cv::Point2f fallback) {
+    const auto it = index.find(id);
+    return it == index.end() ? fallback : o->positions[it->second];
+  };
+  for (size_t i = 0; i < p.size() && i < j.ids.size(); ++i) {
+    const cv::Point2f a = positionOf(prev, prevIndex, j.ids[i], p[i]);
+    const cv::Point2f b = positionOf(next, nextIndex, j.ids[i], p[i]);
+    p[i] += wf * (a - 2.f * j.positions[i] + b);
+  }
+  buildFrameMap(v);
+  UvMap map;
+  warper_.warp(frameMap_, j.keyPositions, p, j.triangles, size_, map, j.map.box);
+  // The coverage stays the one solved for that frame (outline, visibility cut).
+  cv::Mat1b coverage(map.box.size(), uchar(0));
+  const cv::Rect both = map.box & j.map.box;
+  if (!both.empty()) j.map.coverage(both - j.map.box.tl()).copyTo(coverage(both - map.box.tl()));
+  map.coverage = coverage;
+  stats.us.spring += since(t);
+  FrameView hv = held_.view();
+  renderAt(hv, stats, map, p, j.triangles);
+  held_.copyTo(out);
+}
+
 void EngineImpl::render(FrameView& frame, FrameStats& stats, const UvMap& map) {
+  if (deferRender_) {
+    // Recorded: composited when the next frame has been solved (temporal smoothing).
+    job_.rendered = true;
+    job_.epoch = epoch_;
+    job_.v = frameSpring_.ready() ? frameSpring_.v() : std::vector<cv::Vec2d>();
+    job_.positions = positions_;
+    job_.ids = mesh_.ids;
+    job_.keyPositions = mesh_.positions;
+    job_.triangles = mesh_.triangles;
+    job_.map.box = map.box;
+    job_.map.coverage = map.coverage.clone();
+    return;
+  }
+  renderAt(frame, stats, map, positions_, mesh_.triangles);
+}
+
+void EngineImpl::renderAt(FrameView& frame, FrameStats& stats, const UvMap& map,
+                          const std::vector<cv::Point2f>& positions,
+                          const std::vector<cv::Vec3i>& triangles) {
   const Clock::time_point t = Clock::now();
   CompositeOptions options;
   options.wrap = config_.textureWrap;
@@ -601,11 +762,12 @@ void EngineImpl::render(FrameView& frame, FrameStats& stats, const UvMap& map) {
   stats.us.composite = since(t);
   stats.modified = true;
   if (config_.debugOverlay) {
-    if (spring_) {
+    if (spring_ && drawNormals_) {
       const NormalField& n = spring_->normals();
       DebugOverlay::drawNormals(frame, n.normals(), n.box(), std::max(8, config_.meshSpacing / 2));
     }
-    DebugOverlay::draw(frame, positions_, mesh_.triangles, stable_, mesh_.onBoundary);
+    if (positions.size() == stable_.size())
+      DebugOverlay::draw(frame, positions, triangles, stable_, mesh_.onBoundary);
   }
 }
 

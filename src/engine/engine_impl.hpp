@@ -6,6 +6,8 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "engine/frame_hold.hpp"
+#include "mapping/spring_frame_solver.hpp"
 #include "mapping/spring_mapper.hpp"
 #include "mapping/uv_map.hpp"
 #include "mesh/mesh.hpp"
@@ -41,6 +43,11 @@ class EngineImpl {
       needInit_ = true;
   }
   FrameStats process(FrameView& frame);
+  int latencyFrames() const { return delayed(config_) ? 1 : 0; }
+  FrameStats flush(FrameView& frame);
+  static bool delayed(const EngineConfig& c) {
+    return c.mapping == MappingKind::Spring && c.springPerFrame && c.temporalSmoothing > 0.0;
+  }
 
   const EngineConfig& config() const { return config_; }
   const Status& error() const { return error_; }
@@ -77,6 +84,17 @@ class EngineImpl {
   // Per-mesh state that follows from mesh_ (rings, key areas, stabilizer and anchor topology).
   void meshChanged();
   void render(FrameView& frame, FrameStats& stats, const UvMap& map);
+  // Composites and draws the overlay for these node positions and triangles.
+  void renderAt(FrameView& frame, FrameStats& stats, const UvMap& map,
+                const std::vector<cv::Point2f>& positions, const std::vector<cv::Vec3i>& triangles);
+  // Per-frame spring: solves this frame and builds frameMap_ from the result; false: not run.
+  bool springFrame(const FrameView& frame, FrameStats& stats);
+  // frameMap_ (over the key map's box, its coverage) from the coarse state v.
+  void buildFrameMap(const std::vector<cv::Vec2d>& v);
+  // One frame of delay: runs this frame with rendering recorded in job_, outputs the held one.
+  void processDelayed(FrameView& frame, FrameStats& stats);
+  // The held frame composited with its smoothed state, into `out`.
+  void outputHeld(FrameView& out, FrameStats& stats, bool haveNext);
   void enterLost(FrameStats& stats, const char* why);
   cv::Mat chromaHistogram(const FrameView& frame, const cv::Mat1b& region) const;
 
@@ -106,6 +124,24 @@ class EngineImpl {
   KeyAnchor anchor_;
   UvMap keyMap_, currentMap_;
   std::unique_ptr<SpringMapper> spring_;  // mapping=spring: the key frame's normals and lattice
+  bool drawNormals_ = false;              // overlay: the key frame's normal field (key frame only)
+  SpringFrameSolver frameSpring_;         // springPerFrame
+  UvMap frameMap_;                        // this frame's key-space map (springPerFrame)
+  // Temporal smoothing's one frame of delay: a tracked frame's state as it was solved; held_ and
+  // heldJob_ are frame t - 1 (output at t), before_ is t - 2 and job_ is t.
+  struct Job {
+    bool rendered = false;  // tracked and rendered (else the held frame passes through)
+    uint64_t index = 0, epoch = 0;
+    std::vector<cv::Vec2d> v;
+    std::vector<cv::Point2f> positions, keyPositions;
+    std::vector<int> ids;  // the nodes' identities: mesh edits between frames renumber them
+    std::vector<cv::Vec3i> triangles;
+    UvMap map;  // coverage (after visibility) and box, as it would have been rendered
+  };
+  bool deferRender_ = false;
+  Job job_, heldJob_, before_;
+  FrameHold held_;
+  uint64_t heldIndex_ = 0, epoch_ = 0;
   double keyArea_ = 0.0;
   cv::Rect lastBox_;
   cv::Mat keyHistogram_;

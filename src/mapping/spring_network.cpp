@@ -164,11 +164,12 @@ double SpringNetwork::solve(std::vector<cv::Vec2d>& u, const std::vector<SpringA
       if (coarse.info() != Eigen::Success) break;
       step = coarse.solve(-g);
     } else {
-      cg_.setMaxIterations(kCgIterations);
-      cg_.setTolerance(kCgTolerance);
-      cg_.compute(h);
-      step = cg_.solve(-g);
-      if (cg_.info() == Eigen::NumericalIssue) break;
+      Eigen::ConjugateGradient<Sparse, Eigen::Lower | Eigen::Upper> cg;
+      cg.setMaxIterations(kCgIterations);
+      cg.setTolerance(kCgTolerance);
+      cg.compute(h);
+      step = cg.solve(-g);
+      if (cg.info() == Eigen::NumericalIssue) break;
     }
     const Eigen::VectorXd du = basis ? Eigen::VectorXd(*basis * step) : step;
     for (size_t i = 0; i < u.size(); ++i) u[i] += cv::Vec2d(du[2 * i], du[2 * i + 1]);

@@ -66,7 +66,6 @@ class SpringNetwork {
   // For each ordered node pair (a, b) in the pattern, the value offset of its 2x2 block's (0, 0)
   // entry per column: block entries at offsets[col] + row.
   std::vector<std::vector<std::pair<int, int>>> blockStart_;  // per node a: (b, offset of col 2b)
-  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> cg_;
 };
 
 }  // namespace retexture

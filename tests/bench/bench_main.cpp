@@ -44,6 +44,7 @@ struct Options {
   bool costOnly = false;     // only the look's cost rows
   bool shapeOnly = false;    // only the RotoTexture rows (shape.md)
   std::string shapePicture;  // write the Poisson vs spring picture there and stop
+  std::string shapePart;     // --shape-part jitter|cost: only those RotoTexture rows
   int speedFrames = 30;
   uint64_t seed = 1;
   double sceneSpeed = 1.0;  // 0: a still subject (only the sensor noise changes)
@@ -71,6 +72,7 @@ void usage() {
       "mapping=poisson\n"
       "  vs spring against the true surface metric, drift with mapping=spring, and the key\n"
       "  frame's mapping cost at 1280x720.\n"
+      "--shape-part jitter|cost: only the per-frame jitter or the 720p cost rows of it.\n"
       "--shape-picture FILE: the cylinder's key frame with a checker, Poisson | spring (PNG).\n"
       "--look-only: only the look table (look.md): shading error against the true shade,\n"
       "  outline coverage error, shimmer on a still 60-degree panel, and the render stage's cost\n"
@@ -131,6 +133,9 @@ bool parse(int argc, char** argv, Options& o) {
       o.lookOnly = true;
     } else if (a == "--shape-only") {
       o.shapeOnly = true;
+    } else if (a == "--shape-part" && more) {
+      o.shapeOnly = true;
+      o.shapePart = argv[++i];
     } else if (a == "--shape-picture" && more) {
       o.shapePicture = argv[++i];
     } else if (a == "--look-cost-only") {
@@ -279,7 +284,7 @@ int runShape(const Options& o) {
     std::fflush(stdout);
     md << "| " << scene << " | " << what << " | " << cv::format("%.4f", v) << " |\n";
   };
-  ShapeBench::run(row, o.frames, o.seed, true, o.speed);
+  ShapeBench::run(row, o.frames, o.seed, true, o.speed, o.shapePart);
   std::ofstream(o.out + "/shape.md") << md.str();
   std::printf("wrote %s/shape.md\n", o.out.c_str());
   return 0;

@@ -56,6 +56,7 @@ Status EngineMethod::start(const metrics::MethodContext& ctx) {
 Status EngineMethod::process(const synth::ClipFrame& frame, cv::Mat3b& coarse, cv::Mat3b& fine,
                              FrameStats& stats) {
   if (!coarse_) return Status::error(name_ + ": not started");
+  last_ = frame.image;
   coarse = frame.image.clone();
   FrameView cview = viewOf(coarse);
   stats = coarse_->process(cview);
@@ -68,6 +69,19 @@ Status EngineMethod::process(const synth::ClipFrame& frame, cv::Mat3b& coarse, c
       other.trackedNodes != stats.trackedNodes || other.unstable != stats.unstable)
     return Status::error(name_ + ": the coarse and fine engines diverged at frame " +
                          std::to_string(frame.index));
+  return Status::success();
+}
+
+Status EngineMethod::flush(cv::Mat3b& coarse, cv::Mat3b& fine, FrameStats& stats) {
+  if (!coarse_ || last_.empty()) return Status::error(name_ + ": nothing to flush");
+  coarse = last_.clone();
+  FrameView cview = viewOf(coarse);
+  stats = coarse_->flush(cview);
+  if (fine_) {
+    fine = last_.clone();
+    FrameView fv = viewOf(fine);
+    fine_->flush(fv);
+  }
   return Status::success();
 }
 

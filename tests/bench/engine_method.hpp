@@ -21,6 +21,8 @@ class EngineMethod : public metrics::RetextureMethod {
   Status start(const metrics::MethodContext& context) override;
   Status process(const synth::ClipFrame& frame, cv::Mat3b& coarse, cv::Mat3b& fine,
                  FrameStats& stats) override;
+  int latency() const override { return coarse_ ? coarse_->latencyFrames() : 0; }
+  Status flush(cv::Mat3b& coarse, cv::Mat3b& fine, FrameStats& stats) override;
   // The config the bench uses for this method, with `texture` and the key mask.
   static EngineConfig benchConfig(const metrics::MethodContext& context,
                                   const std::string& texture);
@@ -31,6 +33,7 @@ class EngineMethod : public metrics::RetextureMethod {
   std::string name_;
   Tweak tweak_;
   std::unique_ptr<Engine> coarse_, fine_;
+  cv::Mat3b last_;  // the last input: a buffer of the right size for flush()
 };
 
 }  // namespace retexture::bench

@@ -20,6 +20,12 @@ void spring(EngineConfig& c) {
   c.mapping = MappingKind::Spring;
 }
 
+void perFrame(EngineConfig& c, double w) {
+  c.mapping = MappingKind::Spring;
+  c.springPerFrame = true;
+  c.temporalSmoothing = w;
+}
+
 void driftRows(const ShapeBench::Row& row, int frames, uint64_t seed) {
   for (synth::SceneKind kind : synth::allScenes()) {
     synth::SceneConfig c;
@@ -39,6 +45,28 @@ void driftRows(const ShapeBench::Row& row, int frames, uint64_t seed) {
   }
 }
 
+// Per-frame mode on the low-texture cloth: jitter (frame-to-frame change of a surface point's
+// coordinate) without and with the temporal smoothing.
+void jitterRows(const ShapeBench::Row& row, int frames, uint64_t seed) {
+  synth::SceneConfig c;
+  c.kind = synth::SceneKind::ClothPlain, c.seed = seed;
+  c.frames = frames > 0 ? frames : synth::sceneFrames(c.kind);
+  metrics::ClipRunner runner(c, true);
+  runner.add(std::make_unique<EngineMethod>("spring key frame", spring));
+  for (double w : {0.0, 0.1, 0.5, 1.0})
+    runner.add(std::make_unique<EngineMethod>(cv::format("spring per frame, w=%.1f", w),
+                                              [w](EngineConfig& e) { perFrame(e, w); }));
+  if (Status st = runner.run(); !st) {
+    row("cloth-plain", "jitter run failed: " + st.message(), 0.0);
+    return;
+  }
+  for (const metrics::MethodResult& m : runner.results()) {
+    const std::string tag = m.name + (m.error.empty() ? "" : " (" + m.error + ")");
+    row("cloth-plain", "jitter mean px, " + tag, m.metrics.jitterMean);
+    row("cloth-plain", "drift median mean px, " + tag, m.metrics.driftMedianMean);
+  }
+}
+
 void costRows(const ShapeBench::Row& row, uint64_t seed) {
   for (synth::SceneKind kind : {synth::SceneKind::Cylinder, synth::SceneKind::ClothFabric}) {
     synth::SceneConfig c;
@@ -47,10 +75,13 @@ void costRows(const ShapeBench::Row& row, uint64_t seed) {
     metrics::ClipRunner runner(c, false);
     runner.add(std::make_unique<EngineMethod>("poisson"));
     runner.add(std::make_unique<EngineMethod>("spring", spring));
+    runner.add(std::make_unique<EngineMethod>("spring per frame, w=0.1",
+                                              [](EngineConfig& e) { perFrame(e, 0.1); }));
     if (Status st = runner.run(); !st) continue;
     const std::string name = std::string(synth::sceneName(kind)) + "-720p";
     for (const metrics::MethodResult& m : runner.results()) {
       row(name, "key-frame mapping ms, " + m.name, m.mappingUs / 1000.0);
+      row(name, "per-frame spring ms, " + m.name, m.meanUs.spring / 1000.0);
       row(name, "frame total ms, " + m.name, m.meanUs.total / 1000.0);
     }
   }
@@ -121,7 +152,10 @@ Status ShapeBench::picture(const std::string& path, uint64_t seed) {
   return cv::imwrite(path, both) ? Status::success() : Status::error("cannot write " + path);
 }
 
-void ShapeBench::run(const Row& row, int frames, uint64_t seed, bool drift, bool cost) {
+void ShapeBench::run(const Row& row, int frames, uint64_t seed, bool drift, bool cost,
+                     const std::string& only) {
+  if (only == "jitter") return jitterRows(row, frames, seed);
+  if (only == "cost") return costRows(row, seed);
   using K = synth::SceneKind;
   for (K kind : {K::Cylinder, K::Sphere, K::ClothFabric, K::ClothPlain, K::Panel}) {
     const std::string name = synth::sceneName(kind);
@@ -134,6 +168,7 @@ void ShapeBench::run(const Row& row, int frames, uint64_t seed, bool drift, bool
     row(name, "key distortion pixels, poisson / spring", double(p.pixels) / std::max(1, s.pixels));
   }
   if (drift) driftRows(row, frames, seed);
+  jitterRows(row, frames, seed);
   if (cost) costRows(row, seed);
 }
 

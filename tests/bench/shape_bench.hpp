@@ -21,7 +21,9 @@ class ShapeBench {
                                               const EngineMethod::Tweak& tweak, uint64_t seed = 1);
   // All rows: distortion on cylinder, sphere, cloth-fabric, cloth-plain and panel; drift on the
   // default scenes (frames each, 0 = their own length); cost at 720p.
-  static void run(const Row& row, int frames, uint64_t seed, bool drift, bool cost);
+  // only: "jitter" or "cost" runs those rows alone; empty = all.
+  static void run(const Row& row, int frames, uint64_t seed, bool drift, bool cost,
+                  const std::string& only = "");
   // docs/spring_cylinder.png: the turning cylinder's key frame with a checker texture, mapped by
   // Poisson (left) and by the spring network (right), cropped to the cylinder, half size.
   static Status picture(const std::string& path, uint64_t seed = 1);

@@ -13,6 +13,7 @@
 #include "metrics/clip_runner.hpp"
 #include "metrics/code_decoder.hpp"
 #include "metrics/coordinate_texture.hpp"
+#include "metrics/distortion_meter.hpp"
 #include "metrics/loop_closure.hpp"
 #include "metrics/perfect_tracker.hpp"
 #include "metrics/static_paste.hpp"
@@ -178,6 +179,46 @@ TEST(SurfaceLookup, InvertsASmoothGroundTruth) {
   }
   cv::Vec2f got;
   EXPECT_FALSE(lookup.lookup({-50, -50}, got));
+}
+
+// The panel is flat and frontal at the key frame: its metric is the identity in (s, t). A map
+// equal to the truth scores 0 whatever its global scale; one stretched 2x along x scores
+// sqrt(2) * log(sqrt 2) = 0.49 (the global scale sqrt 2 removed); the cylinder's metric is the
+// identity too (s is arc length) while the sphere's G_ss shrinks with the latitude.
+TEST(DistortionMeter, ZeroForTheTruthAndLog2ForAStretch) {
+  synth::SceneConfig c;
+  c.kind = synth::SceneKind::Panel;
+  const DistortionMeter panel(c);
+  const cv::Vec3d g = panel.metric({100.f, 80.f});
+  EXPECT_NEAR(g[0], 1.0, 1e-3);
+  EXPECT_NEAR(g[1], 0.0, 1e-3);
+  EXPECT_NEAR(g[2], 1.0, 1e-3);
+  synth::ClipFrame truth;
+  truth.mask = cv::Mat1b(60, 80, uchar(255));
+  truth.gt.create(60, 80);
+  DecodedFrame same, stretched;
+  same.coord.create(60, 80);
+  stretched.coord.create(60, 80);
+  same.valid = stretched.valid = cv::Mat1b(60, 80, uchar(255));
+  for (int y = 0; y < 60; ++y)
+    for (int x = 0; x < 80; ++x) {
+      truth.gt(y, x) = cv::Vec2f(50.f + x, 40.f + y);
+      same.coord(y, x) = cv::Vec2f(3.f * x, 3.f * y);  // scale only
+      stretched.coord(y, x) = cv::Vec2f(2.f * x, 1.f * y);
+    }
+  const DistortionResult a = panel.measure(truth, same);
+  EXPECT_GT(a.pixels, 3000);
+  EXPECT_NEAR(a.median, 0.0, 1e-3);
+  EXPECT_NEAR(a.scale, 3.0, 1e-3);
+  const DistortionResult b = panel.measure(truth, stretched);
+  EXPECT_NEAR(b.median, std::sqrt(2.0) * std::log(std::sqrt(2.0)), 1e-3);
+  c.kind = synth::SceneKind::Cylinder;
+  EXPECT_NEAR(DistortionMeter(c).metric({300.f, 100.f})[0], 1.0, 0.01);
+  c.kind = synth::SceneKind::Sphere;
+  const DistortionMeter sphere(c);
+  const double equator = sphere.metric({200.f, 147.f})[0], high = sphere.metric({200.f, 20.f})[0];
+  EXPECT_NEAR(equator, 1.0, 0.02);
+  EXPECT_NEAR(high, 0.31, 0.03);  // cos^2(56 deg)
 }
 
 TEST(LoopClosure, PalindromeAndDifference) {

@@ -6,7 +6,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "engine/frame_hold.hpp"
 #include "grid_mesh.hpp"
+#include "mapping/spring_frame_solver.hpp"
 #include "mapping/spring_lattice.hpp"
 #include "mapping/spring_mapper.hpp"
 #include "mapping/spring_network.hpp"
@@ -34,6 +36,13 @@ Cylinder cylinder(cv::Size size, double r, int top, int bottom) {
       c.luma(y, x) = cv::saturate_cast<uchar>(220 * (0.3 + 0.7 * std::sqrt(1.0 - dx * dx)));
     }
   return c;
+}
+
+FrameView bgrView(cv::Mat3b& bgr) {
+  FrameView v;
+  v.format = PixelFormat::BGR, v.width = bgr.cols, v.height = bgr.rows;
+  v.data[0] = bgr.data, v.stride[0] = static_cast<int>(bgr.step[0]);
+  return v;
 }
 
 // du/dx of the map at a frame point (central difference over +-2 px).
@@ -241,6 +250,83 @@ TEST(EngineConfigSpring, CheckExplainsTheSpringFields) {
   EXPECT_NE(bad.check().message().find("spring-iterations"), std::string::npos);
 }
 
+// A sphere-shaded disc (radius 90) centred at c in a 320x240 frame.
+void shadedDisc(cv::Point2d c, cv::Mat1b& luma, cv::Mat1b& mask) {
+  luma.create(240, 320);
+  mask.create(240, 320);
+  for (int y = 0; y < 240; ++y)
+    for (int x = 0; x < 320; ++x) {
+      const double dx = (x - c.x) / 90.0, dy = (y - c.y) / 90.0, q = dx * dx + dy * dy;
+      mask(y, x) = q < 1 ? 255 : 0;
+      luma(y, x) = q < 1 ? cv::saturate_cast<uchar>(220 * (0.3 + 0.7 * std::sqrt(1 - q))) : 40;
+    }
+}
+
+// Per frame, the tracked nodes are the feature points: when the surface moves (here by (6, 4)
+// px, the mesh with it), the texture coordinate at each feature stays the key frame's; on the
+// key frame itself the solution does not move.
+TEST(SpringFrameSolver, FeaturesKeepTheirTextureCoordinates) {
+  cv::Mat1b luma, mask;
+  shadedDisc({160, 120}, luma, mask);
+  const cv::Rect box = cv::boundingRect(mask);
+  Mesh mesh = gridMesh(box, 16);
+  UvMap map;
+  SpringMapper mapper{SpringOptions(), PoissonOptions()};
+  ASSERT_TRUE(mapper.compute(luma, mask, mesh, map, nullptr, 16));
+  SpringFrameSolver solver;
+  FrameSpringOptions o;
+  o.featureSpacing = 48;
+  o.iterations = 2;
+  ASSERT_TRUE(solver.setKey(mapper.lattice(), mapper.normals().light(), luma, mask, mesh, o));
+  const std::vector<cv::Vec2d> key = solver.v();
+  const std::vector<uint8_t> stable(mesh.positions.size(), 1);
+  ASSERT_TRUE(solver.solve(luma, mask(map.box), map.box, mesh.positions, stable));
+  double moved = 0;
+  for (size_t i = 0; i < key.size(); ++i) moved = std::max(moved, cv::norm(solver.v()[i] - key[i]));
+  EXPECT_LT(moved, 0.5);
+
+  cv::Mat1b luma2, mask2;
+  shadedDisc({166, 124}, luma2, mask2);
+  std::vector<cv::Point2f> shifted = mesh.positions;
+  for (cv::Point2f& p : shifted) p += cv::Point2f(6.f, 4.f);
+  const cv::Rect box2 = map.box + cv::Point(6, 4);
+  for (int k = 0; k < 3; ++k)
+    ASSERT_TRUE(solver.solve(luma2, mask2(box2 & cv::Rect(0, 0, 320, 240)),
+                             box2 & cv::Rect(0, 0, 320, 240), shifted, stable));
+  SpringLattice now;
+  solver.fineFor(solver.v(), now);
+  double worst = 0;
+  int inside = 0;
+  for (const cv::Point2f& p : mesh.positions) {
+    if (!mask(cvRound(p.y), cvRound(p.x))) continue;
+    worst = std::max(worst, cv::norm(now.at(p) - mapper.lattice().at(p)));
+    ++inside;
+  }
+  EXPECT_GT(inside, 50);
+  EXPECT_LT(worst, 1.0);  // a rigid move changes no normal: nothing should swim
+}
+
+TEST(FrameHold, CopiesEveryPlane) {
+  cv::Mat1b y(6, 8), u(3, 4), v(3, 4);
+  cv::randu(y, 0, 255), cv::randu(u, 0, 255), cv::randu(v, 0, 255);
+  FrameView f;
+  f.format = PixelFormat::I420, f.width = 8, f.height = 6;
+  f.data[0] = y.data, f.data[1] = u.data, f.data[2] = v.data;
+  f.stride[0] = 8, f.stride[1] = 4, f.stride[2] = 4;
+  FrameHold hold;
+  EXPECT_TRUE(hold.empty());
+  hold.store(f);
+  EXPECT_TRUE(hold.matches(f));
+  const cv::Mat1b y0 = y.clone(), u0 = u.clone(), v0 = v.clone();
+  y.setTo(0), u.setTo(0), v.setTo(0);
+  hold.copyTo(f);
+  EXPECT_EQ(cv::norm(y, y0, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(u, u0, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(v, v0, cv::NORM_INF), 0.0);
+  f.width = 10;
+  EXPECT_FALSE(hold.matches(f));
+}
+
 // Through the engine: mapping=spring retextures a shaded sphere and the overlay shows its normals.
 TEST(EngineSpring, RetexturesAndDrawsTheNormalField) {
   const std::string dir = ::testing::TempDir() + "retexture_spring_";
@@ -281,6 +367,67 @@ TEST(EngineSpring, RetexturesAndDrawsTheNormalField) {
   ASSERT_TRUE(retextureImage(c, v, nullptr));
   cv::inRange(plain, cv::Scalar(250, 250, 0), cv::Scalar(255, 255, 5), cyan);
   EXPECT_EQ(cv::countNonZero(cyan), 0);
+}
+
+// Temporal smoothing holds one frame: the first call gives nothing, each later one the frame
+// before (retextured), flush() the last; the output is the non-delayed engine's within the
+// smoothing's small change.
+TEST(EngineSpring, TemporalSmoothingHoldsOneFrame) {
+  const std::string dir = ::testing::TempDir() + "retexture_spring_delay_";
+  cv::Mat3b tex(64, 64);
+  cv::randu(tex, 0, 255);
+  cv::GaussianBlur(tex, tex, cv::Size(0, 0), 2.0);
+  ASSERT_TRUE(cv::imwrite(dir + "tex.png", tex));
+  cv::Mat1b luma, mask;
+  shadedDisc({160, 120}, luma, mask);
+  ASSERT_TRUE(cv::imwrite(dir + "mask.png", mask));
+  std::vector<cv::Mat3b> frames;
+  for (int i = 0; i < 4; ++i) {
+    cv::Mat1b l, m;
+    shadedDisc({160.0 + i, 120.0}, l, m);
+    cv::Mat1b noise(l.size());
+    cv::randu(noise, 0, 12);  // something for the tracker
+    cv::Mat3b f;
+    cv::cvtColor(l + noise, f, cv::COLOR_GRAY2BGR);
+    frames.push_back(f);
+  }
+  EngineConfig c;
+  c.texturePath = dir + "tex.png";
+  c.regionSource = RegionSource::Mask;
+  c.regionMaskPath = dir + "mask.png";
+  c.mapping = MappingKind::Spring;
+  c.springPerFrame = true;
+  c.shadingWeight = 1.0;
+  c.visibility = false;
+  EngineConfig plainConfig = c;
+  plainConfig.temporalSmoothing = 0.0;
+  Engine delayed(c), plain(plainConfig);
+  ASSERT_TRUE(delayed.valid());
+  EXPECT_EQ(delayed.latencyFrames(), 1);
+  EXPECT_EQ(plain.latencyFrames(), 0);
+  std::vector<cv::Mat3b> direct;
+  for (size_t i = 0; i < frames.size(); ++i) {
+    cv::Mat3b a = frames[i].clone(), b = frames[i].clone();
+    FrameView va = bgrView(a), vb = bgrView(b);
+    const FrameStats sa = delayed.process(va);
+    const FrameStats sb = plain.process(vb);
+    EXPECT_EQ(sb.outputFrame, static_cast<int64_t>(i));
+    direct.push_back(b);
+    if (i == 0) {
+      EXPECT_EQ(sa.outputFrame, -1);
+      EXPECT_EQ(cv::norm(a, frames[0], cv::NORM_INF), 0.0);
+      continue;
+    }
+    EXPECT_EQ(sa.outputFrame, static_cast<int64_t>(i - 1));
+    EXPECT_TRUE(sa.modified);
+    EXPECT_LT(cv::norm(a, direct[i - 1], cv::NORM_L1) / a.total(), 3.0) << i;
+    EXPECT_GT(cv::norm(a, frames[i - 1], cv::NORM_L1) / a.total(), 10.0) << i;  // retextured
+  }
+  cv::Mat3b last = frames.back().clone();
+  FrameView vl = bgrView(last);
+  EXPECT_EQ(delayed.flush(vl).outputFrame, 3);
+  EXPECT_LT(cv::norm(last, direct[3], cv::NORM_L1) / last.total(), 3.0);
+  EXPECT_EQ(delayed.flush(vl).outputFrame, -1);  // nothing held any more
 }
 
 }  // namespace

@@ -21,6 +21,7 @@ void accumulate(StageTimes& sum, const StageTimes& t) {
   sum.visibility += t.visibility;
   sum.warp += t.warp;
   sum.composite += t.composite;
+  sum.spring += t.spring;
   sum.total += t.total;
 }
 
@@ -34,6 +35,7 @@ StageTimes divide(const StageTimes& s, int n) {
   t.visibility = s.visibility / n;
   t.warp = s.warp / n;
   t.composite = s.composite / n;
+  t.spring = s.spring / n;
   t.total = s.total / n;
   return t;
 }
@@ -76,6 +78,9 @@ Status ClipRunner::runFrames() {
   std::vector<double> nodeSums(methods_.size() * 6, 0.0);
   double renderUs = 0;
   cv::Mat3b coarse, fine;
+  // A method with one frame of latency returns frame i - 1's output at frame i (and the last
+  // one when flushed): it is measured against that frame's truth.
+  synth::ClipFrame previous;
   for (int i = 0; i < config_.frames; ++i) {
     const auto t0 = std::chrono::steady_clock::now();
     const synth::ClipFrame frame = renderer.render(i);
@@ -115,8 +120,21 @@ Status ClipRunner::runFrames() {
         r.nodesAdded += stats.nodesAdded;
         r.nodesRemoved += stats.nodesRemoved;
       }
-      if (measure_) meters[m].add(frame, decoder.decode(coarse, fine));
+      if (!measure_) continue;
+      if (methods_[m]->latency() == 0)
+        meters[m].add(frame, decoder.decode(coarse, fine));
+      else if (i > 0)
+        meters[m].add(previous, decoder.decode(coarse, fine));
     }
+    previous = frame;
+  }
+  for (size_t m = 0; m < methods_.size(); ++m) {
+    if (!results_[m].error.empty() || methods_[m]->latency() == 0 || config_.frames == 0) continue;
+    FrameStats stats;
+    if (Status st = methods_[m]->flush(coarse, fine, stats); !st)
+      results_[m].error = st.message();
+    else if (measure_)
+      meters[m].add(previous, decoder.decode(coarse, fine));
   }
   const int n = std::max(1, config_.frames - 1);
   for (size_t m = 0; m < methods_.size(); ++m) {

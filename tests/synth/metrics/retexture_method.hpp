@@ -31,6 +31,13 @@ class RetextureMethod {
   // stats.us.total is the method's own time per frame in microseconds.
   virtual Status process(const synth::ClipFrame& frame, cv::Mat3b& coarse, cv::Mat3b& fine,
                          FrameStats& stats) = 0;
+  // Frames of delay: with 1, process() returns the previous frame's output (nothing at the
+  // first frame) and flush() the last one's.
+  virtual int latency() const { return 0; }
+  virtual Status flush(cv::Mat3b& coarse, cv::Mat3b& fine, FrameStats& stats) {
+    (void)coarse, (void)fine, (void)stats;
+    return Status::success();
+  }
 };
 
 }  // namespace retexture::metrics
