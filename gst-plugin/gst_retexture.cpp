@@ -49,6 +49,7 @@ struct _GstRetexture {
 };
 
 #define DEFAULT_TEXTURE nullptr
+#define DEFAULT_TEXTURE_SWATCH nullptr
 #define DEFAULT_REGION_MASK nullptr
 #define DEFAULT_REGION_RECT nullptr
 #define DEFAULT_REGION_COLOR nullptr
@@ -59,6 +60,7 @@ struct _GstRetexture {
 enum {
   PROP_0,
   PROP_TEXTURE,
+  PROP_TEXTURE_SWATCH,
   PROP_REGION_MASK,
   PROP_REGION_RECT,
   PROP_REGION_COLOR,
@@ -136,14 +138,15 @@ std::string setRegion(RetextureState& s, EngineConfig& c, RegionSource source,
 // configured (start reports a missing texture; without a region frames pass through).
 retexture::Status checkSettings(EngineConfig c) {
   if (c.regionSource == RegionSource::None) c.regionSource = RegionSource::Color;
-  if (c.texturePath.empty()) c.texturePath = "unset";
+  if (c.texturePath.empty() && c.textureSwatchPath.empty()) c.texturePath = "unset";
   return c.check();
 }
 
 // The debug detail of an engine error: what the engine was given.
 std::string describe(const EngineConfig& c) {
-  return std::string("texture '") + c.texturePath + "', region " +
-         retexture::toString(c.regionSource) +
+  const std::string texture = c.texturePath.empty() ? "texture-swatch '" + c.textureSwatchPath + "'"
+                                                    : "texture '" + c.texturePath + "'";
+  return texture + ", region " + retexture::toString(c.regionSource) +
          (c.regionSource == RegionSource::Mask ? " '" + c.regionMaskPath + "'" : std::string());
 }
 
@@ -264,8 +267,13 @@ bool assign(RetextureState& s, EngineConfig& c, guint id, const GValue* value,
     return true;
   }
   switch (id) {
-    case PROP_TEXTURE:
+    case PROP_TEXTURE:  // texture and texture-swatch: the one set last is used
       c.texturePath = stringOf(value);
+      if (!c.texturePath.empty()) c.textureSwatchPath.clear();
+      break;
+    case PROP_TEXTURE_SWATCH:
+      c.textureSwatchPath = stringOf(value);
+      if (!c.textureSwatchPath.empty()) c.texturePath.clear();
       break;
     case PROP_REGION_MASK:
       *refused = setRegion(s, c, RegionSource::Mask, stringOf(value));
@@ -338,6 +346,9 @@ static void gst_retexture_get_property(GObject* object, guint id, GValue* value,
   switch (id) {
     case PROP_TEXTURE:
       g_value_set_string(value, nullIfEmpty(c.texturePath));
+      break;
+    case PROP_TEXTURE_SWATCH:
+      g_value_set_string(value, nullIfEmpty(c.textureSwatchPath));
       break;
     case PROP_REGION_MASK:
       g_value_set_string(value, nullIfEmpty(c.regionMaskPath));
@@ -603,6 +614,12 @@ static void gst_retexture_class_init(GstRetextureClass* klass) {
   install(gobject_class, PROP_TEXTURE,
           g_param_spec_string("texture", "Texture", "PNG or JPEG image to put on the region",
                               DEFAULT_TEXTURE, flags));
+  install(gobject_class, PROP_TEXTURE_SWATCH,
+          g_param_spec_string("texture-swatch", "Texture swatch",
+                              "PNG or JPEG swatch (16-256 px a side) from which a seamless texture "
+                              "is synthesized at the key frame (Kwatra et al. graph-cut quilting). "
+                              "Of texture and texture-swatch the one set last is used",
+                              DEFAULT_TEXTURE_SWATCH, flags));
   install(gobject_class, PROP_REGION_MASK,
           g_param_spec_string("region-mask", "Region mask",
                               "8-bit image, non-zero inside the region at the key frame (scaled "

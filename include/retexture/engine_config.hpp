@@ -37,6 +37,12 @@ enum class TextureFilter {
   Trilinear,  // mip pyramid, levels picked by the UV map's derivatives
 };
 
+// Where the key frame's texture coordinates come from.
+enum class MappingKind {
+  Poisson,  // Guo et al. eq. 2-9: luma gradients stretch the coordinates
+  Spring,   // Fang & Hart: a spring network foreshortened by the normals recovered from shading
+};
+
 struct RectI {
   int x = 0, y = 0, width = 0, height = 0;
   bool empty() const { return width <= 0 || height <= 0; }
@@ -78,6 +84,26 @@ struct EngineConfig {
   PoissonBoundary poissonBoundary = PoissonBoundary::MeshEdges;
   double solverTolerance = 1e-8;  // relative residual of the conjugate-gradient solve
   int solverMaxIterations = 4000;
+
+  // Texture coordinates: Poisson (above) or the RotoTexture spring network.
+  MappingKind mapping = MappingKind::Poisson;
+  double springCoarseSpacing = 32.0;  // px, the paper's first stage
+  double springFineSpacing = 6.0;     // px, the second
+  int springIterations = 5;           // Gauss-Newton steps per stage
+  // Shape from shading for the spring mapping: the light (towards it; x right, y down, z to the
+  // viewer), all zero = estimated from the occluding contour; normals never tilt past maxSlant.
+  double lightX = 0.0, lightY = 0.0, lightZ = 0.0;
+  double maxSlant = 75.0;  // degrees from the viewer, 0-89
+  // Per frame (mapping=spring): the spring network re-deforms to the frame's normal field at the
+  // coarse spacing, the tracked mesh nodes holding it as feature points (weight featureWeight,
+  // the paper's alpha; a tapered neighbourhood around each) so it does not swim.
+  bool springPerFrame = false;
+  double featureWeight = 50.0;
+  int springFrameIterations = 1;  // Gauss-Newton steps per frame
+  // Per-frame mode: X(t) += w/2 (X(t-1) - 2 X(t) + X(t+1)) on the texture coordinates and the
+  // mesh nodes, w = temporalSmoothing (0 = off). It needs the next frame, so the engine then
+  // holds one frame: Engine::latencyFrames() is 1.
+  double temporalSmoothing = 0.1;
 
   // Initial texture placement.
   double textureScale = 1.0;    // texture px per image px, > 0
@@ -146,5 +172,6 @@ const char* toString(TextureWrap wrap);
 const char* toString(TrackerKind tracker);
 const char* toString(ShadingModel shading);
 const char* toString(TextureFilter filter);
+const char* toString(MappingKind mapping);
 
 }  // namespace retexture

@@ -66,6 +66,26 @@ const char* toString(TextureFilter filter) {
                                               : "unknown";
 }
 
+const char* toString(MappingKind mapping) {
+  return mapping == MappingKind::Poisson  ? "poisson"
+         : mapping == MappingKind::Spring ? "spring"
+                                          : "unknown";
+}
+
+namespace {
+// The spring mapping's rules between fields (the ranges are the option table's).
+Status checkSpring(const EngineConfig& c) {
+  if (c.springCoarseSpacing < c.springFineSpacing)
+    return range("spring-coarse-spacing", c.springCoarseSpacing, c.springFineSpacing, 256.0);
+  const bool lightSet = c.lightX != 0.0 || c.lightY != 0.0 || c.lightZ != 0.0;
+  if (lightSet && !(c.lightZ > 0.0))
+    return Status::error(
+        "light-z must be > 0 (the light faces the surface we see) when the "
+        "light is set; all three 0 = estimate it");
+  return Status::success();
+}
+}  // namespace
+
 Status EngineConfig::check() const {
   if (!texturePath.empty() && !textureSwatchPath.empty())
     return Status::error("texture and texture-swatch are exclusive: set only one of them");
@@ -73,7 +93,6 @@ Status EngineConfig::check() const {
     return Status::error(
         "no texture: set the path of a PNG or JPEG image (texture) or of a swatch to synthesize "
         "one from (texture-swatch)");
-  if (outside(swatchMaxSize, 128, 4096)) return range("swatch-max-size", swatchMaxSize, 128, 4096);
   switch (regionSource) {
     case RegionSource::None:
       return Status::error("no region: set one of region-mask, region-rect or region-color");
@@ -96,7 +115,7 @@ Status EngineConfig::check() const {
   if (lkWindow % 2 == 0)
     return Status::error("lk-window is " + std::to_string(lkWindow) +
                          "; it must be an odd number between 5 and 101");
-  return Status::success();
+  return checkSpring(*this);
 }
 
 }  // namespace retexture

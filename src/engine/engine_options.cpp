@@ -113,6 +113,56 @@ std::vector<EngineOption> meshAndMappingRows() {
   };
 }
 
+std::vector<EngineOption> springAndSwatchRows() {
+  return {
+      choice("mapping", "Mapping", "How the key frame's texture coordinates are made", G::Mapping,
+             &C::mapping,
+             {{"poisson", "Guo et al. eq. 2-9: luma gradients stretch the coordinates"},
+              {"spring",
+               "Fang & Hart: a spring network foreshortened by the normals recovered "
+               "from shading"}}),
+      field("spring-coarse-spacing", "Spring coarse spacing",
+            "Pixels between spring nodes in the first, coarse stage", G::Mapping,
+            &C::springCoarseSpacing, 2.0, 256.0),
+      field("spring-fine-spacing", "Spring fine spacing",
+            "Pixels between spring nodes in the second, fine stage", G::Mapping,
+            &C::springFineSpacing, 2.0, 64.0),
+      field("spring-iterations", "Spring iterations", "Gauss-Newton steps per spring stage",
+            G::Mapping, &C::springIterations, 0, 100),
+      field("light-x", "Light x",
+            "Light direction towards the light, x right (light-x = light-y = light-z = 0: "
+            "estimated from the outline)",
+            G::Mapping, &C::lightX, -1.0, 1.0),
+      field("light-y", "Light y", "Light direction towards the light, y down", G::Mapping,
+            &C::lightY, -1.0, 1.0),
+      field("light-z", "Light z", "Light direction towards the light, z to the viewer (> 0)",
+            G::Mapping, &C::lightZ, -1.0, 1.0),
+      field("max-slant", "Maximum slant",
+            "Degrees from the viewer that a recovered normal never tilts past", G::Mapping,
+            &C::maxSlant, 0.0, 89.0),
+      field("spring-per-frame", "Spring per frame",
+            "Re-deform the spring network to each frame's shading, held by the tracked nodes",
+            G::Mapping, &C::springPerFrame, 0, 1),
+      field("feature-weight", "Feature weight",
+            "Weight of the tracked nodes that hold the per-frame spring network (the paper's "
+            "alpha)",
+            G::Mapping, &C::featureWeight, 0.0, 1e6),
+      field("spring-frame-iterations", "Spring frame iterations",
+            "Gauss-Newton steps of the per-frame spring network", G::Mapping,
+            &C::springFrameIterations, 0, 20),
+      field("temporal-smoothing", "Temporal smoothing",
+            "Per-frame spring: weight w of X += w/2 (X(t-1) - 2X + X(t+1)); holds one frame "
+            "(0: off)",
+            G::Mapping, &C::temporalSmoothing, 0.0, 1.0),
+      field("swatch-seed", "Swatch seed",
+            "Seed of the texture synthesis from texture-swatch (the same seed: the same texture)",
+            G::Look, &C::swatchSeed, 0, 9007199254740992.0),
+      field("swatch-max-size", "Swatch texture size",
+            "Largest side in pixels of the texture synthesized from texture-swatch", G::Look,
+            &C::swatchMaxSize, 128, 4096),
+  };
+}
+
 std::vector<EngineOption> trackingRows() {
   return {
       choice("tracker", "Tracker", "How the mesh follows the surface", G::Tracking, &C::tracker,
@@ -178,7 +228,8 @@ std::vector<EngineOption> repairRows() {
 
 std::vector<EngineOption> makeTable() {
   std::vector<EngineOption> table;
-  for (auto rows : {regionAndLookRows(), meshAndMappingRows(), trackingRows(), repairRows()})
+  for (auto rows : {regionAndLookRows(), meshAndMappingRows(), springAndSwatchRows(),
+                    trackingRows(), repairRows()})
     for (auto& row : rows) table.push_back(std::move(row));
   return table;
 }

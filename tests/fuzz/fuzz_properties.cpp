@@ -3,6 +3,7 @@
 // crash, and what they accept is a value that the config's check() accepts too.
 #include <cstdint>
 #include <cstdlib>
+#include <set>
 #include <string>
 
 #include "retexture/engine_options.hpp"
@@ -34,10 +35,13 @@ void fuzzOption(const std::string& text) {
   if (!st && st.message().find(o.name) == std::string::npos) std::abort();
   if (!st) return;
   const retexture::Status check = config.check();
-  // The table's ranges are the engine's: an accepted value fails only on a cross-option rule
-  // (lk-window is odd; canny-high >= canny-low).
-  if (!check && std::string(o.name) != "lk-window" && std::string(o.name) != "canny-low")
-    std::abort();
+  // The table's ranges are the engine's: an accepted value fails only on a rule between options
+  // (lk-window is odd; canny-high >= canny-low; coarse >= fine spring spacing; a set light faces
+  // the surface).
+  static const std::set<std::string> crossRules = {
+      "lk-window", "canny-low", "spring-coarse-spacing", "spring-fine-spacing", "light-x",
+      "light-y",   "light-z"};
+  if (!check && !crossRules.count(o.name)) std::abort();
 }
 
 }  // namespace
