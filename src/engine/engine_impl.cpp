@@ -69,6 +69,15 @@ double meshArea(const std::vector<cv::Point2f>& positions, const std::vector<cv:
   return area;
 }
 
+CompositeOptions compositeOptions(const EngineConfig& c) {
+  CompositeOptions o;
+  o.wrap = c.textureWrap;
+  o.shadingWeight = c.shadingWeight;
+  o.shading = c.shading;
+  o.filter = c.textureFilter;
+  return o;
+}
+
 // Parameters whose change invalidates the key frame's mesh or UV map. The texture and its
 // placement are not among them: they go onto the live mesh (see update()).
 bool structural(const EngineConfig& a, const EngineConfig& b) {
@@ -143,8 +152,10 @@ Status EngineImpl::update(const EngineConfig& config) {
   // A new texture or placement on the live mesh: the key map is re-placed, the mesh, the tracking
   // and the key frame stay.
   const PoissonOptions placing = placementOf(config, texture_);
-  if (!reinitNeeded && !keyMap_.empty() && !PoissonMapper::samePlacement(placed, placing))
+  if (!reinitNeeded && !keyMap_.empty() && !PoissonMapper::samePlacement(placed, placing)) {
     PoissonMapper::replace(placed, placing, keyMap_, mesh_.uvs);
+    sharedKeyMap_.reset();
+  }
   // A new pyramid shape needs a new key frame (structural); the threshold keeps the pyramids.
   if (config.lkWindow != config_.lkWindow || config.lkLevels != config_.lkLevels ||
       config.trackHighPass != config_.trackHighPass)
@@ -171,6 +182,7 @@ FrameStats EngineImpl::process(FrameView& frame) {
   FrameStats stats;
   const Clock::time_point start = Clock::now();
   stats.frameIndex = frameIndex_++;
+  lastTracked_ = false;
   if (!error_.ok()) {
     stats.state = EngineState::Idle;
     stats.event = FrameEvent::Error;
@@ -305,6 +317,9 @@ void EngineImpl::initialise(FrameView& frame, FrameStats& stats, const cv::Mat1b
   }
   mesh_ = std::move(mesh);
   keyMap_ = std::move(map);
+  sharedKeyMap_.reset();
+  ++generation_;
+  lastCut_ = false;
   positions_ = mesh_.positions;
   stable_.assign(positions_.size(), 1);
   flags_.assign(positions_.size(), kStable);
@@ -331,7 +346,8 @@ void EngineImpl::initialise(FrameView& frame, FrameStats& stats, const cv::Mat1b
   }
   stats.us.init = since(start);
 
-  render(frame, stats, keyMap_);
+  if (!trackOnly_) render(frame, stats, keyMap_);
+  lastTracked_ = true;
   stats.nodes = static_cast<int>(positions_.size());
   stats.trackedNodes = stats.nodes;
   stats.event = state_ == EngineState::Lost ? FrameEvent::Rekeyed : FrameEvent::Initialised;
@@ -475,6 +491,9 @@ void EngineImpl::finishFrame(FrameView& frame, FrameStats& stats) {
   if (lk && config_.stabilize)
     PatchSampler::sampleAll(frame, positions_, patches_);  // before compositing
 
+  lastCut_ = cut;
+  lastTracked_ = true;
+  if (trackOnly_) return;
   const Clock::time_point t = Clock::now();
   warper_.warp(keyMap_, mesh_.positions, positions_, mesh_.triangles, size_, currentMap_,
                cut ? visibility_.coverageBox() : cv::Rect());
@@ -540,6 +559,7 @@ void EngineImpl::remapNodes(const std::vector<int>& source) {
 }
 
 void EngineImpl::meshChanged() {
+  sharedTopology_.reset();
   rings_ = mesh_.oneRings();
   keyArea_ = meshArea(mesh_.positions, mesh_.triangles);
   keyAreas_.resize(mesh_.triangles.size());
@@ -569,16 +589,63 @@ void EngineImpl::anchorNodes(const cv::Mat1b& luma, std::vector<cv::Point2f>& po
 
 void EngineImpl::render(FrameView& frame, FrameStats& stats, const UvMap& map) {
   const Clock::time_point t = Clock::now();
-  CompositeOptions options;
-  options.wrap = config_.textureWrap;
-  options.shadingWeight = config_.shadingWeight;
-  options.shading = config_.shading;
-  options.filter = config_.textureFilter;
-  compositor_.composite(map, texture_, options, frame);
+  compositor_.composite(map, texture_, compositeOptions(config_), frame);
   stats.us.composite = since(t);
   stats.modified = true;
   if (config_.debugOverlay)
     DebugOverlay::draw(frame, positions_, mesh_.triangles, stable_, mesh_.onBoundary);
+}
+
+void EngineImpl::capture(MeshFrame& out) {
+  out = MeshFrame();
+  out.tracked = lastTracked_ && state_ == EngineState::Tracking;
+  if (!out.tracked) return;
+  if (!sharedTopology_) {
+    auto topology = std::make_shared<MeshTopology>();
+    topology->keyPositions = mesh_.positions;
+    topology->triangles = mesh_.triangles;
+    topology->ids = mesh_.ids;
+    topology->onBoundary = mesh_.onBoundary;
+    sharedTopology_ = std::move(topology);
+  }
+  if (!sharedKeyMap_) sharedKeyMap_ = std::make_shared<const UvMap>(keyMap_);
+  out.generation = generation_;
+  out.topology = sharedTopology_;
+  out.keyMap = sharedKeyMap_;
+  out.positions = positions_;
+  out.stable = stable_;
+  if (lastCut_) {
+    // The cut's coverage is only valid until the next frame: keep a copy of its box.
+    UvMap crop;
+    crop.box = visibility_.coverageBox() & cv::Rect(cv::Point(), size_);
+    crop.coverage.create(crop.box.size());
+    visibility_.applyCoverage(crop);
+    out.coverageBox = crop.box;
+    out.coverage = crop.coverage;
+  }
+}
+
+void EngineImpl::renderState(FrameView& frame, const MeshFrame& state, FrameStats& stats) {
+  if (!state.tracked || !state.topology || !state.keyMap) return;
+  const MeshTopology& topology = *state.topology;
+  const cv::Size size(frame.width, frame.height);
+  const Clock::time_point t = Clock::now();
+  const bool cut = !state.coverage.empty();
+  warper_.warp(*state.keyMap, topology.keyPositions, state.positions, topology.triangles, size,
+               currentMap_, cut ? state.coverageBox : cv::Rect());
+  if (cut && !currentMap_.empty()) {
+    currentMap_.coverage.setTo(0);
+    const cv::Rect common = currentMap_.box & state.coverageBox;
+    if (!common.empty())
+      state.coverage(common - state.coverageBox.tl())
+          .copyTo(currentMap_.coverage(common - currentMap_.box.tl()));
+  }
+  stats.us.warp = since(t);
+  const Clock::time_point c = Clock::now();
+  if (!currentMap_.empty())
+    compositor_.composite(currentMap_, texture_, compositeOptions(config_), frame);
+  stats.us.composite = since(c);
+  stats.modified = true;
 }
 
 void EngineImpl::enterLost(FrameStats& stats, const char* why) {

@@ -2,9 +2,11 @@
 // EngineImpl: the per-frame orchestration and the WaitingForKeyFrame -> Tracking -> Lost machine.
 #pragma once
 
+#include <memory>
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "engine/mesh_frame.hpp"
 #include "mapping/uv_map.hpp"
 #include "mesh/mesh.hpp"
 #include "render/compositor.hpp"
@@ -42,6 +44,16 @@ class EngineImpl {
 
   const EngineConfig& config() const { return config_; }
   const Status& error() const { return error_; }
+
+  // Offline clip hooks (ClipRetexturer), not part of the public Engine.
+  // Track only: frames are read, never written (no warp, no composite, no overlay).
+  void setTrackOnly(bool trackOnly) { trackOnly_ = trackOnly; }
+  // The mesh as the last processed frame left it; tracked is false unless it was tracked.
+  void capture(MeshFrame& out);
+  // Warps the frame's key map through `state` and composites the texture onto `frame`.
+  void renderState(FrameView& frame, const MeshFrame& state, FrameStats& stats);
+  // Key-frame initialisations so far (each starts a new MeshFrame::generation).
+  uint32_t generation() const { return generation_; }
 
  private:
   Status loadInputs(const EngineConfig& config, bool texture, bool mask);
@@ -117,6 +129,13 @@ class EngineImpl {
   UvWarper warper_;
   Compositor compositor_;
   cv::Mat1b lumaScratch_;
+
+  bool trackOnly_ = false;
+  bool lastCut_ = false;  // the last frame's coverage is the visibility cut's
+  bool lastTracked_ = false;
+  uint32_t generation_ = 0;
+  std::shared_ptr<const MeshTopology> sharedTopology_;  // reset when the mesh changes
+  std::shared_ptr<const UvMap> sharedKeyMap_;           // reset when the key map changes
 };
 
 }  // namespace retexture
