@@ -10,7 +10,7 @@ if [ "$(id -u)" -eq 0 ] && [ "${RETEXTURE_SKIP_APT:-0}" != 1 ]; then
   apt-get update
   DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
     ca-certificates cmake g++ make pkg-config file dpkg-dev \
-    libopencv-dev libeigen3-dev libmaxflow-dev libgtest-dev \
+    libopencv-dev libeigen3-dev libmaxflow-dev libgtest-dev libcli11-dev \
     libgstreamer1.0-dev libgstreamer-plugins-base1.0-dev \
     gstreamer1.0-tools gstreamer1.0-plugins-base gstreamer1.0-plugins-good \
     gstreamer1.0-plugins-bad gstreamer1.0-plugins-ugly gstreamer1.0-libav \

@@ -9,3 +9,5 @@ foreach(source ${UNIT_TEST_SOURCES})
     RETEXTURE_IMAGE_BIN="$<TARGET_FILE:retexture-image>")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endforeach()
+# retexture-clip's classes (samples/retexture_clip) and the GStreamer pipelines they build.
+target_link_libraries(test_clip_tool PRIVATE retexture_clip_parts)
