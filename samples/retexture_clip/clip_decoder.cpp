@@ -50,15 +50,9 @@ void ClipDecoder::onPadAdded(GstElement*, GstPad* pad, ClipDecoder* self) {
   if (video && !gst_pad_is_linked(convertSink)) {
     self->hasVideo_ = gst_pad_link(pad, convertSink) == GST_PAD_LINK_OK;
   } else {
-    // Every other stream (audio, a second video) is drained: unlinked, it would stop the demuxer.
-    GstElement* sink = gst_element_factory_make("fakesink", nullptr);
-    g_object_set(sink, "sync", FALSE, "async", FALSE, nullptr);
+    // Every other stream (audio, a second video) is drained.
     GstElement* pipeline = GST_ELEMENT(gst_element_get_parent(self->convert_));
-    gst_bin_add(GST_BIN(pipeline), sink);
-    gst_element_sync_state_with_parent(sink);
-    GstPad* sinkPad = gst_element_get_static_pad(sink, "sink");
-    gst_pad_link(pad, sinkPad);
-    gst_object_unref(sinkPad);
+    MediaPipeline::drain(pipeline, pad);
     gst_object_unref(pipeline);
   }
   gst_object_unref(convertSink);

@@ -150,21 +150,11 @@ void ClipEncoder::onAudioPad(GstElement*, GstPad* pad, ClipEncoder* self) {
   const bool audio =
       g_str_has_prefix(gst_structure_get_name(gst_caps_get_structure(caps, 0)), "audio/");
   const bool first = audio && self->audio_ == Audio::None;
-  if (!first || !self->linkAudio(pad, caps)) self->drain(pad);
+  if (!first || !self->linkAudio(pad, caps)) MediaPipeline::drain(self->pipeline_.get(), pad);
   gst_caps_unref(caps);
   // parsebin exposes all its pads at once and its no-more-pads does not come in every version:
   // the first audio pad, linked or not, ends the wait.
   if (first) onNoMorePads(nullptr, self);
-}
-
-void ClipEncoder::drain(GstPad* pad) {
-  GstElement* sink = gst_element_factory_make("fakesink", nullptr);
-  g_object_set(sink, "sync", FALSE, "async", FALSE, nullptr);
-  gst_bin_add(GST_BIN(pipeline_.get()), sink);
-  gst_element_sync_state_with_parent(sink);
-  GstPad* sinkPad = gst_element_get_static_pad(sink, "sink");
-  gst_pad_link(pad, sinkPad);
-  gst_object_unref(sinkPad);
 }
 
 // A bin of `description` (one chain) in the pipeline, in its state, or nullptr.

@@ -53,7 +53,6 @@ class ClipEncoder {
   GstElement* addChain(const char* description);
   static bool linkPads(GstElement* from, const char* fromPad, GstPad* to);
   bool linkAudio(GstPad* pad, GstCaps* caps);
-  void drain(GstPad* pad);
   retexture::Status setCaps(const retexture::FrameView& frame);
 
   MediaPipeline pipeline_;

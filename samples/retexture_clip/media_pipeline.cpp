@@ -77,6 +77,16 @@ Status MediaPipeline::waitEos(double timeoutSeconds) {
   return st;
 }
 
+void MediaPipeline::drain(GstElement* bin, GstPad* pad) {
+  GstElement* sink = gst_element_factory_make("fakesink", nullptr);
+  g_object_set(sink, "sync", FALSE, "async", FALSE, nullptr);
+  gst_bin_add(GST_BIN(bin), sink);
+  gst_element_sync_state_with_parent(sink);
+  GstPad* sinkPad = gst_element_get_static_pad(sink, "sink");
+  gst_pad_link(pad, sinkPad);
+  gst_object_unref(sinkPad);
+}
+
 void MediaPipeline::stop() {
   if (pipeline_) gst_element_set_state(pipeline_, GST_STATE_NULL);
 }

@@ -30,6 +30,10 @@ class MediaPipeline {
   retexture::Status waitEos(double timeoutSeconds);
   void stop();
 
+  // Links `pad` to a new fakesink in `bin`: a stream nobody wants, which unlinked would stop
+  // its demuxer.
+  static void drain(GstElement* bin, GstPad* pad);
+
  private:
   retexture::Status errorOf(GstMessage* message) const;
 

@@ -22,3 +22,15 @@ foreach(name generated_clip box_clip)
     TIMEOUT 900
     ENVIRONMENT "GST_PLUGIN_PATH=${PIPELINE_PLUGIN_DIR};GST_REGISTRY_1_0=${CMAKE_CURRENT_BINARY_DIR}/registry-${name}.bin")
 endforeach()
+
+# retexture-clip end to end (GoogleTest driving the installed-to-be binary and GStreamer).
+add_executable(test_retexture_clip test_retexture_clip.cpp
+  ${PROJECT_SOURCE_DIR}/tests/element/moving_square.cpp)
+target_include_directories(test_retexture_clip PRIVATE ${PROJECT_SOURCE_DIR}/tests/element)
+target_link_libraries(test_retexture_clip PRIVATE retexture_clip_parts GTest::gtest_main)
+target_compile_definitions(test_retexture_clip PRIVATE
+  RETEXTURE_CLIP_BIN="$<TARGET_FILE:retexture-clip>")
+add_dependencies(test_retexture_clip retexture-clip)
+gtest_discover_tests(test_retexture_clip DISCOVERY_TIMEOUT 60 PROPERTIES
+  LABELS pipeline
+  ENVIRONMENT "GST_REGISTRY_1_0=${CMAKE_CURRENT_BINARY_DIR}/registry-retexture-clip.bin")
