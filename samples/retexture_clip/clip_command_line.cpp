@@ -116,10 +116,12 @@ void ClipCommandLine::addClipOptions() {
   app_->add_option("--smoothing", options_.clip.trajectorySmoothing,
                    "Look-ahead smoothing weight of the node trajectories; 0 = off")
       ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0))
       ->group(group);
   app_->add_option("--seam-frames", options_.clip.seamFrames,
                    "Frames over which two propagations are blended")
       ->capture_default_str()
+      ->check(CLI::Range(0, 1000))
       ->group(group);
 }
 

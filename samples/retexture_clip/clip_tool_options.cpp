@@ -32,8 +32,7 @@ Status ClipToolOptions::check() const {
     return Status::error("--sheet-frames " + std::to_string(sheetColumns) + ": 2 to 16");
   if (quality < 0 || quality > 51)
     return Status::error("--quality " + std::to_string(quality) + ": 0 to 51");
-  if (memoryMiB < 16)
-    return Status::error("--memory " + std::to_string(memoryMiB) + ": at least 16 MiB");
+  if (memoryMiB < 1) return Status::error("--memory 0: at least 1 MiB");
   return clip.check();
 }
 

@@ -153,7 +153,7 @@ cv::Mat bgrOf(retexture_clip::ClipFrameStore& frames, uint64_t index) {
 
 TEST_F(RetextureClip, RetexturesBothDirectionsAndKeepsEveryFrameAndTheAudio) {
   const Run r = run("--mask " + path("mask.png") + " --key-frame " + std::to_string(kKey) +
-                    " --quiet --contact-sheet " + path("sheet.png") + " --overlay " +
+                    " --quiet --memory 1 --contact-sheet " + path("sheet.png") + " --overlay " +
                     path("overlay.mp4") + " " + path("in.mp4") + " " + path("out.mp4"));
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.err, "") << "--quiet prints nothing";
@@ -167,6 +167,7 @@ TEST_F(RetextureClip, RetexturesBothDirectionsAndKeepsEveryFrameAndTheAudio) {
   EXPECT_TRUE(out.hasAudio()) << "the audio track is kept";
   ASSERT_TRUE(overlay.decode(path("overlay.mp4"), {}).ok());
   EXPECT_EQ(overlay.frames().count(), uint64_t(kFrames));
+  // --memory 1 keeps 9 frames in memory: the rest went through the disk cache.
   // Every frame, before the key frame as after it, has a new texture on the square and the
   // background left alone.
   const MovingSquare square(geometry());
@@ -204,7 +205,8 @@ TEST_F(RetextureClip, AnUnreadableInputIsOneClearError) {
 
 TEST_F(RetextureClip, AKeyFrameBeyondTheClipLeavesAnOldOutputAlone) {
   std::ofstream(path("old.mp4")) << "previous output\n";
-  const Run r = run("--rect 24,32,96,96 --key-frame 60 --quiet " + path("in.mp4") + " " + path("old.mp4"));
+  const Run r =
+      run("--rect 24,32,96,96 --key-frame 60 --quiet " + path("in.mp4") + " " + path("old.mp4"));
   EXPECT_EQ(r.code, 1);
   EXPECT_EQ(lines(r.err), 1u) << r.err;
   EXPECT_NE(r.err.find("--key-frame 60 is beyond the clip: it has 60 frames (0 to 59)"),

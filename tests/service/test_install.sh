@@ -21,6 +21,7 @@ expect() { [ -e "$dest$1" ] || fail "not installed: $1"; }
 expect "$libdir/libretexture.so.0"
 expect /usr/include/retexture/engine.hpp
 expect /usr/bin/retexture-image
+expect /usr/bin/retexture-clip
 expect /usr/bin/retexture-webcam
 expect /usr/lib/systemd/system/retexture-webcam@.service
 expect /etc/retexture/webcam.conf

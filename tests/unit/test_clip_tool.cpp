@@ -13,12 +13,14 @@
 #include <string>
 #include <vector>
 
+#include "clip_command_line.hpp"
 #include "clip_decoder.hpp"
 #include "clip_encoder.hpp"
 #include "clip_frame_store.hpp"
 #include "contact_sheet.hpp"
 #include "media_pipeline.hpp"
 #include "progress_meter.hpp"
+#include "retexture/engine_options.hpp"
 #include "staged_output.hpp"
 
 namespace fs = std::filesystem;
@@ -457,4 +459,139 @@ TEST_F(ClipIo, DecodeErrorsSayWhatIsWrong) {
   st = audioOnly.decode(dir_ / "audio.mp4", {});
   EXPECT_FALSE(st.ok());
   EXPECT_NE(st.message().find("has no video stream"), std::string::npos) << st.message();
+}
+
+// --- Command line -----------------------------------------------------------------------------
+
+namespace {
+
+// Parses `args` after the tool's name; returns parse()'s code, with stderr in `err`.
+int parseLine(ClipCommandLine& line, std::vector<std::string> args, std::string* err = nullptr) {
+  args.insert(args.begin(), "retexture-clip");
+  std::vector<const char*> argv;
+  for (const auto& a : args) argv.push_back(a.c_str());
+  testing::internal::CaptureStderr();
+  const int code = line.parse(static_cast<int>(argv.size()), argv.data());
+  const std::string text = testing::internal::GetCapturedStderr();
+  if (err) *err = text;
+  return code;
+}
+
+class CommandLine : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    texture_ = dir_ / "t.png";
+    cv::imwrite(texture_, cv::Mat3b(8, 8, cv::Vec3b(1, 2, 3)));
+  }
+  std::vector<std::string> base(std::vector<std::string> more) const {
+    std::vector<std::string> args{"--texture", texture_, "--rect", "1,2,30,40"};
+    args.insert(args.end(), more.begin(), more.end());
+    args.push_back("in.mp4");
+    args.push_back("out.mp4");
+    return args;
+  }
+  TempDir dir_;
+  std::string texture_;
+};
+
+}  // namespace
+
+TEST_F(CommandLine, DefaultsAreTheEngineAndClipDefaults) {
+  ClipCommandLine line;
+  ASSERT_EQ(parseLine(line, base({})), -1);
+  const ClipToolOptions& o = line.options();
+  EXPECT_EQ(o.input, "in.mp4");
+  EXPECT_EQ(o.output, "out.mp4");
+  EXPECT_EQ(o.clip.engine.regionSource, retexture::RegionSource::Rect);
+  EXPECT_EQ(o.clip.engine.regionRect.height, 40);
+  EXPECT_EQ(o.clip.engine.keyFrame, 0u);
+  const retexture::EngineConfig defaults;
+  for (const auto& option : retexture::engineOptions())
+    EXPECT_EQ(option.format(o.clip.engine), option.format(defaults)) << option.name;
+  EXPECT_EQ(o.clip.trajectorySmoothing, retexture::ClipConfig().trajectorySmoothing);
+  EXPECT_FALSE(o.quiet);
+}
+
+// Every look, mesh, mapping, tracking, visibility and region option of the table is an option
+// of the tool under the element's name, and reaches the engine config.
+TEST_F(CommandLine, EveryTableOptionIsRegisteredAndApplied) {
+  const std::string help = ClipCommandLine().help();
+  int registered = 0;
+  for (const auto& option : retexture::engineOptions()) {
+    if (option.group == retexture::OptionGroup::Debug) continue;
+    ++registered;
+    EXPECT_NE(help.find("--" + std::string(option.name) + " "), std::string::npos) << option.name;
+    // The far end of the range, or the other one where check() ties it to another option.
+    bool applied = false;
+    for (const double value : {option.max, option.min}) {
+      retexture::EngineConfig wanted;
+      option.set(wanted, value);
+      ClipCommandLine line;
+      if (parseLine(line, base({"--" + std::string(option.name), option.format(wanted)})) != -1)
+        continue;
+      EXPECT_EQ(option.get(line.options().clip.engine), value) << option.name;
+      applied = true;
+      break;
+    }
+    EXPECT_TRUE(applied) << option.name;
+  }
+  EXPECT_GE(registered, 30);
+  EXPECT_EQ(help.find("--debug-overlay"), std::string::npos) << "--overlay does that";
+}
+
+TEST_F(CommandLine, ABoolOptionAloneMeansTrue) {
+  ClipCommandLine line;
+  ASSERT_EQ(parseLine(line, base({"--stabilize=false", "--visibility"})), -1);
+  EXPECT_FALSE(line.options().clip.engine.stabilize);
+  EXPECT_TRUE(line.options().clip.engine.visibility);
+}
+
+TEST_F(CommandLine, ErrorsNameTheOption) {
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--shading-weight", "1.5"}, "--shading-weight is 1.5; it must be between 0 and 1"},
+      {{"--shading", "flat"}, "--shading: 'flat' is not guo or ratio"},
+      {{"--key-frame", "x"}, "--key-frame: 'x' is not an integer"},
+      {{"--smoothing", "2"}, "--smoothing"},
+      {{"--quality", "60"}, "--quality 60"},
+      {{"--preset", "warp"}, "--preset"},
+      {{"--extra-key-frame", "5"}, "--extra-key-frame and --extra-mask come in pairs"},
+      {{"--mask", "/no/such.png"}, "--mask"},
+      {{"--color", "#12345"}, "--color"},
+      {{"--wobble"}, "--wobble"},
+  };
+  for (const auto& [args, message] : cases) {
+    ClipCommandLine line;
+    std::string err;
+    EXPECT_EQ(parseLine(line, base(args), &err), 2) << message;
+    EXPECT_NE(err.find(message), std::string::npos) << err;
+    EXPECT_EQ(err.rfind("retexture-clip: ", 0), 0u) << err;
+  }
+  ClipCommandLine noRegion;
+  std::string err;
+  EXPECT_EQ(parseLine(noRegion, {"--texture", texture_, "in.mp4", "out.mp4"}, &err), 2);
+  EXPECT_NE(err.find("--mask, --rect or --color"), std::string::npos) << err;
+  ClipCommandLine sequence;
+  EXPECT_EQ(parseLine(sequence,
+                      {"--texture", texture_, "--rect", "1,2,3,4", "in.mp4", "o_%03d.jpg"}, &err),
+            2);
+  EXPECT_NE(err.find("must end in .png"), std::string::npos) << err;
+}
+
+TEST_F(CommandLine, ExtraKeyFramesComeInPairsAndLeaveInAndOut) {
+  const std::string mask = dir_ / "m.png";
+  cv::imwrite(mask, cv::Mat1b(4, 4, uchar(255)));
+  ClipCommandLine line;
+  std::string err;
+  ASSERT_EQ(parseLine(line,
+                      base({"--extra-key-frame", "10", "--extra-mask", mask, "--extra-key-frame",
+                            "20", "--extra-mask", mask}),
+                      &err),
+            -1)
+      << err;
+  const auto& extra = line.options().clip.extraKeys;
+  ASSERT_EQ(extra.size(), 2u);
+  EXPECT_EQ(extra[0].frame, 10u);
+  EXPECT_EQ(extra[1].frame, 20u);
+  EXPECT_EQ(extra[1].maskPath, mask);
+  EXPECT_EQ(line.options().output, "out.mp4");
 }
