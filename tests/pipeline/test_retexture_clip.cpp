@@ -4,6 +4,9 @@
 #include <gst/gst.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
 
 #include <cstdio>
 #include <cstdlib>
@@ -267,4 +270,41 @@ TEST_F(RetextureClip, OneProgressBarOnATerminal) {
   EXPECT_EQ(text.find("retexture-clip: forward"), std::string::npos) << "no plain lines";
   // One finished line per pass, the audio note and the summary.
   EXPECT_LE(lines(text), 8u) << text;
+}
+
+TEST_F(RetextureClip, CtrlCStopsBetweenFramesAndLeavesNoOutput) {
+  const std::string command = "exec " + std::string(RETEXTURE_CLIP_BIN) + " --texture " +
+                              path("texture.png") + " --rect 84,32,96,96 --key-frame 30 " +
+                              path("in.mp4") + " " + path("out.mp4");
+  int fds[2];
+  ASSERT_EQ(pipe(fds), 0);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    dup2(fds[1], STDERR_FILENO);
+    close(fds[0]);
+    execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  close(fds[1]);
+  // SIGINT once the forward pass is under way, read from the tool's own progress lines.
+  std::string err;
+  bool sent = false;
+  char buffer[512];
+  ssize_t n = 0;
+  while ((n = read(fds[0], buffer, sizeof buffer)) > 0) {
+    err.append(buffer, static_cast<size_t>(n));
+    if (!sent && err.find("retexture-clip: forward ") != std::string::npos) {
+      kill(pid, SIGINT);
+      sent = true;
+    }
+  }
+  close(fds[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(sent) << err;
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 130) << err;
+  EXPECT_NE(err.find("retexture-clip: interrupted; no output was written\n"), std::string::npos)
+      << err;
+  EXPECT_FALSE(fs::exists(path("out.mp4")));
+  EXPECT_EQ(leftovers(), 0u);
 }
