@@ -89,7 +89,12 @@ Status ClipDecoder::addSample(GstSample* sample, const Options& options) {
                          retexture::StatusCode::Internal);
   Status st = store_->add(viewOf(frame));
   gst_video_frame_unmap(&frame);
-  pts_.push_back(GST_BUFFER_PTS(buffer));
+  // As running time: the audio copied from the same demuxer maps its timestamps the same way.
+  const GstSegment* segment = gst_sample_get_segment(sample);
+  const GstClockTime pts = GST_BUFFER_PTS(buffer);
+  pts_.push_back(segment && segment->format == GST_FORMAT_TIME
+                     ? gst_segment_to_running_time(segment, GST_FORMAT_TIME, pts)
+                     : pts);
   durations_.push_back(GST_BUFFER_DURATION(buffer));
   return st;
 }

@@ -37,7 +37,7 @@ class ClipDecoder {
 
   ClipFrameStore& frames() { return *store_; }
   const GstVideoInfo& info() const { return info_; }  // size, rate, colorimetry of the input
-  const std::vector<GstClockTime>& pts() const { return pts_; }
+  const std::vector<GstClockTime>& pts() const { return pts_; }  // running time of each frame
   const std::vector<GstClockTime>& durations() const { return durations_; }
   bool hasAudio() const { return hasAudio_; }
 

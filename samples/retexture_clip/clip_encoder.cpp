@@ -183,7 +183,11 @@ bool ClipEncoder::linkAudio(GstPad* pad, GstCaps* caps) {
   g_free(text);
   GstPad* muxPad = gst_element_request_pad_simple(mux_, "audio_%u");
   if (!muxPad) return false;
-  const bool copy = gst_pad_query_accept_caps(muxPad, caps);
+  // Intersection, not accept-caps: some demuxers' pads have no fixed caps yet (MPEG-TS), and a
+  // parser in parsebin converts (ADTS to raw AAC) as the muxer asks.
+  GstCaps* muxCaps = gst_pad_query_caps(muxPad, nullptr);
+  const bool copy = gst_caps_can_intersect(caps, muxCaps);
+  gst_caps_unref(muxCaps);
   GstElement* tail = addChain(copy ? "queue" : "audioconvert ! audioresample ! avenc_aac ! queue");
   bool linked = tail && linkPads(tail, "src", muxPad);
   if (linked && copy) {
