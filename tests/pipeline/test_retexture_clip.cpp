@@ -103,9 +103,10 @@ class RetextureClip : public ::testing::Test {
 
   // Runs the tool with stdout and stderr to files (a pipe: not a terminal).
   Run run(const std::string& args) const {
-    const std::string command = std::string(RETEXTURE_CLIP_BIN) + " --texture " +
-                                path("texture.png") + " --preset ultrafast " + args + " >" +
-                                path("stdout.txt") + " 2>" + path("stderr.txt");
+    // A GStreamer critical (a misused API) aborts the tool and fails the test.
+    const std::string command = "G_DEBUG=fatal-criticals " + std::string(RETEXTURE_CLIP_BIN) +
+                                " --texture " + path("texture.png") + " --preset ultrafast " +
+                                args + " >" + path("stdout.txt") + " 2>" + path("stderr.txt");
     Run r;
     const int status = std::system(command.c_str());
     r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

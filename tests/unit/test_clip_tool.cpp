@@ -280,7 +280,11 @@ namespace {
 
 class ClipIo : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() { gst_init(nullptr, nullptr); }
+  static void SetUpTestSuite() {
+    gst_init(nullptr, nullptr);
+    // A GStreamer critical (a misused API) fails the test instead of scrolling by.
+    g_log_set_always_fatal(static_cast<GLogLevelFlags>(G_LOG_LEVEL_CRITICAL | G_LOG_LEVEL_ERROR));
+  }
 
   // Runs a gst-launch description to EOS.
   static void launch(const std::string& description) {
@@ -291,14 +295,17 @@ class ClipIo : public ::testing::Test {
     ASSERT_TRUE(st.ok()) << st.message();
   }
 
-  // 12 frames at 15 fps of 96x64 with an AAC (or, for mkv, Vorbis) track.
-  void makeClip(const std::string& path, bool mkv) {
-    const std::string audio = mkv ? "audioconvert ! vorbisenc" : "avenc_aac";
+  enum class Container { Mp4, MpegTs, Matroska };
+
+  // 12 frames at 15 fps of 96x64 with an AAC (in Matroska, Vorbis) track.
+  void makeClip(const std::string& path, Container container) {
+    const char* mux[] = {"mp4mux", "mpegtsmux", "matroskamux"};
+    const std::string audio =
+        container == Container::Matroska ? "audioconvert ! vorbisenc" : "avenc_aac ! aacparse";
     launch(
         "videotestsrc num-buffers=12 pattern=ball ! video/x-raw,width=96,height=64,framerate=15/1 "
-        "! "
-        "x264enc speed-preset=ultrafast ! " +
-        std::string(mkv ? "matroskamux" : "mp4mux") + " name=mux ! filesink location=" + path +
+        "! x264enc speed-preset=ultrafast ! h264parse ! " +
+        std::string(mux[static_cast<int>(container)]) + " name=mux ! filesink location=" + path +
         " audiotestsrc num-buffers=20 samplesperbuffer=1764 ! audio/x-raw,rate=44100 ! " + audio +
         " ! mux.");
   }
@@ -366,7 +373,7 @@ class ClipIo : public ::testing::Test {
 }  // namespace
 
 TEST_F(ClipIo, DecodesEveryFrameWithItsTimestamps) {
-  makeClip(dir_ / "in.mp4", false);
+  makeClip(dir_ / "in.mp4", Container::Mp4);
   ClipDecoder decoder;
   uint64_t calls = 0, lastEstimate = 0;
   const Status st = decoder.decode(dir_ / "in.mp4", {}, [&](uint64_t done, uint64_t estimate) {
@@ -386,7 +393,7 @@ TEST_F(ClipIo, DecodesEveryFrameWithItsTimestamps) {
 }
 
 TEST_F(ClipIo, EncodesMp4WithTheAudioCopiedUntouched) {
-  makeClip(dir_ / "in.mp4", false);
+  makeClip(dir_ / "in.mp4", Container::Mp4);
   ClipDecoder decoder;
   ASSERT_TRUE(decoder.decode(dir_ / "in.mp4", {}).ok());
   ClipEncoder encoder;
@@ -406,8 +413,28 @@ TEST_F(ClipIo, EncodesMp4WithTheAudioCopiedUntouched) {
   EXPECT_TRUE(in == audioBytes(dir_ / "out.mp4")) << "the AAC stream must be copied byte for byte";
 }
 
+// MPEG-TS: ADTS AAC on pads without fixed caps, timestamps that do not start at 0.
+TEST_F(ClipIo, CopiesTheAudioOfAnMpegTsInput) {
+  makeClip(dir_ / "in.ts", Container::MpegTs);
+  ClipDecoder decoder;
+  ASSERT_TRUE(decoder.decode(dir_ / "in.ts", {}).ok());
+  EXPECT_EQ(decoder.frames().count(), 12u);
+  EXPECT_EQ(decoder.pts().front(), 0u) << "running time, not the stream's offset";
+  ClipEncoder encoder;
+  ClipEncoder::Options options;
+  options.location = dir_ / "out.mp4";
+  options.audioFrom = ClipDecoder::uriOf(dir_ / "in.ts");
+  options.x264Preset = "ultrafast";
+  encodeAll(decoder, encoder, options);
+  EXPECT_EQ(encoder.audio(), ClipEncoder::Audio::Copied) << encoder.audioCaps();
+  ClipDecoder again;
+  ASSERT_TRUE(again.decode(dir_ / "out.mp4", {}).ok());
+  EXPECT_EQ(again.frames().count(), 12u);
+  EXPECT_TRUE(again.hasAudio());
+}
+
 TEST_F(ClipIo, ReencodesAudioThatMp4CannotHold) {
-  makeClip(dir_ / "in.mkv", true);
+  makeClip(dir_ / "in.mkv", Container::Matroska);
   ClipDecoder decoder;
   ASSERT_TRUE(decoder.decode(dir_ / "in.mkv", {}).ok());
   ASSERT_TRUE(decoder.hasAudio());
@@ -426,7 +453,7 @@ TEST_F(ClipIo, ReencodesAudioThatMp4CannotHold) {
 }
 
 TEST_F(ClipIo, WritesAPngSequence) {
-  makeClip(dir_ / "in.mp4", false);
+  makeClip(dir_ / "in.mp4", Container::Mp4);
   ClipDecoder decoder;
   ASSERT_TRUE(decoder.decode(dir_ / "in.mp4", {}).ok());
   ClipEncoder encoder;
