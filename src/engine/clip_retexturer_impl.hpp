@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// ClipRetexturerImpl: the offline passes (track forward, track backward, smooth, render).
+// ClipRetexturerImpl: the offline passes (per key frame: track forward, track backward, smooth;
+// then one render pass).
 #pragma once
 
 #include <memory>
 #include <vector>
 
-#include "engine/engine_impl.hpp"
 #include "engine/frame_copy.hpp"
-#include "engine/mesh_frame.hpp"
+#include "engine/propagation.hpp"
 #include "retexture/clip_retexturer.hpp"
 
 namespace retexture {
@@ -18,23 +18,33 @@ class ClipRetexturerImpl {
   const Status& error() const { return error_; }
   Status run(ClipFrames& frames, ClipOutput& out, const ClipProgressFn& progress);
   const std::vector<FrameStats>& stats() const { return stats_; }
-  // The recorded (smoothed) mesh of every frame of the last run, for tests.
-  const std::vector<MeshFrame>& states() const { return states_; }
+  // The recorded (smoothed) mesh of every frame of the last run: 0 = the key frame's
+  // propagation, then one per extra key frame.
+  const std::vector<MeshFrame>& states(size_t propagation = 0) const {
+    return propagations_[propagation].states;
+  }
 
  private:
   Status runPasses(ClipFrames& frames, ClipOutput& out, const ClipProgressFn& progress);
-  // Tracks frames from `first` stepping by `step` until `end` (exclusive), recording each one.
-  // The first frame is the key frame; record = false keeps what another pass recorded there.
-  Status trackPass(ClipFrames& frames, ClipPass pass, uint64_t first, int64_t end, int step,
+  Status propagate(Propagation& p, ClipFrames& frames, const ClipProgressFn& progress);
+  // Tracks frames from p.keyFrame stepping by `step` until `end` (exclusive), recording each.
+  Status trackPass(Propagation& p, ClipFrames& frames, ClipPass pass, int64_t end, int step,
                    const ClipProgressFn& progress);
+  // An extra key frame: its coordinates continue those of the propagations before it.
+  Status align(size_t index, ClipFrames& frames);
+  // Look-ahead: every node's trajectory smoothed over both passes, the key frame kept.
+  void smoothTrajectories(Propagation& p);
   Status renderPass(ClipFrames& frames, ClipOutput& out, const ClipProgressFn& progress);
+  void renderFrame(uint64_t index, FrameView& frame, FrameStats& stats);
   // The key frame's outcome: an error a user can act on when the region could not be set up.
-  Status keyFrameStatus(const FrameStats& stats) const;
+  Status keyFrameStatus(const FrameStats& stats, uint64_t key) const;
 
   ClipConfig config_;
   Status error_;
-  std::unique_ptr<EngineImpl> engine_;
-  std::vector<MeshFrame> states_;
+  std::vector<Propagation> propagations_;
+  std::vector<std::vector<double>> weights_;  // per propagation, per frame (seams)
+  std::vector<UvMap> seen_;                   // per propagation: this frame's warped map
+  UvMap merged_;
   std::vector<FrameStats> stats_;
   FrameCopy output_, overlay_;
 };

@@ -315,6 +315,10 @@ void EngineImpl::initialise(FrameView& frame, FrameStats& stats, const cv::Mat1b
     stats.message = st.message();
     return;
   }
+  if (uvTransform_ != cv::Matx23d(1, 0, 0, 0, 1, 0)) {
+    cv::transform(map.uv, map.uv, uvTransform_);
+    cv::transform(mesh.uvs, mesh.uvs, uvTransform_);
+  }
   mesh_ = std::move(mesh);
   keyMap_ = std::move(map);
   sharedKeyMap_.reset();
@@ -625,27 +629,36 @@ void EngineImpl::capture(MeshFrame& out) {
   }
 }
 
-void EngineImpl::renderState(FrameView& frame, const MeshFrame& state, FrameStats& stats) {
+void EngineImpl::warpState(const MeshFrame& state, cv::Size size, UvMap& out) {
+  out = UvMap();
   if (!state.tracked || !state.topology || !state.keyMap) return;
   const MeshTopology& topology = *state.topology;
-  const cv::Size size(frame.width, frame.height);
-  const Clock::time_point t = Clock::now();
-  const bool cut = !state.coverage.empty();
-  warper_.warp(*state.keyMap, topology.keyPositions, state.positions, topology.triangles, size,
-               currentMap_, cut ? state.coverageBox : cv::Rect());
-  if (cut && !currentMap_.empty()) {
-    currentMap_.coverage.setTo(0);
-    const cv::Rect common = currentMap_.box & state.coverageBox;
-    if (!common.empty())
-      state.coverage(common - state.coverageBox.tl())
-          .copyTo(currentMap_.coverage(common - currentMap_.box.tl()));
-  }
-  stats.us.warp = since(t);
+  warper_.warp(*state.keyMap, topology.keyPositions, state.positions, topology.triangles, size, out,
+               state.coverage.empty() ? cv::Rect() : state.coverageBox);
+}
+
+void EngineImpl::applyCut(const MeshFrame& state, UvMap& map) {
+  if (state.coverage.empty() || map.empty()) return;
+  map.coverage.setTo(0);
+  const cv::Rect common = map.box & state.coverageBox;
+  if (!common.empty())
+    state.coverage(common - state.coverageBox.tl()).copyTo(map.coverage(common - map.box.tl()));
+}
+
+void EngineImpl::compositeMap(FrameView& frame, const UvMap& map, FrameStats& stats) {
   const Clock::time_point c = Clock::now();
-  if (!currentMap_.empty())
-    compositor_.composite(currentMap_, texture_, compositeOptions(config_), frame);
+  if (!map.empty()) compositor_.composite(map, texture_, compositeOptions(config_), frame);
   stats.us.composite = since(c);
   stats.modified = true;
+}
+
+void EngineImpl::renderState(FrameView& frame, const MeshFrame& state, FrameStats& stats) {
+  if (!state.tracked) return;
+  const Clock::time_point t = Clock::now();
+  warpState(state, cv::Size(frame.width, frame.height), currentMap_);
+  applyCut(state, currentMap_);
+  stats.us.warp = since(t);
+  compositeMap(frame, currentMap_, stats);
 }
 
 void EngineImpl::enterLost(FrameStats& stats, const char* why) {

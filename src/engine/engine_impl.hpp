@@ -52,6 +52,15 @@ class EngineImpl {
   void capture(MeshFrame& out);
   // Warps the frame's key map through `state` and composites the texture onto `frame`.
   void renderState(FrameView& frame, const MeshFrame& state, FrameStats& stats);
+  // The key map warped through `state`: coverage is the key region's (what the key frame saw);
+  // the box reaches the cut's box too. Empty if the state is not tracked.
+  void warpState(const MeshFrame& state, cv::Size frameSize, UvMap& out);
+  // Replaces map.coverage by the state's visibility cut, if it has one.
+  static void applyCut(const MeshFrame& state, UvMap& map);
+  void compositeMap(FrameView& frame, const UvMap& map, FrameStats& stats);
+  // Texture coordinates of every later key frame pass through `transform` (uv' = A [uv; 1]):
+  // an extra key frame's coordinates continue those of the key frame before it.
+  void setUvTransform(const cv::Matx23d& transform) { uvTransform_ = transform; }
   // Key-frame initialisations so far (each starts a new MeshFrame::generation).
   uint32_t generation() const { return generation_; }
 
@@ -131,6 +140,7 @@ class EngineImpl {
   cv::Mat1b lumaScratch_;
 
   bool trackOnly_ = false;
+  cv::Matx23d uvTransform_{1, 0, 0, 0, 1, 0};
   bool lastCut_ = false;  // the last frame's coverage is the visibility cut's
   bool lastTracked_ = false;
   uint32_t generation_ = 0;

@@ -6,7 +6,7 @@ add_library(retexture_bench_support STATIC engine_method.cpp flow_method.cpp loo
                                            contact_sheet.cpp real_clip_list.cpp mask_score.cpp
                                            engine_options.cpp stage_timing.cpp real_result.cpp
                                            real_table.cpp real_bench.cpp
-                                           look_meter.cpp)
+                                           look_meter.cpp clip_scene_run.cpp)
 target_include_directories(retexture_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(retexture_bench_support PUBLIC retexture_metrics retexture ${OpenCV_LIBS})
 
@@ -55,3 +55,7 @@ target_link_libraries(retexture-soak-bench PRIVATE PkgConfig::GSTCHECK PkgConfig
 add_executable(test_look_gate test_look_gate.cpp)
 target_link_libraries(test_look_gate PRIVATE retexture_bench_support GTest::gtest_main)
 gtest_discover_tests(test_look_gate DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gate TIMEOUT 300)
+
+# The offline clip retexturer (issue 18): built, not a test. Run build/tests/bench/retexture-clip-bench.
+add_executable(retexture-clip-bench clip_bench_main.cpp)
+target_link_libraries(retexture-clip-bench PRIVATE retexture_bench_support)

@@ -8,8 +8,8 @@
 
 namespace retexture::synth {
 
-CylinderSurface::CylinderSurface(double scale, bool turnBack)
-    : scale_(scale), turnBack_(turnBack) {}
+CylinderSurface::CylinderSurface(double scale, bool turnBack, bool turnHalf)
+    : scale_(scale), turnBack_(turnBack), turnHalf_(turnHalf) {}
 
 cv::Size2d CylinderSurface::extent() const {
   return {2 * kPi * radius_ * scale_, length_ * scale_};
@@ -24,9 +24,13 @@ double CylinderSurface::turnBack(double time) {
   return 100 * s * s;
 }
 
+double CylinderSurface::turnHalf(double time) {
+  return -89 + 89 * (1 - std::cos(kPi * time / 89));
+}
+
 void CylinderSurface::build(double time, std::vector<SurfaceGrid>& grids) const {
   const double w = 2 * kPi / 90.0;
-  const double theta = deg(turnBack_ ? turnBack(time) : turn(time));
+  const double theta = deg(turnHalf_ ? turnHalf(time) : turnBack_ ? turnBack(time) : turn(time));
   const cv::Matx33d tilt = rotZ(5 * std::sin(0.5 * w * time));
   // The front surface is at depth 600 at time 0: texture px = image px on the centre line.
   const cv::Vec3d centre(20 * std::sin(w * time), 0, 600 + radius_);

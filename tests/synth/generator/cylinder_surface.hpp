@@ -10,7 +10,9 @@ class CylinderSurface : public SurfaceModel {
  public:
   // turnBack: turns 100 degrees away and back over 120 frames (the key frame's front half leaves
   // view and returns); otherwise the gentle 45-degree turn.
-  explicit CylinderSurface(double scale, bool turnBack = false);
+  // turnHalf: from -89 to +89 degrees over 90 frames, so that the last frame shows the half the
+  // first one did not (the back seam stays at the outline).
+  explicit CylinderSurface(double scale, bool turnBack = false, bool turnHalf = false);
   void build(double time, std::vector<SurfaceGrid>& grids) const override;
   // s = arc length (texture px) from the back seam, t = height from the bottom.
   cv::Size2d extent() const override;
@@ -18,10 +20,12 @@ class CylinderSurface : public SurfaceModel {
   static double turn(double time);
   // 100 * sin^2(pi t / 120): 0 at frames 0 and 120, 100 degrees at frame 60.
   static double turnBack(double time);
+  // -89 + 178 * (1 - cos(pi t / 89)) / 2: eases in and out, -89 at frame 0, +89 at frame 89.
+  static double turnHalf(double time);
 
  private:
   double scale_;
-  bool turnBack_;
+  bool turnBack_, turnHalf_;
   double radius_ = 110, length_ = 280;
 };
 

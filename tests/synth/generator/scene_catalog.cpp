@@ -119,6 +119,9 @@ SceneAssets SceneCatalog::make(const SceneConfig& config) {
     case SceneKind::Cylinder:
       a.model = std::make_unique<CylinderSurface>(k);
       break;
+    case SceneKind::TurnHalf:
+      a.model = std::make_unique<CylinderSurface>(k, false, true);
+      break;
     case SceneKind::Arm:
       a.model = std::make_unique<ArmSurface>(k);
       a.occluders.push_back({0.30f, 0.25f, 0.24f});  // shoulder: dark grey
@@ -152,6 +155,7 @@ SceneAssets SceneCatalog::make(const SceneConfig& config) {
       a.albedo = AlbedoPainter::tint({0.45f, 0.60f, 0.85f}, mod);
       break;
     case SceneKind::Cylinder:  // smooth, nearly textureless
+    case SceneKind::TurnHalf:
       // Like the plain cloth: shading dominates; a faint weave and a few marks are all a tracker
       // can follow (without them no tracker could see the turn at all).
       mod = 0.03f * paint.noise(size, 80 * k) + 0.01f * paint.weave(size, 4 * k) +

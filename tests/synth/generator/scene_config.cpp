@@ -14,6 +14,7 @@ struct SceneInfo {
   int blur;
   bool hard;
   int frames;
+  bool listed = true;  // in allScenes() or hardScenes()
 };
 // Noise defaults: the nearly textureless cloth has sigma 2 as specified; the rest a mild sensor.
 constexpr SceneInfo kScenes[] = {
@@ -30,6 +31,7 @@ constexpr SceneInfo kScenes[] = {
     {SceneKind::Exposure, "exposure", 2.0, 3, true, 90},
     {SceneKind::H264, "h264", 1.0, 1, true, 90},
     {SceneKind::Lookalike, "lookalike", 2.0, 3, true, 90},
+    {SceneKind::TurnHalf, "turn-half", 1.5, 1, false, 90, false},
 };
 const SceneInfo& info(SceneKind kind) {
   for (const auto& s : kScenes)
@@ -65,14 +67,14 @@ bool parseScene(const std::string& name, SceneKind& kind) {
 std::vector<SceneKind> allScenes() {
   std::vector<SceneKind> out;
   for (const auto& s : kScenes)
-    if (!s.hard) out.push_back(s.kind);
+    if (s.listed && !s.hard) out.push_back(s.kind);
   return out;
 }
 
 std::vector<SceneKind> hardScenes() {
   std::vector<SceneKind> out;
   for (const auto& s : kScenes)
-    if (s.hard) out.push_back(s.kind);
+    if (s.listed && s.hard) out.push_back(s.kind);
   return out;
 }
 

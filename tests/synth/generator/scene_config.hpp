@@ -23,7 +23,8 @@ enum class SceneKind {
   TurnBack,
   Exposure,
   H264,
-  Lookalike
+  Lookalike,
+  TurnHalf  // the cylinder turning 178 degrees (the clip retexturer's extra key frames)
 };
 
 struct SceneConfig {
@@ -48,7 +49,8 @@ const char* sceneName(SceneKind kind);
 bool parseScene(const std::string& name, SceneKind& kind);
 // The bench's default list (its rows and the gate limits are fixed to these six).
 std::vector<SceneKind> allScenes();
-// The harder scenes of the dense-tracking and visibility issues, listed separately.
+// The harder scenes of the dense-tracking and visibility issues, listed separately. Neither list
+// holds turn-half, which only the clip retexturer's bench and gate use.
 std::vector<SceneKind> hardScenes();
 // Frames of the scene's clip as designed (90; the turn away and back takes 120).
 int sceneFrames(SceneKind kind);
