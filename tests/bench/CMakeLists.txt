@@ -59,3 +59,7 @@ gtest_discover_tests(test_look_gate DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gate 
 # The offline clip retexturer (issue 18): built, not a test. Run build/tests/bench/retexture-clip-bench.
 add_executable(retexture-clip-bench clip_bench_main.cpp)
 target_link_libraries(retexture-clip-bench PRIVATE retexture_bench_support)
+# The clip retexturer's seam and look-ahead smoothing against the rendered truth (label "gate").
+add_executable(test_clip_gate test_clip_gate.cpp)
+target_link_libraries(test_clip_gate PRIVATE retexture_bench_support GTest::gtest_main)
+gtest_discover_tests(test_clip_gate DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gate TIMEOUT 600)

@@ -20,12 +20,6 @@ using namespace retexture::bench;
 
 namespace {
 
-// Jitter above the code's own floor (the perfect tracker's: the fine code's 1/4 px quantisation,
-// read twice), as the root of the difference of squares.
-double excess(double jitter, double floor) {
-  return std::sqrt(std::max(0.0, jitter * jitter - floor * floor));
-}
-
 void printRow(const char* what, const synth::SceneConfig& s, uint64_t key,
               const ClipSceneResult& r) {
   if (!r.error.empty()) {
@@ -36,12 +30,13 @@ void printRow(const char* what, const synth::SceneConfig& s, uint64_t key,
   std::printf(
       "%-10s %-13s %dx%d key %2llu/%d | fwd drift med %.2f p90 %.2f | bwd drift med %.2f p90 %.2f"
       " | jitter mean %.3f key-1 %.3f key+1 %.3f | iou min %.3f mean %.3f | extra drift med %.2f"
-      " p90 %.2f (%d fr) | track %.1f ms render %.1f ms = %.1f fps | untracked %d\n",
+      " p90 %.2f (%d fr) | track %.1f ms render %.1f ms = %.1f fps (cpu %.1f ms/frame) | untracked "
+      "%d\n",
       what, synth::sceneName(s.kind), s.width, s.height, static_cast<unsigned long long>(key),
       s.frames, r.forward.driftMedianMean, r.forward.driftP90Mean, r.backward.driftMedianMean,
       r.backward.driftP90Mean, r.jitterMean, r.jitterBefore, r.jitterAfter, r.iouMin, r.iouMean,
       r.extraDriftMedian, r.extraDriftP90, r.extraFrames, r.trackMs, r.renderMs,
-      1000.0 / (r.trackMs + r.renderMs), r.untrackedFrames);
+      1000.0 / (r.trackMs + r.renderMs), r.cpuMs, r.untrackedFrames);
   std::fflush(stdout);
 }
 
@@ -81,7 +76,8 @@ void smoothing(synth::SceneKind kind) {
         "%-10s %-13s %dx%d key  0/%d | live engine drift med %.2f p90 %.2f | jitter mean"
         " %.3f (above the perfect tracker's %.3f: %.3f) | iou min %.3f mean %.3f\n",
         "live", synth::sceneName(kind), s.width, s.height, s.frames, m.driftMedianMean,
-        m.driftP90Mean, m.jitterMean, floor, excess(m.jitterMean, floor), m.iouMin, m.iouMean);
+        m.driftP90Mean, m.jitterMean, floor, excessJitter(m.jitterMean, floor), m.iouMin,
+        m.iouMean);
   }
   printRow("clip w=0", s, 0, runClip(s, 0, 0.0));
   for (double w : gWeights) {
@@ -89,7 +85,7 @@ void smoothing(synth::SceneKind kind) {
     const ClipSceneResult r = runClip(s, 0, w);
     printRow(name.c_str(), s, 0, r);
     std::printf("%-10s %-13s jitter above the perfect tracker's: %.3f\n", name.c_str(),
-                synth::sceneName(kind), excess(r.jitterMean, floor));
+                synth::sceneName(kind), excessJitter(r.jitterMean, floor));
     if (std::getenv("CLIP_BENCH_FRAMES"))
       for (const auto& f : r.forward.frames)
         std::printf("  frame %d jitter %.3f drift %.3f\n", f.index, f.jitter, f.driftMedian);

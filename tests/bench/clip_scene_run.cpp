@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <limits>
 #include <opencv2/imgcodecs.hpp>
 
@@ -93,6 +94,10 @@ void summarise(const metrics::DriftMeter& fwd, const metrics::DriftMeter& bwd, C
 
 }  // namespace
 
+double excessJitter(double jitter, double floor) {
+  return std::sqrt(std::max(0.0, jitter * jitter - floor * floor));
+}
+
 ClipSceneResult ClipSceneRun::run() {
   ClipSceneResult r;
   const synth::SceneConfig& scene = options_.scene;
@@ -137,11 +142,13 @@ ClipSceneResult ClipSceneRun::run() {
   ClipRetexturer coarse(config);
   double renderStart = -1;
   const Clock::time_point t0 = Clock::now();
+  const std::clock_t c0 = std::clock();
   Status st = coarse.run(clip, clip, [&](const ClipProgress& p) {
     if (p.pass == ClipPass::Render && renderStart < 0) renderStart = msSince(t0);
     return true;
   });
   const double total = msSince(t0);
+  r.cpuMs = 1000.0 * double(std::clock() - c0) / CLOCKS_PER_SEC / n;
   if (!st) {
     r.error = st.message();
     return r;

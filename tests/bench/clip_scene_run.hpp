@@ -33,8 +33,13 @@ struct ClipSceneResult {
   double extraDriftMedian = 0, extraDriftP90 = 0;
   int extraFrames = 0;
   double trackMs = 0, renderMs = 0;  // wall time per frame: both tracking passes, render pass
+  double cpuMs = 0;                  // process CPU time per frame of the whole run (all threads)
   int untrackedFrames = 0;
 };
+
+// Jitter above the coordinate code's own floor (the perfect tracker's on the same clip: the fine
+// code's 1/4 px quantisation, read twice), as the root of the difference of squares.
+double excessJitter(double jitter, double floor);
 
 class ClipSceneRun {
  public:
