@@ -93,6 +93,7 @@ class RetextureClip : public ::testing::Test {
     ASSERT_TRUE(p.waitEos(60).ok());
     fs::remove(path("clip.i420"));
     cv::imwrite(path("mask.png"), square.mask(kKey));
+    cv::imwrite(path("mask50.png"), square.mask(50));
     cv::imwrite(path("small_mask.png"), cv::Mat1b(80, 100, uchar(255)));
     cv::Mat3b texture(64, 64);
     for (int y = 0; y < 64; ++y)
@@ -188,6 +189,17 @@ TEST_F(RetextureClip, RetexturesBothDirectionsAndKeepsEveryFrameAndTheAudio) {
   EXPECT_LT(background, 2.0);
   const cv::Mat sheet = cv::imread(path("sheet.png"));
   EXPECT_EQ(sheet.size(), cv::Size(6 * 320, 2 * (240 + 22)));  // frames 0 14 29 30 44 59
+}
+
+TEST_F(RetextureClip, TakesAnExtraKeyFrame) {
+  const Run r =
+      run("--mask " + path("mask.png") + " --key-frame 30 --extra-key-frame 50 " + "--extra-mask " +
+          path("mask50.png") + " " + path("in.mp4") + " " + path("out.mp4"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  ClipDecoder out;
+  ASSERT_TRUE(out.decode(path("out.mp4"), {}).ok());
+  EXPECT_EQ(out.frames().count(), uint64_t(kFrames));
+  EXPECT_NE(r.err.find("retexture-clip: render+encode 60/60 frames, "), std::string::npos) << r.err;
 }
 
 TEST_F(RetextureClip, WritesAPngSequence) {
