@@ -27,6 +27,7 @@ std::string clockText(double seconds) {
 }
 
 constexpr int kBarWidth = 24;
+constexpr double kMinRateSeconds = 0.05;
 constexpr uint64_t kLinesWhenUnknown = 100;  // frames between plain lines when the total is unknown
 
 }  // namespace
@@ -57,13 +58,16 @@ void ProgressMeter::begin(const std::string& pass, uint64_t total) {
 
 std::string ProgressMeter::status() const {
   const double elapsed = clock_() - start_;
-  const double fps = elapsed > 0.0 ? done_ / elapsed : 0.0;
+  // A rate over the first few milliseconds would be noise (a million fps).
+  const double fps = elapsed >= kMinRateSeconds ? done_ / elapsed : 0.0;
   std::string text = std::to_string(done_);
   if (total_ > 0) text += "/" + std::to_string(total_);
   text += " frames";
-  char rate[32];
-  std::snprintf(rate, sizeof rate, ", %.1f fps", fps);
-  text += rate;
+  if (fps > 0.0) {
+    char rate[32];
+    std::snprintf(rate, sizeof rate, ", %.1f fps", fps);
+    text += rate;
+  }
   if (total_ > 0 && done_ < total_ && fps > 0.0)
     text += ", ETA " + clockText((total_ - done_) / fps);
   else if (total_ > 0 && done_ >= total_)

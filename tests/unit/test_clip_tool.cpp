@@ -622,3 +622,16 @@ TEST_F(CommandLine, ExtraKeyFramesComeInPairsAndLeaveInAndOut) {
   EXPECT_EQ(extra[1].maskPath, mask);
   EXPECT_EQ(line.options().output, "out.mp4");
 }
+
+TEST(ProgressMeter, NoRateBeforeThereIsOne) {
+  double now = 0.0;
+  std::FILE* out = std::tmpfile();
+  ProgressMeter meter(ProgressMeter::Mode::Lines, out, [&] { return now; });
+  meter.begin("forward", 10);
+  now = 0.001;
+  meter.update(1);
+  EXPECT_EQ(meter.status(), "1/10 frames");
+  now = 0.5;
+  EXPECT_EQ(meter.status(), "1/10 frames, 2.0 fps, ETA 0:05");
+  std::fclose(out);
+}
