@@ -50,6 +50,8 @@ struct ClipConfig {
 enum class ClipPass { Forward, Backward, Render };
 const char* toString(ClipPass pass);
 
+// With extra key frames each key frame has its own Forward and Backward pass (the key frame's
+// first, then the extra ones in the order given), each counted from 0; one Render pass ends.
 struct ClipProgress {
   ClipPass pass = ClipPass::Forward;
   uint64_t done = 0;   // frames done in this pass
