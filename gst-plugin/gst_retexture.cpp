@@ -168,6 +168,20 @@ void postEngineError(GstRetexture* self, const retexture::Status& st, const Engi
   }
 }
 
+// The engine's look-ahead (temporal-smoothing with spring-per-frame) holds one frame; the element
+// streams live and does not hold frames yet, so it runs the per-frame spring unsmoothed and says
+// so once (retexture-clip smooths with the whole clip ahead).
+void withoutLookAhead(GstRetexture* self, EngineConfig& config) {
+  if (!config.springPerFrame || config.temporalSmoothing <= 0.0) return;
+  config.temporalSmoothing = 0.0;
+  if (self->state->warnedLookAhead) return;
+  self->state->warnedLookAhead = true;
+  GST_ELEMENT_WARNING(self, RESOURCE, SETTINGS,
+                      ("temporal-smoothing needs one frame of look-ahead, which the live element "
+                       "does not hold: the per-frame spring mapping runs unsmoothed"),
+                      ("use retexture-clip for smoothed offline retexturing"));
+}
+
 // Builds the engine from the pending config (streaming thread or start). Without a region there
 // is no engine and frames pass through; that is warned about, not an error. On failure the
 // status is returned and the engine stays null.
@@ -196,6 +210,7 @@ retexture::Status buildEngine(GstRetexture* self, EngineConfig* used) {
     return retexture::Status::success();
   }
   config.scaleMismatchedMask = true;  // a mask of another size is scaled, with a warning
+  withoutLookAhead(self, config);
   config.keyFrame = 0;  // the element counts stream frames and feeds the engine from key-frame on
   auto engine = std::make_unique<retexture::Engine>(config);
   if (!engine->valid()) return engine->error();
@@ -490,6 +505,7 @@ void applyPending(GstRetexture* self) {
   if (!s.engine) return;
   if (dirty) {
     config.scaleMismatchedMask = true;
+    withoutLookAhead(self, config);
     config.keyFrame = 0;
     const retexture::Status st = s.engine->update(config);
     if (st.ok())

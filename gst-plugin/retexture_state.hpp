@@ -31,6 +31,7 @@ struct RetextureState {
   uint64_t buffers = 0;      // since start, for the EOS report
   bool warnedEmpty = false;  // warnings are posted once, until reinit or a new config
   bool warnedError = false;
+  bool warnedLookAhead = false;  // temporal-smoothing was turned off, once per element
   std::string lastWarning;
   uint64_t framesSinceStats = 0;
 };

@@ -72,6 +72,15 @@ double meshArea(const std::vector<cv::Point2f>& positions, const std::vector<cv:
   return area;
 }
 
+CompositeOptions compositeOptions(const EngineConfig& c) {
+  CompositeOptions o;
+  o.wrap = c.textureWrap;
+  o.shadingWeight = c.shadingWeight;
+  o.shading = c.shading;
+  o.filter = c.textureFilter;
+  return o;
+}
+
 // Parameters whose change invalidates the key frame's mesh or UV map. The texture and its
 // placement are not among them: they go onto the live mesh (see update()).
 bool structural(const EngineConfig& a, const EngineConfig& b) {
@@ -202,8 +211,10 @@ Status EngineImpl::update(const EngineConfig& config) {
   // A new texture or placement on the live mesh: the key map is re-placed, the mesh, the tracking
   // and the key frame stay.
   const PoissonOptions placing = placementOf(config, texelScale());
-  if (!reinitNeeded && !keyMap_.empty() && !PoissonMapper::samePlacement(placed, placing))
+  if (!reinitNeeded && !keyMap_.empty() && !PoissonMapper::samePlacement(placed, placing)) {
     PoissonMapper::replace(placed, placing, keyMap_, mesh_.uvs);
+    sharedKeyMap_.reset();
+  }
   // A swatch (new, or another seed, cap, wrap or placement) is synthesized for the live map.
   if (!swatch_.empty() && !reinitNeeded && !keyMap_.empty()) {
     st = synthesizeTexture(config, keyMap_);
@@ -235,6 +246,7 @@ FrameStats EngineImpl::process(FrameView& frame) {
   FrameStats stats;
   const Clock::time_point start = Clock::now();
   stats.frameIndex = frameIndex_++;
+  lastTracked_ = false;
   if (!error_.ok()) {
     stats.state = EngineState::Idle;
     stats.event = FrameEvent::Error;
@@ -392,6 +404,10 @@ void EngineImpl::initialise(FrameView& frame, FrameStats& stats, const cv::Mat1b
     stats.message = st.message();
     return;
   }
+  if (uvTransform_ != cv::Matx23d(1, 0, 0, 0, 1, 0)) {
+    cv::transform(map.uv, map.uv, uvTransform_);
+    cv::transform(mesh.uvs, mesh.uvs, uvTransform_);
+  }
   mesh_ = std::move(mesh);
   keyMap_ = std::move(map);
   ++epoch_;
@@ -403,6 +419,9 @@ void EngineImpl::initialise(FrameView& frame, FrameStats& stats, const cv::Mat1b
       stats.warning += (stats.warning.empty() ? "" : "; ") +
                        std::string("spring per frame off for this key frame: ") + fs.message();
   }
+  sharedKeyMap_.reset();
+  ++generation_;
+  lastCut_ = false;
   positions_ = mesh_.positions;
   stable_.assign(positions_.size(), 1);
   flags_.assign(positions_.size(), kStable);
@@ -430,8 +449,9 @@ void EngineImpl::initialise(FrameView& frame, FrameStats& stats, const cv::Mat1b
   stats.us.init = since(start);
 
   drawNormals_ = true;
-  render(frame, stats, keyMap_);
+  if (!trackOnly_) render(frame, stats, keyMap_);
   drawNormals_ = false;
+  lastTracked_ = true;
   stats.nodes = static_cast<int>(positions_.size());
   stats.trackedNodes = stats.nodes;
   stats.event = state_ == EngineState::Lost ? FrameEvent::Rekeyed : FrameEvent::Initialised;
@@ -589,6 +609,9 @@ void EngineImpl::finishFrame(FrameView& frame, FrameStats& stats) {
   if (lk && config_.stabilize)
     PatchSampler::sampleAll(frame, positions_, patches_);  // before compositing
 
+  lastCut_ = cut;
+  lastTracked_ = true;
+  if (trackOnly_) return;
   const bool perFrame = springFrame(frame, stats);
   const Clock::time_point t = Clock::now();
   warper_.warp(perFrame ? frameMap_ : keyMap_, mesh_.positions, positions_, mesh_.triangles, size_,
@@ -655,6 +678,7 @@ void EngineImpl::remapNodes(const std::vector<int>& source) {
 }
 
 void EngineImpl::meshChanged() {
+  sharedTopology_.reset();
   rings_ = mesh_.oneRings();
   keyArea_ = meshArea(mesh_.positions, mesh_.triangles);
   keyAreas_.resize(mesh_.triangles.size());
@@ -814,12 +838,7 @@ void EngineImpl::renderAt(FrameView& frame, FrameStats& stats, const UvMap& map,
                           const std::vector<cv::Point2f>& positions,
                           const std::vector<cv::Vec3i>& triangles) {
   const Clock::time_point t = Clock::now();
-  CompositeOptions options;
-  options.wrap = config_.textureWrap;
-  options.shadingWeight = config_.shadingWeight;
-  options.shading = config_.shading;
-  options.filter = config_.textureFilter;
-  compositor_.composite(map, texture_, options, frame);
+  compositor_.composite(map, texture_, compositeOptions(config_), frame);
   stats.us.composite = since(t);
   stats.modified = true;
   if (config_.debugOverlay) {
@@ -830,6 +849,67 @@ void EngineImpl::renderAt(FrameView& frame, FrameStats& stats, const UvMap& map,
     if (positions.size() == stable_.size())
       DebugOverlay::draw(frame, positions, triangles, stable_, mesh_.onBoundary);
   }
+}
+
+void EngineImpl::capture(MeshFrame& out) {
+  out = MeshFrame();
+  out.tracked = lastTracked_ && state_ == EngineState::Tracking;
+  if (!out.tracked) return;
+  if (!sharedTopology_) {
+    auto topology = std::make_shared<MeshTopology>();
+    topology->keyPositions = mesh_.positions;
+    topology->triangles = mesh_.triangles;
+    topology->ids = mesh_.ids;
+    topology->onBoundary = mesh_.onBoundary;
+    sharedTopology_ = std::move(topology);
+  }
+  if (!sharedKeyMap_) sharedKeyMap_ = std::make_shared<const UvMap>(keyMap_);
+  out.generation = generation_;
+  out.topology = sharedTopology_;
+  out.keyMap = sharedKeyMap_;
+  out.positions = positions_;
+  out.stable = stable_;
+  if (lastCut_) {
+    // The cut's coverage is only valid until the next frame: keep a copy of its box.
+    UvMap crop;
+    crop.box = visibility_.coverageBox() & cv::Rect(cv::Point(), size_);
+    crop.coverage.create(crop.box.size());
+    visibility_.applyCoverage(crop);
+    out.coverageBox = crop.box;
+    out.coverage = crop.coverage;
+  }
+}
+
+void EngineImpl::warpState(const MeshFrame& state, cv::Size size, UvMap& out) {
+  out = UvMap();
+  if (!state.tracked || !state.topology || !state.keyMap) return;
+  const MeshTopology& topology = *state.topology;
+  warper_.warp(*state.keyMap, topology.keyPositions, state.positions, topology.triangles, size, out,
+               state.coverage.empty() ? cv::Rect() : state.coverageBox);
+}
+
+void EngineImpl::applyCut(const MeshFrame& state, UvMap& map) {
+  if (state.coverage.empty() || map.empty()) return;
+  map.coverage.setTo(0);
+  const cv::Rect common = map.box & state.coverageBox;
+  if (!common.empty())
+    state.coverage(common - state.coverageBox.tl()).copyTo(map.coverage(common - map.box.tl()));
+}
+
+void EngineImpl::compositeMap(FrameView& frame, const UvMap& map, FrameStats& stats) {
+  const Clock::time_point c = Clock::now();
+  if (!map.empty()) compositor_.composite(map, texture_, compositeOptions(config_), frame);
+  stats.us.composite = since(c);
+  stats.modified = true;
+}
+
+void EngineImpl::renderState(FrameView& frame, const MeshFrame& state, FrameStats& stats) {
+  if (!state.tracked) return;
+  const Clock::time_point t = Clock::now();
+  warpState(state, cv::Size(frame.width, frame.height), currentMap_);
+  applyCut(state, currentMap_);
+  stats.us.warp = since(t);
+  compositeMap(frame, currentMap_, stats);
 }
 
 void EngineImpl::enterLost(FrameStats& stats, const char* why) {

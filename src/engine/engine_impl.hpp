@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "engine/frame_hold.hpp"
+#include "engine/mesh_frame.hpp"
 #include "mapping/spring_frame_solver.hpp"
 #include "mapping/spring_mapper.hpp"
 #include "mapping/uv_map.hpp"
@@ -51,6 +52,25 @@ class EngineImpl {
 
   const EngineConfig& config() const { return config_; }
   const Status& error() const { return error_; }
+
+  // Offline clip hooks (ClipRetexturer), not part of the public Engine.
+  // Track only: frames are read, never written (no warp, no composite, no overlay).
+  void setTrackOnly(bool trackOnly) { trackOnly_ = trackOnly; }
+  // The mesh as the last processed frame left it; tracked is false unless it was tracked.
+  void capture(MeshFrame& out);
+  // Warps the frame's key map through `state` and composites the texture onto `frame`.
+  void renderState(FrameView& frame, const MeshFrame& state, FrameStats& stats);
+  // The key map warped through `state`: coverage is the key region's (what the key frame saw);
+  // the box reaches the cut's box too. Empty if the state is not tracked.
+  void warpState(const MeshFrame& state, cv::Size frameSize, UvMap& out);
+  // Replaces map.coverage by the state's visibility cut, if it has one.
+  static void applyCut(const MeshFrame& state, UvMap& map);
+  void compositeMap(FrameView& frame, const UvMap& map, FrameStats& stats);
+  // Texture coordinates of every later key frame pass through `transform` (uv' = A [uv; 1]):
+  // an extra key frame's coordinates continue those of the key frame before it.
+  void setUvTransform(const cv::Matx23d& transform) { uvTransform_ = transform; }
+  // Key-frame initialisations so far (each starts a new MeshFrame::generation).
+  uint32_t generation() const { return generation_; }
 
  private:
   Status loadInputs(const EngineConfig& config, bool texture, bool mask);
@@ -171,6 +191,14 @@ class EngineImpl {
   UvWarper warper_;
   Compositor compositor_;
   cv::Mat1b lumaScratch_;
+
+  bool trackOnly_ = false;
+  cv::Matx23d uvTransform_{1, 0, 0, 0, 1, 0};
+  bool lastCut_ = false;  // the last frame's coverage is the visibility cut's
+  bool lastTracked_ = false;
+  uint32_t generation_ = 0;
+  std::shared_ptr<const MeshTopology> sharedTopology_;  // reset when the mesh changes
+  std::shared_ptr<const UvMap> sharedKeyMap_;           // reset when the key map changes
 };
 
 }  // namespace retexture

@@ -268,3 +268,24 @@ TEST_F(DefectTest, EosAfterTheKeyFrameIsQuiet) {
   EXPECT_TRUE(ofType(GST_MESSAGE_WARNING).empty());
   gst_harness_teardown(h);
 }
+
+// The per-frame spring mapping's temporal smoothing holds a frame in the engine; the live element
+// does not hold frames, so it runs unsmoothed, says so once, and every frame comes out in time.
+TEST_F(DefectTest, SpringPerFrameRunsWithoutLookAheadAndWarnsOnce) {
+  GstElement* e = makeElement({{"texture", texture_},
+                               {"region-rect", rectAround(0, 10)},
+                               {"mapping", "spring"},
+                               {"spring-per-frame", "true"}});
+  ASSERT_NE(e, nullptr);
+  GstHarness* h = harness(e, info_);
+  for (int i = 0; i < 4; ++i) {
+    GstBuffer* out = pushFrame(h, i);
+    ASSERT_NE(out, nullptr) << "frame " << i << " was held back";
+    EXPECT_EQ(GST_BUFFER_PTS(out), i * gst_util_uint64_scale_int(GST_SECOND, 1, 30)) << i;
+    gst_buffer_unref(out);
+  }
+  const auto warnings = ofType(GST_MESSAGE_WARNING);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0]->text.find("temporal-smoothing"), std::string::npos) << warnings[0]->text;
+  gst_harness_teardown(h);
+}

@@ -11,3 +11,5 @@ foreach(source ${UNIT_TEST_SOURCES})
 endforeach()
 # The swatch tests share the bench's generated swatches.
 target_link_libraries(test_swatch PRIVATE retexture_swatch_kinds)
+# retexture-clip's classes (samples/retexture_clip) and the GStreamer pipelines they build.
+target_link_libraries(test_clip_tool PRIVATE retexture_clip_parts)

@@ -14,7 +14,8 @@ struct SceneInfo {
   int blur;
   bool hard;
   int frames;
-  bool shape = false;  // distortion rows only
+  bool shape = false;   // distortion rows only (shapeScenes())
+  bool listed = true;   // in allScenes() or hardScenes() (shape scenes are in neither)
 };
 // Noise defaults: the nearly textureless cloth has sigma 2 as specified; the rest a mild sensor.
 constexpr SceneInfo kScenes[] = {
@@ -31,7 +32,8 @@ constexpr SceneInfo kScenes[] = {
     {SceneKind::Exposure, "exposure", 2.0, 3, true, 90},
     {SceneKind::H264, "h264", 1.0, 1, true, 90},
     {SceneKind::Lookalike, "lookalike", 2.0, 3, true, 90},
-    {SceneKind::Sphere, "sphere", 1.5, 1, false, 90, true},
+    {SceneKind::Sphere, "sphere", 1.5, 1, false, 90, true, false},
+    {SceneKind::TurnHalf, "turn-half", 1.5, 1, false, 90, false, false},
 };
 const SceneInfo& info(SceneKind kind) {
   for (const auto& s : kScenes)
@@ -67,7 +69,7 @@ bool parseScene(const std::string& name, SceneKind& kind) {
 std::vector<SceneKind> allScenes() {
   std::vector<SceneKind> out;
   for (const auto& s : kScenes)
-    if (!s.hard && !s.shape) out.push_back(s.kind);
+    if (s.listed && !s.hard) out.push_back(s.kind);
   return out;
 }
 
@@ -81,7 +83,7 @@ std::vector<SceneKind> shapeScenes() {
 std::vector<SceneKind> hardScenes() {
   std::vector<SceneKind> out;
   for (const auto& s : kScenes)
-    if (s.hard) out.push_back(s.kind);
+    if (s.listed && s.hard) out.push_back(s.kind);
   return out;
 }
 

@@ -24,7 +24,8 @@ enum class SceneKind {
   Exposure,
   H264,
   Lookalike,
-  Sphere,  // shape scenes (shapeScenes()): a sphere patch, for the mapping's distortion
+  Sphere,   // shape scenes (shapeScenes()): a sphere patch, for the mapping's distortion
+  TurnHalf  // the cylinder turning 178 degrees (the clip retexturer's extra key frames)
 };
 
 struct SceneConfig {
@@ -49,7 +50,8 @@ const char* sceneName(SceneKind kind);
 bool parseScene(const std::string& name, SceneKind& kind);
 // The bench's default list (its rows and the gate limits are fixed to these six).
 std::vector<SceneKind> allScenes();
-// The harder scenes of the dense-tracking and visibility issues, listed separately.
+// The harder scenes of the dense-tracking and visibility issues, listed separately. Neither list
+// holds turn-half, which only the clip retexturer's bench and gate use.
 std::vector<SceneKind> hardScenes();
 // Scenes only for the mapping's distortion rows (the sphere), in neither list above.
 std::vector<SceneKind> shapeScenes();
