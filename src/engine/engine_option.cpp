@@ -35,7 +35,8 @@ bool parseNumber(const std::string& t, bool integer, double& v) {
   } else {
     v = std::strtod(t.c_str(), &end);
   }
-  return errno != ERANGE && end && *end == '\0' && std::isfinite(v);
+  // The whole text, and nothing after it (an embedded NUL would otherwise end it early).
+  return errno != ERANGE && end == t.c_str() + t.size() && std::isfinite(v);
 }
 
 }  // namespace

@@ -32,7 +32,7 @@ Status parseRegionRect(const std::string& text, RectI& rect) {
     ok = readInt(&p, &v[i]);
     if (ok && i < 3) ok = *p++ == ',';
   }
-  ok = ok && *p == '\0' && v[0] >= 0 && v[1] >= 0 && v[2] > 0 && v[3] > 0;
+  ok = ok && p == text.c_str() + text.size() && v[0] >= 0 && v[1] >= 0 && v[2] > 0 && v[3] > 0;
   if (!ok)
     return Status::error("region-rect \"" + text +
                          "\" is not valid: expected x,y,w,h in pixels with x, y >= 0 and w, h > 0 "

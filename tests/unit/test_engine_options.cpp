@@ -66,13 +66,15 @@ TEST(EngineOptions, ChoicesAreTheEngineEnumsInOrder) {
 TEST(EngineOptions, BadTextNamesTheOptionAndLeavesTheConfig) {
   EngineConfig c;
   for (const auto& [name, text] :
-       std::initializer_list<std::pair<const char*, const char*>>{{"mesh-spacing", "abc"},
+       std::initializer_list<std::pair<const char*, std::string>>{{"mesh-spacing", "abc"},
                                                                   {"mesh-spacing", "2"},
                                                                   {"mesh-spacing", "16.5"},
                                                                   {"texture-scale", "nan"},
                                                                   {"texture-scale", "1e9"},
                                                                   {"visibility", "maybe"},
-                                                                  {"key-frame", ""}}) {
+                                                                  {"key-frame", ""},
+                                                                  {"k1", std::string("\0\0", 2)},
+                                                                  {"k1", std::string("1\0x", 3)}}) {
     const Status st = setEngineOption(c, name, text);
     EXPECT_FALSE(st) << name << "=" << text;
     EXPECT_NE(st.message().find(name), std::string::npos) << st.message();
@@ -111,6 +113,7 @@ TEST(RegionSyntax, RectAndColourAreStrict) {
   EXPECT_EQ(r.height, 240);
   for (const char* bad : {"", "1,2,3", "1,2,3,4,5", "-1,0,10,10", "0,0,0,10", "a,b,c,d", "1;2;3;4"})
     EXPECT_FALSE(parseRegionRect(bad, r)) << bad;
+  EXPECT_FALSE(parseRegionRect(std::string("1,2,3,4\0,5", 10), r));  // nothing after a NUL
   ColorRgb c;
   ASSERT_TRUE(parseRegionColor("#2060c0", c));
   EXPECT_EQ(c.r, 0x20);
