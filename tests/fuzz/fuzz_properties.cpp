@@ -39,8 +39,8 @@ void fuzzOption(const std::string& text) {
   // (lk-window is odd; canny-high >= canny-low; coarse >= fine spring spacing; a set light faces
   // the surface).
   static const std::set<std::string> crossRules = {
-      "lk-window", "canny-low", "spring-coarse-spacing", "spring-fine-spacing", "light-x",
-      "light-y",   "light-z"};
+      "lk-window",           "canny-low", "canny-high", "spring-coarse-spacing",
+      "spring-fine-spacing", "light-x",   "light-y",    "light-z"};
   if (!check && !crossRules.count(o.name)) std::abort();
 }
 
