@@ -3,6 +3,8 @@
 // directions, the render order, progress, cancellation and the errors a user can act on.
 #include <gtest/gtest.h>
 
+#include "moving_square.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <opencv2/imgcodecs.hpp>
@@ -17,23 +19,13 @@ namespace {
 constexpr int kFrames = 20;
 constexpr int kKey = 10;
 
-FrameView viewOf(const cv::Mat3b& bgr) {
-  FrameView v;
-  v.format = PixelFormat::BGR;
-  v.width = bgr.cols;
-  v.height = bgr.rows;
-  v.data[0] = const_cast<uint8_t*>(bgr.data);
-  v.stride[0] = static_cast<int>(bgr.step[0]);
-  return v;
-}
-
 class MemoryFrames : public ClipFrames {
  public:
   explicit MemoryFrames(std::vector<cv::Mat3b> frames) : frames_(std::move(frames)) {}
   uint64_t count() const override { return frames_.size(); }
   Status frame(uint64_t index, FrameView& view) override {
     if (index >= frames_.size()) return Status::error("no such frame");
-    view = viewOf(frames_[index]);
+    view = bgrView(frames_[index]);
     return Status::success();
   }
 
@@ -62,15 +54,7 @@ class ClipRetexturerTest : public ::testing::Test {
            ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_";
     cv::Mat3b tex(64, 64, cv::Vec3b(40, 200, 90));
     cv::imwrite(dir_ + "tex.png", tex);
-    cv::RNG rng(7);
-    background_.create(240, 320);
-    rng.fill(background_, cv::RNG::UNIFORM, 0, 255);
-    cv::GaussianBlur(background_, background_, cv::Size(0, 0), 1.5);
-    background_ = background_ * 0.3 + cv::Scalar(120, 60, 20);
-    square_.create(80, 80);
-    rng.fill(square_, cv::RNG::UNIFORM, 0, 255);
-    cv::GaussianBlur(square_, square_, cv::Size(0, 0), 1.5);
-    square_ = square_ * 0.5 + cv::Scalar(60, 110, 160);
+    makeSquareScene(background_, square_);
     cv::Mat1b mask(240, 320, uchar(0));
     mask(cv::Rect(squareAt(kKey), square_.size())).setTo(255);
     cv::imwrite(dir_ + "mask.png", mask);

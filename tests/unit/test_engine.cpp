@@ -2,6 +2,8 @@
 // Engine: the state machine, in-place formats, and a textured square that the texture follows.
 #include <gtest/gtest.h>
 
+#include "moving_square.hpp"
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -17,15 +19,7 @@ class EngineTest : public ::testing::Test {
            ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_";
     cv::Mat3b tex(64, 64, cv::Vec3b(40, 200, 90));
     cv::imwrite(dir_ + "tex.png", tex);
-    cv::RNG rng(7);
-    background_.create(240, 320);
-    rng.fill(background_, cv::RNG::UNIFORM, 0, 255);
-    cv::GaussianBlur(background_, background_, cv::Size(0, 0), 1.5);
-    background_ = background_ * 0.3 + cv::Scalar(120, 60, 20);  // dark, bluish
-    square_.create(80, 80);
-    rng.fill(square_, cv::RNG::UNIFORM, 0, 255);
-    cv::GaussianBlur(square_, square_, cv::Size(0, 0), 1.5);
-    square_ = square_ * 0.5 + cv::Scalar(60, 110, 160);
+    makeSquareScene(background_, square_);
     cv::Mat1b mask(240, 320, uchar(0));
     mask(cv::Rect(squareAt(0), square_.size())).setTo(255);
     cv::imwrite(dir_ + "mask.png", mask);
@@ -43,15 +37,7 @@ class EngineTest : public ::testing::Test {
     return f;
   }
 
-  static FrameView view(cv::Mat3b& bgr) {
-    FrameView v;
-    v.format = PixelFormat::BGR;
-    v.width = bgr.cols;
-    v.height = bgr.rows;
-    v.data[0] = bgr.data;
-    v.stride[0] = static_cast<int>(bgr.step[0]);
-    return v;
-  }
+  static FrameView view(cv::Mat3b& bgr) { return bgrView(bgr); }
 
   // Pixels that now show the texture's colour.
   static cv::Mat1b textured(const cv::Mat3b& img) {

@@ -2,6 +2,8 @@
 // Engine with tracker=dense: a moving square keeps its texture, and comes back with it after loss.
 #include <gtest/gtest.h>
 
+#include "moving_square.hpp"
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -21,15 +23,7 @@ class DenseEngineTest : public ::testing::Test {
       for (int x = 0; x < 64; ++x)
         tex(y, x) = ((x / 8 + y / 8) % 2) ? cv::Vec3b(40, 200, 90) : cv::Vec3b(200, 40, 160);
     cv::imwrite(dir_ + "tex.png", tex);
-    cv::RNG rng(7);
-    background_.create(240, 320);
-    rng.fill(background_, cv::RNG::UNIFORM, 0, 255);
-    cv::GaussianBlur(background_, background_, cv::Size(0, 0), 1.5);
-    background_ = background_ * 0.3 + cv::Scalar(120, 60, 20);
-    square_.create(80, 80);
-    rng.fill(square_, cv::RNG::UNIFORM, 0, 255);
-    cv::GaussianBlur(square_, square_, cv::Size(0, 0), 1.5);
-    square_ = square_ * 0.5 + cv::Scalar(60, 110, 160);
+    makeSquareScene(background_, square_);
     cv::Mat1b mask(240, 320, uchar(0));
     mask(cv::Rect(cv::Point(60, 70), square_.size())).setTo(255);
     cv::imwrite(dir_ + "mask.png", mask);
@@ -48,15 +42,7 @@ class DenseEngineTest : public ::testing::Test {
     return f;
   }
 
-  static FrameView view(cv::Mat3b& bgr) {
-    FrameView v;
-    v.format = PixelFormat::BGR;
-    v.width = bgr.cols;
-    v.height = bgr.rows;
-    v.data[0] = bgr.data;
-    v.stride[0] = static_cast<int>(bgr.step[0]);
-    return v;
-  }
+  static FrameView view(cv::Mat3b& bgr) { return bgrView(bgr); }
 
   // The retextured square's inside, in the square's own coordinates.
   static cv::Mat3b insideOf(const cv::Mat3b& out, cv::Point at) {

@@ -2,6 +2,8 @@
 // Unit tests of the spring mapping (Fang & Hart sec. III): lattice, network, mapper and options.
 #include <gtest/gtest.h>
 
+#include "moving_square.hpp"
+
 #include <cmath>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -36,13 +38,6 @@ Cylinder cylinder(cv::Size size, double r, int top, int bottom) {
       c.luma(y, x) = cv::saturate_cast<uchar>(220 * (0.3 + 0.7 * std::sqrt(1.0 - dx * dx)));
     }
   return c;
-}
-
-FrameView bgrView(cv::Mat3b& bgr) {
-  FrameView v;
-  v.format = PixelFormat::BGR, v.width = bgr.cols, v.height = bgr.rows;
-  v.data[0] = bgr.data, v.stride[0] = static_cast<int>(bgr.step[0]);
-  return v;
 }
 
 // du/dx of the map at a frame point (central difference over +-2 px).

@@ -2,6 +2,8 @@
 // Swatch synthesis: seam visibility per swatch kind, determinism, refusals, the engine's use.
 #include <gtest/gtest.h>
 
+#include "moving_square.hpp"
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -258,15 +260,7 @@ class SwatchEngineTest : public ::testing::Test {
     square_.copyTo(f(cv::Rect(squareAt(index), square_.size())));
     return f;
   }
-  static FrameView view(cv::Mat3b& bgr) {
-    FrameView v;
-    v.format = PixelFormat::BGR;
-    v.width = bgr.cols;
-    v.height = bgr.rows;
-    v.data[0] = bgr.data;
-    v.stride[0] = static_cast<int>(bgr.step[0]);
-    return v;
-  }
+  static FrameView view(cv::Mat3b& bgr) { return bgrView(bgr); }
   // The region's inside (4 px margin) after processing frame `index` with e.
   cv::Mat3b inside(Engine& e, int index, FrameStats* stats = nullptr) const {
     cv::Mat3b f = frame(index);

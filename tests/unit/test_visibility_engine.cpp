@@ -2,6 +2,8 @@
 // Engine with visibility: a sheet revealed from behind an occluder is textured with no seam.
 #include <gtest/gtest.h>
 
+#include "moving_square.hpp"
+
 #include <algorithm>
 #include <cstdlib>
 #include <sstream>
@@ -117,15 +119,7 @@ class VisibilityEngineTest : public ::testing::Test {
     cv::imwrite(dir_ + "mask.png", mask);
   }
 
-  static FrameView view(cv::Mat3b& bgr) {
-    FrameView v;
-    v.format = PixelFormat::BGR;
-    v.width = bgr.cols;
-    v.height = bgr.rows;
-    v.data[0] = bgr.data;
-    v.stride[0] = static_cast<int>(bgr.step[0]);
-    return v;
-  }
+  static FrameView view(cv::Mat3b& bgr) { return bgrView(bgr); }
 
   // Runs the clip; keeps the composited key frame and last frame.
   void run(const Scene& s, bool visibility) {

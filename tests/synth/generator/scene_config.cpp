@@ -14,8 +14,8 @@ struct SceneInfo {
   int blur;
   bool hard;
   int frames;
-  bool shape = false;   // distortion rows only (shapeScenes())
-  bool listed = true;   // in allScenes() or hardScenes() (shape scenes are in neither)
+  bool shape = false;  // distortion rows only (shapeScenes())
+  bool listed = true;  // in allScenes() or hardScenes() (shape scenes are in neither)
 };
 // Noise defaults: the nearly textureless cloth has sigma 2 as specified; the rest a mild sensor.
 constexpr SceneInfo kScenes[] = {
