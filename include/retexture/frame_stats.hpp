@@ -67,6 +67,15 @@ struct FrameStats {
   int nodesAdded = 0;
   int nodesRemoved = 0;
   int64_t cutUs = 0;
+  // Visibility: nodes kept but drawn nowhere (out of view, behind the outline), pixels inside
+  // the tracked outline left untouched because something is in front, and the outline's local
+  // colour windows with how well each tells region from background (0 = not at all, 1 = fully;
+  // where it is low the outline follows the tracked shape instead).
+  int hiddenNodes = 0;
+  int occluderPixels = 0;
+  int outlineWindows = 0;
+  float separabilityMin = 0.f;
+  float separabilityMean = 0.f;
 
   StageTimes us;  // microseconds per stage
 };

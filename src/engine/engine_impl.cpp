@@ -635,6 +635,11 @@ bool EngineImpl::updateVisibility(const FrameView& frame, FrameStats& stats) {
   stats.cutUs = report.cutUs;
   stats.nodesAdded = report.added;
   stats.nodesRemoved = report.removed;
+  stats.hiddenNodes = report.hiddenNodes;
+  stats.occluderPixels = report.occluderPixels;
+  stats.outlineWindows = report.windows;
+  stats.separabilityMin = report.separabilityMin;
+  stats.separabilityMean = report.separabilityMean;
   stats.us.visibility = since(t);
   return static_cast<bool>(st);
 }

@@ -45,6 +45,10 @@ struct VisibilityReport {
   bool edited = false;  // the mesh changed; source maps its nodes to the old ones
   int added = 0, removed = 0;
   std::vector<int> source;
+  int hiddenNodes = 0;     // nodes whose triangles are all outside the cut
+  int occluderPixels = 0;  // inside the tracked outline, left untouched (something in front)
+  int windows = 0;         // local colour windows along the outline
+  float separabilityMin = 0.f, separabilityMean = 0.f;
 };
 
 class VisibilityStage {
