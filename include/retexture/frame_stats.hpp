@@ -60,7 +60,7 @@ struct FrameStats {
   int unstableOrientation = 0;
   int unstableMotion = 0;
   int repaired = 0;
-  // Triangles of the mesh as drawn this frame whose signed area is not positive (should stay 0).
+  // Triangles of the mesh, drawn or hidden, whose signed area is not positive (should stay 0).
   int flippedTriangles = 0;
 
   int bandPixels = 0;

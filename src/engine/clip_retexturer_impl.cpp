@@ -259,7 +259,8 @@ Status ClipRetexturerImpl::renderPass(ClipFrames& frames, ClipOutput& out,
       for (const Propagation& p : propagations_) {
         const MeshFrame& s = p.states[i];
         if (s.tracked)
-          DebugOverlay::draw(overlay_.view(), s.positions, s.topology->triangles, s.stable,
+          DebugOverlay::draw(overlay_.view(), s.positions,
+                             s.drawn.empty() ? s.topology->triangles : s.drawn, s.stable,
                              s.topology->onBoundary);
       }
       overlay = &overlay_.view();

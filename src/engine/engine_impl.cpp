@@ -488,15 +488,28 @@ bool EngineImpl::trackLk(const cv::Mat1b& luma, FrameView& frame, FrameStats& st
 
   t = Clock::now();
   TrackResult result;
-  tracker_.track(positions_, result, &mesh_.triangles);
+  tracker_.track(positions_, result, &drawnTriangles());
   stats.us.track = since(t);
   stats.nodes = static_cast<int>(positions_.size());
   stats.trackedNodes = result.goodCount;
   // Nodes on flat areas never track; only the loss of trackable ones means the region is lost.
   int trackable = 0, trackedOfThose = 0;
+  // Hidden nodes (behind an occluder, turned away) are not expected to track: the stabiliser
+  // carries them with their neighbours, and their loss is not the region's.
+  const std::vector<uint8_t>& hidden = hiddenNodes();
+  size_t shown = positions_.size();
   for (size_t i = 0; i < trackable_.size() && i < result.good.size(); ++i) {
+    if (i < hidden.size() && hidden[i]) {
+      result.good[i] = 0;
+      --shown;
+      continue;
+    }
     trackable += trackable_[i];
     trackedOfThose += trackable_[i] && result.good[i];
+  }
+  if (shown < kMinVisible * static_cast<double>(positions_.size())) {
+    enterLost(stats, "the region is out of view");
+    return false;
   }
   if (trackable >= 3 &&
       (trackedOfThose < config_.minTrackedFraction * trackable || trackedOfThose < 3)) {
@@ -601,7 +614,9 @@ void EngineImpl::finishFrame(FrameView& frame, FrameStats& stats) {
   const bool cut = updateVisibility(frame, stats);
   const bool lk = config_.tracker == TrackerKind::Lk;
   // Next frame's templates: the final mesh (edited or not) bounds what they may see.
-  if (lk) tracker_.restrictTo(positions_, mesh_.triangles);
+  const std::vector<cv::Vec3i>& drawn = drawnTriangles();
+  if (lk) tracker_.restrictTo(positions_, drawn);
+  // Over every triangle, hidden ones too: a fold is a tracking error even where it is not drawn.
   for (const cv::Vec3i& tri : mesh_.triangles)
     stats.flippedTriangles += !(Mesh::signedArea(positions_, tri) > 0.0);
   stats.nodes = static_cast<int>(positions_.size());
@@ -614,7 +629,7 @@ void EngineImpl::finishFrame(FrameView& frame, FrameStats& stats) {
   if (trackOnly_) return;
   const bool perFrame = springFrame(frame, stats);
   const Clock::time_point t = Clock::now();
-  warper_.warp(perFrame ? frameMap_ : keyMap_, mesh_.positions, positions_, mesh_.triangles, size_,
+  warper_.warp(perFrame ? frameMap_ : keyMap_, mesh_.positions, positions_, drawn, size_,
                currentMap_, cut ? visibility_.coverageBox() : cv::Rect());
   if (cut) visibility_.applyCoverage(currentMap_);
   stats.us.warp = since(t);
@@ -635,13 +650,25 @@ bool EngineImpl::updateVisibility(const FrameView& frame, FrameStats& stats) {
   stats.cutUs = report.cutUs;
   stats.nodesAdded = report.added;
   stats.nodesRemoved = report.removed;
-  stats.hiddenNodes = report.hiddenNodes;
+  stats.hiddenNodes = st ? report.hiddenNodes : 0;
   stats.occluderPixels = report.occluderPixels;
   stats.outlineWindows = report.windows;
   stats.separabilityMin = report.separabilityMin;
   stats.separabilityMean = report.separabilityMean;
   stats.us.visibility = since(t);
   return static_cast<bool>(st);
+}
+
+const std::vector<cv::Vec3i>& EngineImpl::drawnTriangles() const {
+  const bool shown = config_.visibility && visibility_.ready() &&
+                     !visibility_.drawnTriangles().empty() &&
+                     visibility_.hiddenNodes().size() == mesh_.size();
+  return shown ? visibility_.drawnTriangles() : mesh_.triangles;
+}
+
+const std::vector<uint8_t>& EngineImpl::hiddenNodes() const {
+  static const std::vector<uint8_t> kNone;
+  return &drawnTriangles() == &mesh_.triangles ? kNone : visibility_.hiddenNodes();
 }
 
 void EngineImpl::remapNodes(const std::vector<int>& source) {
@@ -831,12 +858,12 @@ void EngineImpl::render(FrameView& frame, FrameStats& stats, const UvMap& map) {
     job_.positions = positions_;
     job_.ids = mesh_.ids;
     job_.keyPositions = mesh_.positions;
-    job_.triangles = mesh_.triangles;
+    job_.triangles = drawnTriangles();
     job_.map.box = map.box;
     job_.map.coverage = map.coverage.clone();
     return;
   }
-  renderAt(frame, stats, map, positions_, mesh_.triangles);
+  renderAt(frame, stats, map, positions_, drawnTriangles());
 }
 
 void EngineImpl::renderAt(FrameView& frame, FrameStats& stats, const UvMap& map,
@@ -874,6 +901,7 @@ void EngineImpl::capture(MeshFrame& out) {
   out.keyMap = sharedKeyMap_;
   out.positions = positions_;
   out.stable = stable_;
+  if (&drawnTriangles() != &mesh_.triangles) out.drawn = drawnTriangles();
   if (lastCut_) {
     // The cut's coverage is only valid until the next frame: keep a copy of its box.
     UvMap crop;
@@ -889,7 +917,8 @@ void EngineImpl::warpState(const MeshFrame& state, cv::Size size, UvMap& out) {
   out = UvMap();
   if (!state.tracked || !state.topology || !state.keyMap) return;
   const MeshTopology& topology = *state.topology;
-  warper_.warp(*state.keyMap, topology.keyPositions, state.positions, topology.triangles, size, out,
+  warper_.warp(*state.keyMap, topology.keyPositions, state.positions,
+               state.drawn.empty() ? topology.triangles : state.drawn, size, out,
                state.coverage.empty() ? cv::Rect() : state.coverageBox);
 }
 
@@ -964,6 +993,7 @@ bool EngineImpl::tryRecover(FrameView& frame, FrameStats& stats) {
     velocity_.assign(positions_.size(), cv::Point2f(0.f, 0.f));
     state_ = EngineState::Tracking;
     stats.event = FrameEvent::Reacquired;
+    visibility_.showAll();  // what was hidden where it was lost may be in view again
     finishFrame(frame, stats);
     return true;
   }

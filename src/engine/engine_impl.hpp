@@ -105,6 +105,10 @@ class EngineImpl {
   bool updateVisibility(const FrameView& frame, FrameStats& stats);
   // Carries per-node state across a mesh edit; source[i] = old index of node i or -1 (new).
   void remapNodes(const std::vector<int>& source);
+  // The triangles drawn this frame (the visibility stage hides the rest) and, per node, whether
+  // all of its triangles are hidden (empty: none is).
+  const std::vector<cv::Vec3i>& drawnTriangles() const;
+  const std::vector<uint8_t>& hiddenNodes() const;
   // Per-mesh state that follows from mesh_ (rings, key areas, stabilizer and anchor topology).
   void meshChanged();
   void render(FrameView& frame, FrameStats& stats, const UvMap& map);

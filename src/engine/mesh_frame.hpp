@@ -26,6 +26,8 @@ struct MeshFrame {
   std::shared_ptr<const UvMap> keyMap;
   std::vector<cv::Point2f> positions;  // this frame's node positions, parallel to the topology
   std::vector<uint8_t> stable;         // for the overlay
+  // The triangles the visibility stage drew (the rest were hidden); empty: all of topology's.
+  std::vector<cv::Vec3i> drawn;
   // The visibility cut's feathered coverage over coverageBox; empty: the key map's coverage.
   cv::Rect coverageBox;
   cv::Mat1b coverage;

@@ -297,7 +297,7 @@ Status MeshEditor::edit(const cv::Mat1b& regionMask, cv::Point regionOrigin, Mes
       const Pt a = cur[tris[t][0]], b = cur[tris[t][1]], c = cur[tris[t][2]];
       const bool ccw = Mesh::signedArea(cur, tris[t]) > 0.0;
       const Cover fan = ccw ? cover(a, b, c, region) : Cover{std::abs(cross(a, b, c)) / 2 + 1, 0.0};
-      good[t] = ccw && fan.fraction() >= options_.minCoverage;
+      good[t] = options_.keepAll || (ccw && fan.fraction() >= options_.minCoverage);
       for (int k = 0; k < 3; ++k) {
         fanOwned[tris[t][k]] += fan.owned;
         fanInside[tris[t][k]] += fan.inside;
@@ -305,7 +305,8 @@ Status MeshEditor::edit(const cv::Mat1b& regionMask, cv::Point regionOrigin, Mes
       }
     }
     for (size_t i = 0; i < n0; ++i) {
-      alive[i] = hasGood[i] && fanInside[i] >= options_.minCoverage * fanOwned[i];
+      alive[i] =
+          options_.keepAll || (hasGood[i] && fanInside[i] >= options_.minCoverage * fanOwned[i]);
     }
     bool anyBad = false;
     cv::Rect2f all = n0 ? boundsOf(cur.data(), static_cast<int>(n0), spacing) : cv::Rect2f();

@@ -19,6 +19,11 @@ struct MeshEditOptions {
   // Old outline nodes that end up inside the grown region and closer than this to a new node are
   // dropped, so repeated small growth does not pile up rows of nodes; < 0: spacing / 2, 0: off.
   double thinDistance = -1.0;
+  // Hidden, not deleted: no triangle or node is dropped, whatever its coverage or orientation (the
+  // visibility stage hides them instead, and they come back with their key-frame coordinates);
+  // the edit only appends nodes where the region lies outside every triangle (and thins old
+  // outline nodes that the growth left inside the region, which are in view).
+  bool keepAll = false;
 };
 
 struct MeshEditReport {

@@ -32,6 +32,8 @@ void VisibilityStage::setOptions(const VisibilityOptions& options) {
 
 Status VisibilityStage::learn(const FrameView& keyFrame, const cv::Mat1b& region) {
   ready_ = false;
+  meshKnown_ = false;
+  visible_.reset({});
   const ColorModelOptions modelOptions;
   // The models see the region and a band around it only: crop to that, not the whole frame.
   const int band = modelOptions.bandWidth + 1;
@@ -106,13 +108,14 @@ void VisibilityStage::keepAttached() {
   }
 }
 
-void VisibilityStage::rasterizeMesh(const Mesh& mesh, const std::vector<cv::Point2f>& positions) {
+void VisibilityStage::rasterizeMesh(const std::vector<cv::Vec3i>& triangles,
+                                    const std::vector<cv::Point2f>& positions) {
   const cv::Rect& box = trimap_.box;
   meshMask_.create(box.size());
   meshMask_.setTo(0);
   constexpr int kShift = 4;  // sub-pixel vertices for fillConvexPoly
   const float s = static_cast<float>(1 << kShift);
-  for (const cv::Vec3i& t : mesh.triangles) {
+  for (const cv::Vec3i& t : triangles) {
     cv::Point p[3];
     for (int k = 0; k < 3; ++k) {
       const cv::Point2f q = positions[t[k]] - cv::Point2f(box.tl());
@@ -123,15 +126,43 @@ void VisibilityStage::rasterizeMesh(const Mesh& mesh, const std::vector<cv::Poin
 }
 
 bool VisibilityStage::needsEdit() {
+  // Only region that no triangle reaches, drawn or hidden, needs nodes: mesh that the region left
+  // is hidden, not deleted, and surface coming back is shown by its own hidden triangles.
   const int k = 2 * slack() + 1;
-  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, {k, k});
-  // Region the mesh does not reach, and mesh the region left.
-  cv::dilate(meshMask_, scratch_, kernel);
+  cv::dilate(meshMask_, scratch_, cv::getStructuringElement(cv::MORPH_RECT, {k, k}));
   cv::bitwise_and(region_, ~scratch_, grown_);
-  if (cv::countNonZero(grown_) > options_.editPixels) return true;
-  cv::dilate(region_, scratch_, kernel);
-  cv::bitwise_and(meshMask_, ~scratch_, grown_);
   return cv::countNonZero(grown_) > options_.editPixels;
+}
+
+void VisibilityStage::classify(const Mesh& mesh, const std::vector<cv::Point2f>& positions) {
+  keyAreas_.resize(mesh.triangles.size());
+  for (size_t t = 0; t < mesh.triangles.size(); ++t)
+    keyAreas_[t] = Mesh::signedArea(mesh.positions, mesh.triangles[t]);
+  visible_.update(region_, trimap_.box.tl(), positions, mesh.triangles, keyAreas_);
+}
+
+void VisibilityStage::editMesh(Mesh& mesh, std::vector<cv::Point2f>& positions,
+                               VisibilityReport& report) {
+  Mesh current = mesh;
+  current.positions = positions;
+  std::vector<cv::Point2f> keys = mesh.positions;
+  MeshEditOptions editOptions;
+  editOptions.spacing = options_.spacing;
+  editOptions.appendDistance = slack();
+  editOptions.keepAll = true;
+  MeshEditReport edit;
+  const Status st = MeshEditor(editOptions).edit(region_, trimap_.box.tl(), current, keys, edit);
+  // A failed edit keeps the tracked mesh; the cut still draws the outline this frame.
+  if (!st || !edit.changed || current.empty()) return;
+  const std::vector<cv::Vec3i> before = mesh.triangles;
+  positions = std::move(current.positions);
+  current.positions = std::move(keys);
+  mesh = std::move(current);
+  visible_.remap(before, mesh.triangles, edit.source);
+  report.edited = true;
+  report.added = edit.added;
+  report.removed = edit.removed;
+  report.source = std::move(edit.source);
 }
 
 Status VisibilityStage::update(const FrameView& frame, Mesh& mesh,
@@ -141,7 +172,13 @@ Status VisibilityStage::update(const FrameView& frame, Mesh& mesh,
   TrimapOptions trimapOptions;
   trimapOptions.scale = options_.trimapScale;
   trimapOptions.boxSlack = 2 * options_.trimapScale;
-  Status st = trimap_.build(positions, mesh.triangles, {frame.width, frame.height}, trimapOptions);
+  if (!meshKnown_) visible_.reset(mesh.triangles);
+  meshKnown_ = true;
+  // The band follows the outline of what is shown: an occluder's hole in the drawn mesh has its
+  // own band, and hidden surface is T_B until the band reaches it again.
+  const std::vector<cv::Vec3i>& drawn =
+      visible_.drawn().empty() ? mesh.triangles : visible_.drawn();
+  Status st = trimap_.build(positions, drawn, {frame.width, frame.height}, trimapOptions);
   if (!st) return st;
   st = FrameColour::crop(frame, trimap_.box, colour_);
   if (!st) return st;
@@ -152,37 +189,23 @@ Status VisibilityStage::update(const FrameView& frame, Mesh& mesh,
   report.cutUs = cut.us;
   keepAttached();
 
-  rasterizeMesh(mesh, positions);
+  // Only growth is guarded: a cut smaller than the mesh merely hides triangles, which come back
+  // when the cut covers them again, but a cut that floods beyond the whole mesh (drawn or hidden)
+  // would grow it onto look-alike surroundings.
+  rasterizeMesh(mesh.triangles, positions);
   const double meshPixels = cv::countNonZero(meshMask_);
   const double cutPixels = cv::countNonZero(region_);
-  if (std::abs(cutPixels - meshPixels) > options_.maxAreaChange * meshPixels) {
+  if (cutPixels - meshPixels > options_.maxAreaChange * meshPixels) {
     char text[160];
     std::snprintf(text, sizeof text,
-                  "visibility: the cut differs from the tracked mesh by %.0f%% of its area; "
+                  "visibility: the cut exceeds the tracked mesh by %.0f%% of its area; "
                   "not used this frame",
-                  100 * std::abs(cutPixels - meshPixels) / std::max(meshPixels, 1.0));
+                  100 * (cutPixels - meshPixels) / std::max(meshPixels, 1.0));
     return Status::error(text);
   }
-  if (needsEdit()) {
-    Mesh current = mesh;
-    current.positions = positions;
-    std::vector<cv::Point2f> keys = mesh.positions;
-    MeshEditOptions editOptions;
-    editOptions.spacing = options_.spacing;
-    editOptions.appendDistance = slack();
-    MeshEditReport edit;
-    st = MeshEditor(editOptions).edit(region_, trimap_.box.tl(), current, keys, edit);
-    // A failed edit keeps the tracked mesh; the cut still draws the outline this frame.
-    if (st && edit.changed && !current.empty()) {
-      positions = std::move(current.positions);
-      current.positions = std::move(keys);
-      mesh = std::move(current);
-      report.edited = true;
-      report.added = edit.added;
-      report.removed = edit.removed;
-      report.source = std::move(edit.source);
-    }
-  }
+  if (needsEdit()) editMesh(mesh, positions, report);
+  classify(mesh, positions);
+  report.hiddenNodes = visible_.hiddenNodeCount();
   st = feather_.apply(region_, coverage_);
   if (!st) return st;
   coverageBox_ = cv::boundingRect(coverage_) + trimap_.box.tl();

@@ -16,6 +16,7 @@
 #include "visibility/band_cut.hpp"
 #include "visibility/color_model.hpp"
 #include "visibility/feather.hpp"
+#include "visibility/triangle_visibility.hpp"
 #include "visibility/trimap.hpp"
 
 namespace retexture {
@@ -34,8 +35,9 @@ struct VisibilityOptions {
   // At the key frame, the colour models must tell this fraction of the region's pixels and of
   // its surroundings' apart, or the stage stays off for that key frame.
   double minSeparation = 0.8;
-  // A cut whose area differs from the tracked mesh's by more than this fraction is not trusted
-  // for that frame (a lighting flash, or an occluder of the region's colour).
+  // A cut larger than the tracked mesh (drawn and hidden triangles) by more than this fraction is
+  // not trusted for that frame (a lighting flash, a flood onto look-alike surroundings). A smaller
+  // cut is always used: it only hides triangles.
   double maxAreaChange = 0.25;
 };
 
@@ -58,6 +60,8 @@ class VisibilityStage {
   // At the key frame: learns the colour models from the region and a band around it.
   Status learn(const FrameView& keyFrame, const cv::Mat1b& region);
   void setOptions(const VisibilityOptions& options);
+  // Every triangle drawn again and judged afresh by the next update (after a jump: recovery).
+  void showAll() { meshKnown_ = false; }
   bool ready() const { return ready_; }
 
   // mesh: key positions (mesh.positions) and topology; positions: the current ones, parallel.
@@ -73,11 +77,18 @@ class VisibilityStage {
   cv::Rect coverageBox() const { return coverageBox_; }
 
   const Trimap& trimap() const { return trimap_; }
+  // The mesh's triangles that this frame's cut shows (after update()); the others are hidden.
+  const std::vector<cv::Vec3i>& drawnTriangles() const { return visible_.drawn(); }
+  // Per node: 1 = hidden (none of its triangles is drawn).
+  const std::vector<uint8_t>& hiddenNodes() const { return visible_.hiddenNodes(); }
 
  private:
   void keepAttached();
-  void rasterizeMesh(const Mesh& mesh, const std::vector<cv::Point2f>& positions);
+  void rasterizeMesh(const std::vector<cv::Vec3i>& triangles,
+                     const std::vector<cv::Point2f>& positions);
   bool needsEdit();  // after rasterizeMesh()
+  void classify(const Mesh& mesh, const std::vector<cv::Point2f>& positions);
+  void editMesh(Mesh& mesh, std::vector<cv::Point2f>& positions, VisibilityReport& report);
   Status separable(const cv::Mat1b& region, int band) const;
   int slack() const { return std::max(options_.editSlack, 0); }
 
@@ -87,6 +98,9 @@ class VisibilityStage {
   BandCut cut_;
   Trimap trimap_;
   Feather feather_;
+  TriangleVisibility visible_;
+  bool meshKnown_ = false;  // visible_ describes the mesh update() was given last
+  std::vector<double> keyAreas_;
   cv::Mat3b colour_;
   cv::Mat1b region_, coverage_;  // trimap box sized, full resolution
   cv::Rect coverageBox_;

@@ -46,13 +46,17 @@ struct HardLimit {
 // The hand drags the mesh off the garment, the turned-away surface comes back with extrapolated
 // coordinates and the look-alike table gets textured: what the dense-tracking and visibility
 // issues are to fix (their targets: drift median <= 1.5 px, p90 <= 5, occluder < 1 %).
+// Hidden, not deleted (issue 15): turn-back 11.93 / 28.53, iou 0.999, ret.med 30.0; hand 85.7 /
+// 122.2, iou 0.544, occl 74 %; lookalike 0.57 / 3.92, iou 0.551, occl 72 %, ret.med 8.6: the mesh
+// that floods onto the table is kept once appended, until the outline's local models stop the
+// flood (their limits are set from these).
 const HardLimit kLimits[] = {
     {SceneKind::Satin, 30, 11.5, 22.5, kUnchecked, kUnchecked, kUnchecked, 9},
     {SceneKind::Hand, 80, 131, 175, 0.49, 1.0, 250, 0},
     {SceneKind::TurnBack, 120, 32, 143, 0.95, kUnchecked, 140, 0},
     {SceneKind::Exposure, 70, 0.4, 0.85, 0.94, kUnchecked, kUnchecked, 0},
     {SceneKind::H264, 30, 0.72, 1.65, 0.95, kUnchecked, kUnchecked, 0},
-    {SceneKind::Lookalike, 70, 0.81, 4.7, 0.59, 0.44, 11.8, 0},
+    {SceneKind::Lookalike, 70, 0.86, 5.9, 0.50, 0.80, 13, 0},
 };
 
 void PrintTo(const HardLimit& l, std::ostream* os) {

@@ -2,6 +2,7 @@
 // Engine with visibility: a sheet revealed from behind an occluder is textured with no seam.
 #include <gtest/gtest.h>
 
+#include "coordinate_texture.hpp"
 #include "moving_square.hpp"
 
 #include <algorithm>
@@ -24,37 +25,6 @@ constexpr int kKeyVisible = 150;  // sheet columns [0, 150) are visible at frame
 constexpr int kFrames = 27;
 constexpr int kMargin = 2;  // px from an outline that the checks skip (feather, cut wobble)
 
-// Zero-mean, unit-variance fine noise: LK tracks it, and it carries no large-scale shading.
-cv::Mat1f pattern(cv::Size size, uint64_t seed) {
-  cv::Mat1f p(size);
-  cv::RNG rng(seed);
-  rng.fill(p, cv::RNG::UNIFORM, -1.0, 1.0);
-  cv::GaussianBlur(p, p, cv::Size(0, 0), 1.2);
-  cv::Scalar mean, sd;
-  cv::meanStdDev(p, mean, sd);
-  return (p - mean[0]) / sd[0];
-}
-
-cv::Mat3b paint(const cv::Mat1f& p, cv::Scalar base, double amplitude) {
-  cv::Mat3f f;
-  cv::merge(std::vector<cv::Mat>{p, p, p}, f);
-  const cv::Mat3f g = f * amplitude + base;
-  cv::Mat3b out;
-  g.convertTo(out, CV_8UC3);
-  return out;
-}
-
-// A difference of 8-bit coordinates, mod 256, in [-128, 128).
-int wrapped(int d) {
-  return ((d % 256) + 384) % 256 - 128;
-}
-
-// Red 255 is the coordinate texture's; the scene's red stays below 240 (checked), so blends
-// with it show less.
-bool fullyTextured(const cv::Vec3b& bgr) {
-  return bgr[2] >= 254;
-}
-
 // The warm sheet lies at sheetLeft(t); an occluder of the
 // background's blue-green colour covers everything right of edge(t) and slides right, so the
 // visible part of the sheet grows by 3 px per frame.
@@ -73,15 +43,11 @@ class VisibilityEngineTest : public ::testing::Test {
   void SetUp() override {
     dir_ = ::testing::TempDir() + "retexture_visibility_engine_" +
            ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_";
-    // Coordinate texture: B = u, G = v, R = 255, so every fully retextured pixel says where in
-    // the texture it samples (mod 256) and red 255 says it is fully retextured.
-    cv::Mat3b tex(256, 256);
-    for (int v = 0; v < 256; ++v)
-      for (int u = 0; u < 256; ++u) tex(v, u) = cv::Vec3b(uchar(u), uchar(v), 255);
-    cv::imwrite(dir_ + "tex.png", tex);
-    background_ = paint(pattern({kWidth, kHeight}, 11), cv::Scalar(175, 150, 40), 22.0);
-    occluder_ = paint(pattern({kWidth, kHeight}, 12), cv::Scalar(175, 150, 40), 22.0);
-    sheet_ = paint(pattern({kSheetWidth, kSheetHeight}, 13), cv::Scalar(50, 110, 155), 20.0);
+    writeCoordinateTexture(dir_ + "tex.png");
+    background_ = paintPattern(finePattern({kWidth, kHeight}, 11), cv::Scalar(175, 150, 40), 22.0);
+    occluder_ = paintPattern(finePattern({kWidth, kHeight}, 12), cv::Scalar(175, 150, 40), 22.0);
+    sheet_ =
+        paintPattern(finePattern({kSheetWidth, kSheetHeight}, 13), cv::Scalar(50, 110, 155), 20.0);
     for (const cv::Mat3b* m : {&background_, &occluder_, &sheet_}) {
       std::vector<cv::Mat1b> channels;
       cv::split(*m, channels);
@@ -274,7 +240,8 @@ TEST_F(VisibilityEngineTest, MovingSheetRevealedIsTexturedContinuously) {
 // A sheet of the background's own colours: the colour models cannot tell them apart, so the
 // stage says so at the key frame and stays off instead of cutting an outline at random.
 TEST_F(VisibilityEngineTest, CamouflagedRegionTurnsVisibilityOffWithAWarning) {
-  sheet_ = paint(pattern({kSheetWidth, kSheetHeight}, 13), cv::Scalar(175, 150, 40), 22.0);
+  sheet_ =
+      paintPattern(finePattern({kSheetWidth, kSheetHeight}, 13), cv::Scalar(175, 150, 40), 22.0);
   const Scene s;
   run(s, true);
   ASSERT_FALSE(HasFatalFailure());
