@@ -649,8 +649,9 @@ static void gst_retexture_class_init(GstRetextureClass* klass) {
                               DEFAULT_REGION_RECT, flags));
   install(gobject_class, PROP_REGION_COLOR,
           g_param_spec_string("region-color", "Region colour",
-                              "\"#RRGGBB\": the largest connected region of this colour at the "
-                              "key frame. The last region-* set is used",
+                              "\"#RRGGBB\": the region of this colour at the key frame (every "
+                              "part at least a tenth of the largest). The last region-* set is "
+                              "used",
                               DEFAULT_REGION_COLOR, flags));
   retexture_gst::installOptionProperties(gobject_class, PROP_FIRST_OPTION, flags);
   install(gobject_class, PROP_STATS_INTERVAL,

@@ -67,7 +67,7 @@ struct EngineConfig {
   RegionSource regionSource = RegionSource::None;
   std::string regionMaskPath;        // Mask: 8-bit image, non-zero = region
   RectI regionRect;                  // Rect: GrabCut inside it
-  ColorRgb regionColor;              // Color: largest connected region of this colour
+  ColorRgb regionColor;              // Color: the parts of this colour (>= 1/10 of the largest)
   int regionTolerance = 40;          // chroma distance, 0-255
   bool scaleMismatchedMask = false;  // true: scale (nearest) with a warning; false: error
 

@@ -98,9 +98,10 @@ void ClipCommandLine::addRegionOptions() {
       app_->add_option("--rect", rect_, "Rectangle around the surface; segmented inside it")
           ->check(rectValidator())
           ->group(group);
-  auto* color = app_->add_option("--color", color_, "Largest connected region of this colour")
-                    ->check(colorValidator())
-                    ->group(group);
+  auto* color =
+      app_->add_option("--color", color_, "Region of this colour (parts >= 1/10 of the largest)")
+          ->check(colorValidator())
+          ->group(group);
   mask->excludes(rect)->excludes(color);
   rect->excludes(color);
 }

@@ -328,10 +328,10 @@ Status EngineImpl::selectRegion(const FrameView& frame, cv::Mat1b& region, std::
       if (rawMask_.size() != size && !config_.scaleMismatchedMask) *isError = true;
       return RegionMask::prepare(rawMask_, size, config_.scaleMismatchedMask, region, warning);
     case RegionSource::Rect:
-      return RectRegion::select(FrameLuma::toBgr(frame), config_.regionRect, region);
+      return RectRegion::select(FrameLuma::toBgr(frame), config_.regionRect, region, warning);
     case RegionSource::Color:
       return ColorRegion::select(FrameLuma::toBgr(frame), config_.regionColor,
-                                 config_.regionTolerance, region);
+                                 config_.regionTolerance, region, warning);
     case RegionSource::None:
       break;
   }

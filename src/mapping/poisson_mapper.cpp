@@ -137,6 +137,7 @@ Status PoissonMapper::compute(const cv::Mat1b& luma, const cv::Mat1b& mask, Mesh
       s = system.solve(options_, x, local);
       if (report) *report = local;
       if (!s) return s;
+      system.centreAnchoredParts(x);
     }
     if (report) *report = local;
     writeMap(system, x, mask, options_, margin, map);

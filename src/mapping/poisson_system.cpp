@@ -125,8 +125,10 @@ Status PoissonSystem::markMeshEdges(const Mesh& mesh) {
 void PoissonSystem::anchorFreeParts(const cv::Mat1b& region) {
   // A 4-connected part of the region without a Dirichlet pixel would make L singular; pin the
   // pixel nearest its centroid (the whole region's single anchor in Free mode).
-  cv::Mat1i labels;
+  cv::Mat1i& labels = parts_;
   cv::Mat stats, centroids;
+  anchors_.clear();
+  anchorShift_.clear();
   const int parts = cv::connectedComponentsWithStats(region, labels, stats, centroids, 4, CV_32S);
   std::vector<uchar> pinned(parts, 0);
   std::vector<double> best(parts, std::numeric_limits<double>::infinity());
@@ -150,7 +152,46 @@ void PoissonSystem::anchorFreeParts(const cv::Mat1b& region) {
     }
   }
   for (int l = 1; l < parts; ++l)
-    if (!pinned[l]) index_(where[l].y, where[l].x) = kFixed;
+    if (!pinned[l]) {
+      index_(where[l].y, where[l].x) = kFixed;
+      anchors_.emplace_back(where[l], l);
+    }
+  if (anchors_.empty()) parts_.release();  // only centring reads the labels
+}
+
+void PoissonSystem::centreAnchoredParts(Rhs& x) {
+  anchorShift_.clear();
+  if (anchors_.empty()) return;
+  // slot: label -> its anchor's index, -1 for a pinned part.
+  std::vector<int> slot(static_cast<size_t>(anchors_.back().second) + 1, -1);
+  for (size_t a = 0; a < anchors_.size(); ++a) slot[anchors_[a].second] = static_cast<int>(a);
+  // f(anchor, i, j, unknown index or kFixed) over the pixels of the anchored parts.
+  auto forAnchored = [&](auto&& f) {
+    for (int i = 0; i < bbox_.height; ++i) {
+      const int* label = parts_[i];
+      const int* index = index_[i];
+      for (int j = 0; j < bbox_.width; ++j) {
+        const int l = label[j];
+        if (l > 0 && l < static_cast<int>(slot.size()) && slot[l] >= 0) f(slot[l], i, j, index[j]);
+      }
+    }
+  };
+  std::vector<cv::Vec2d> shift(anchors_.size(), cv::Vec2d(0.0, 0.0));
+  std::vector<int> count(anchors_.size(), 0);
+  forAnchored([&](int a, int i, int j, int k) {
+    shift[a] -= k >= 0 ? cv::Vec2d(x(k, 0), x(k, 1)) : fixedValue(i, j);
+    ++count[a];
+  });
+  for (size_t a = 0; a < anchors_.size(); ++a) {
+    shift[a] = count[a] > 1 ? shift[a] / count[a] : cv::Vec2d(0.0, 0.0);
+    const cv::Point p = anchors_[a].first;
+    if (count[a] > 1) anchorShift_[p.y * bbox_.width + p.x] = shift[a];
+  }
+  forAnchored([&](int a, int, int, int k) {
+    if (k < 0) return;
+    x(k, 0) += shift[a][0];
+    x(k, 1) += shift[a][1];
+  });
 }
 
 void PoissonSystem::assemble() {

@@ -5,6 +5,9 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <opencv2/core.hpp>
+#include <unordered_map>
+#include <utility>
+#include <vector>
 
 #include "mapping/poisson_mapper.hpp"
 #include "mesh/mesh.hpp"
@@ -38,7 +41,9 @@ class PoissonSystem {
 
   // Validates the inputs, picks the Dirichlet pixels (mesh edges in MeshEdges mode, plus one anchor
   // pixel nearest the centroid of every 4-connected part of the region that has none) and
-  // assembles L and b.
+  // assembles L and b. Each part of the region is its own system with its own gauge: mesh-edge
+  // pixels pin a part to eq. 7 about the flat layout, an anchor only fixes L's null space (see
+  // centreAnchoredParts).
   Status build(const cv::Mat1b& luma, const cv::Mat1b& mask, const Mesh& mesh,
                const PoissonOptions& options);
 
@@ -55,12 +60,24 @@ class PoissonSystem {
   // std::bad_alloc.
   Status solve(const PoissonOptions& options, Rhs& x, SolveReport& report) const;
 
+  // Shifts the solution of every anchored part (one without mesh-edge pixels) so that its mean
+  // displacement is zero: its mean coordinate is then the flat layout's at its centroid, what
+  // the key frame's image-plane placement gives there. The flat layout runs on across the gaps
+  // between parts, so parts of one surface split by an occluder (a shirt on both sides of a tie)
+  // continue each other's coordinates, as a single anchor pixel with its eq. 7 value would not:
+  // the displacement integrated from it drifts across the part. Parts of one pixel stay as they
+  // are. Call after solve(), before displacementAt().
+  void centreAnchoredParts(Rhs& x);
+
   // The displacement (du, dv) of bbox pixel (row i, column j) given the solution x (unknowns x 2):
-  // x at an unknown, eq. 7 at a fixed pixel, 0 outside the region.
+  // x at an unknown, eq. 7 at a fixed pixel (plus its part's shift at an anchor), 0 outside.
   cv::Vec2d displacementAt(const Rhs& x, int i, int j) const {
     const int k = index_(i, j);
     if (k >= 0) return {x(k, 0), x(k, 1)};
-    return k == kFixed ? fixedValue(i, j) : cv::Vec2d(0.0, 0.0);
+    if (k != kFixed) return cv::Vec2d(0.0, 0.0);
+    if (anchorShift_.empty()) return fixedValue(i, j);
+    const auto it = anchorShift_.find(i * bbox_.width + j);
+    return it == anchorShift_.end() ? fixedValue(i, j) : fixedValue(i, j) + it->second;
   }
 
   // The eq. 7 displacement of bbox pixel (row i, column j).
@@ -72,6 +89,12 @@ class PoissonSystem {
   void assemble();
 
   cv::Rect bbox_;
+  // Anchored parts (see anchorFreeParts): 4-connected labels over the bbox (kept only when there
+  // is an anchor), each anchor's bbox pixel and label, and after centring each anchor's shift by
+  // its bbox offset i * width + j.
+  cv::Mat1i parts_;
+  std::vector<std::pair<cv::Point, int>> anchors_;
+  std::unordered_map<int, cv::Vec2d> anchorShift_;
   cv::Mat1b luma_;  // the frame (a header); differences are read from it, not stored
   cv::Mat1i index_;
   double lut1_[511];  // sqrt(1 + (k1 d / 255)^2) - 1 for d = -255..255

@@ -8,8 +8,6 @@
 #include <unordered_map>
 #include <unordered_set>
 
-#include "region/region_mask.hpp"
-
 namespace retexture {
 namespace {
 
@@ -108,11 +106,12 @@ void rasterize(cv::Point a, cv::Point b, cv::Point c, cv::Size size, F&& f) {
   }
 }
 
-// The region's outline: its outer contour, then the contours of its holes, end to end.
+// The region's outline: every part's outer contour followed by the contours of its holes, end to
+// end, the largest part first.
 struct Outline {
   std::vector<cv::Point> points;
   std::vector<int> start = {0};  // loop k is points[start[k], start[k + 1])
-  bool several = false;          // the mask had more than one component
+  int parts = 0;
 
   int loops() const { return static_cast<int>(start.size()) - 1; }
   int loopOf(int i) const {
@@ -120,24 +119,27 @@ struct Outline {
   }
 };
 
+// Every part of the region gets its loops (the caller has dropped the specks: see RegionMask);
+// a part whose outer contour has fewer than 3 pixels cannot hold a triangle and is left out.
 Outline findOutline(const cv::Mat1b& mask) {
   std::vector<std::vector<cv::Point>> contours;
   std::vector<cv::Vec4i> hierarchy;
   cv::findContours(mask, contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_NONE);
+  std::vector<int> outers;
+  for (int i = 0; i < static_cast<int>(contours.size()); ++i)
+    if (hierarchy[i][3] < 0 && contours[i].size() >= 3) outers.push_back(i);
+  std::stable_sort(outers.begin(), outers.end(),
+                   [&](int a, int b) { return contours[a].size() > contours[b].size(); });
   Outline outline;
-  int outer = -1;
-  for (int i = 0; i < static_cast<int>(contours.size()); ++i) {
-    if (hierarchy[i][3] >= 0) continue;  // a hole
-    outline.several = outer >= 0;
-    if (outer < 0 || contours[i].size() > contours[outer].size()) outer = i;
-  }
-  if (outer < 0) return outline;
   auto append = [&](int i) {
     outline.points.insert(outline.points.end(), contours[i].begin(), contours[i].end());
     outline.start.push_back(static_cast<int>(outline.points.size()));
   };
-  append(outer);
-  for (int hole = hierarchy[outer][2]; hole >= 0; hole = hierarchy[hole][0]) append(hole);
+  for (int outer : outers) {
+    append(outer);
+    for (int hole = hierarchy[outer][2]; hole >= 0; hole = hierarchy[hole][0]) append(hole);
+    ++outline.parts;
+  }
   return outline;
 }
 
@@ -432,13 +434,8 @@ Status MeshBuilder::build(const cv::Mat1b& luma, const cv::Mat1b& mask, Mesh& me
     cv::Mat1b region, lumaCrop;
     cv::copyMakeBorder(mask(box) != 0, region, 1, 1, 1, 1, cv::BORDER_CONSTANT, 0);
     cv::copyMakeBorder(luma(box), lumaCrop, 1, 1, 1, 1, cv::BORDER_REPLICATE);
-    Outline outline = findOutline(region);
-    if (outline.several) {  // the mask should be one component; mesh the largest one
-      RegionMask::keepLargestComponent(region);
-      outline = findOutline(region);
-    }
-    if (outline.loops() == 0 || outline.start[1] < 3)
-      return Status::error("cannot build a mesh: the region is too small");
+    const Outline outline = findOutline(region);
+    if (outline.parts == 0) return Status::error("cannot build a mesh: the region is too small");
     cv::Mat1f dist;
     cv::distanceTransform(region, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
     Nodes nodes(region.size(), std::max(spacing / 2, 1));

@@ -329,20 +329,18 @@ Status MeshEditor::edit(const cv::Mat1b& regionMask, cv::Point regionOrigin, Mes
       return near;
     };
 
-    // 2. The new outline: the largest outer contour and its holes, in frame coordinates.
+    // 2. The new outline: every part's outer contour and its holes, in frame coordinates. A part
+    // of the region may be the surface on the far side of an occluder (a shirt split by a tie).
+    // Parts under half a spacing squared (a triangle's worth) are specks of the cut, too small to
+    // hold a triangle of their own.
     std::vector<std::vector<cv::Point>> contours;
     std::vector<cv::Vec4i> hierarchy;
     cv::findContours(regionMask != 0, contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_NONE,
                      regionOrigin);
-    int outer = -1;
-    double outerArea = -1.0;
-    for (int i = 0; i < static_cast<int>(contours.size()); ++i) {
-      if (hierarchy[i][3] >= 0) continue;
-      const double a = cv::contourArea(contours[i]);
-      if (a > outerArea) outerArea = a, outer = i;
-    }
     std::vector<const std::vector<cv::Point>*> loops;
-    if (outer >= 0) {
+    const double minPart = 0.5 * spacing * spacing;
+    for (int outer = 0; outer < static_cast<int>(contours.size()); ++outer) {
+      if (hierarchy[outer][3] >= 0 || cv::contourArea(contours[outer]) < minPart) continue;
       loops.push_back(&contours[outer]);
       for (int h = hierarchy[outer][2]; h >= 0; h = hierarchy[h][0]) loops.push_back(&contours[h]);
     }

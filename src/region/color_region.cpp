@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// ColorRegion: chroma key (BT.601 Cb/Cr distance) to the key colour, cleaned to one component.
+// ColorRegion: chroma key (BT.601 Cb/Cr distance) to the key colour, cleaned of specks.
 #include "region/color_region.hpp"
 
 #include <cstdio>
@@ -18,7 +18,8 @@ std::string colorText(ColorRgb c) {
 
 }  // namespace
 
-Status ColorRegion::select(const cv::Mat3b& bgr, ColorRgb color, int tolerance, cv::Mat1b& region) {
+Status ColorRegion::select(const cv::Mat3b& bgr, ColorRgb color, int tolerance, cv::Mat1b& region,
+                           std::string* warning) {
   if (bgr.empty()) return Status::error("colour key needs a key frame, got an empty image");
   try {
     // Convert the key colour with the same routine so both sides use identical rounding.
@@ -40,10 +41,12 @@ Status ColorRegion::select(const cv::Mat3b& bgr, ColorRgb color, int tolerance, 
     }
     const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, {7, 7});
     cv::morphologyEx(region, region, cv::MORPH_CLOSE, kernel);
-    if (RegionMask::keepLargestComponent(region) == 0) {
+    const PartsKept parts = RegionMask::keepParts(region, kRule);
+    if (parts.area == 0) {
       return Status::error("no region of colour " + colorText(color) + " (tolerance " +
                            std::to_string(tolerance) + ") in the key frame");
     }
+    RegionMask::addWarning(warning, parts.warning(kRule));
     return Status::success();
   } catch (const cv::Exception& e) {
     return Status::error("colour key " + colorText(color) + " failed: " + e.what());

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// RectRegion: GrabCut foreground inside a user rectangle, cleaned to one component.
+// RectRegion: GrabCut foreground inside a user rectangle, cleaned of specks.
 #include "region/rect_region.hpp"
 
 #include <algorithm>
@@ -19,7 +19,8 @@ std::string rectText(const RectI& r) {
 
 }  // namespace
 
-Status RectRegion::select(const cv::Mat3b& bgr, const RectI& rect, cv::Mat1b& region) {
+Status RectRegion::select(const cv::Mat3b& bgr, const RectI& rect, cv::Mat1b& region,
+                          std::string* warning) {
   if (bgr.empty()) return Status::error("GrabCut needs a key frame, got an empty image");
   const cv::Rect frame(0, 0, bgr.cols, bgr.rows);
   const cv::Rect inside = cv::Rect(rect.x, rect.y, rect.width, rect.height) & frame;
@@ -68,8 +69,9 @@ Status RectRegion::select(const cv::Mat3b& bgr, const RectI& rect, cv::Mat1b& re
 
     region = cv::Mat1b::zeros(bgr.size());
     fg.copyTo(region(crop));
-    if (RegionMask::keepLargestComponent(region) == 0)
-      return Status::error("GrabCut found no region in rect " + rectText(rect));
+    const PartsKept parts = RegionMask::keepParts(region, kRule);
+    if (parts.area == 0) return Status::error("GrabCut found no region in rect " + rectText(rect));
+    RegionMask::addWarning(warning, parts.warning(kRule));
     return Status::success();
   } catch (const cv::Exception& e) {
     return Status::error("GrabCut failed in rect " + rectText(rect) + ": " + e.what());

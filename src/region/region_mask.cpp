@@ -1,10 +1,13 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// RegionMask: reads a mask file and turns it into the key frame's single-component region.
+// RegionMask: reads a mask file and turns it into the key frame's region (every part but specks).
 #include "region/region_mask.hpp"
 
+#include <algorithm>
+#include <cstdio>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <vector>
 
 namespace retexture {
 namespace {
@@ -44,36 +47,64 @@ Status RegionMask::prepare(const cv::Mat1b& raw, cv::Size frameSize, bool scaleI
           "region mask is " + sizeText(raw.size()) + " but the frame is " + sizeText(frameSize);
       if (!scaleIfMismatched) return Status::error(sizes);
       cv::resize(raw, sized, frameSize, 0, 0, cv::INTER_NEAREST);
-      if (warning) *warning = sizes + "; scaled the mask (nearest neighbour)";
+      addWarning(warning, sizes + "; scaled the mask (nearest neighbour)");
     }
     region = sized != 0;
-    if (keepLargestComponent(region) == 0)
-      return Status::error("region mask is empty (no non-zero pixel)");
+    const PartsKept parts = keepParts(region, kMaskRule);
+    if (parts.area == 0) return Status::error("region mask is empty (no non-zero pixel)");
+    addWarning(warning, parts.warning(kMaskRule));
     return Status::success();
   } catch (const cv::Exception& e) {
     return Status::error(std::string("cannot prepare region mask: ") + e.what());
   }
 }
 
-int RegionMask::keepLargestComponent(cv::Mat1b& mask) {
+PartsKept RegionMask::keepParts(cv::Mat1b& mask, const PartRule& rule) {
   cv::Mat1i labels, stats;
   cv::Mat1d centroids;
   const int count =
       cv::connectedComponentsWithStats(mask != 0, labels, stats, centroids, 8, CV_32S);
-  int best = 0, bestArea = 0;
+  int largest = 0;
+  for (int label = 1; label < count; ++label)
+    largest = std::max(largest, stats(label, cv::CC_STAT_AREA));
+  const double least = std::max<double>(rule.minArea, rule.minShare * largest);
+  std::vector<uint8_t> keep(std::max(count, 1), 0);
+  PartsKept out;
   for (int label = 1; label < count; ++label) {
     const int area = stats(label, cv::CC_STAT_AREA);
-    if (area > bestArea) {
-      best = label;
-      bestArea = area;
-    }
+    keep[label] = area == largest || area >= least ? 255 : 0;
+    (keep[label] ? out.area : out.droppedArea) += area;
+    ++(keep[label] ? out.kept : out.dropped);
   }
-  if (bestArea == 0) {
-    mask.setTo(0);
-    return 0;
+  if (out.dropped == 0) {
+    if (count <= 1)
+      mask.setTo(0);
+    else
+      cv::compare(labels, 0, mask, cv::CMP_NE);  // in place: mask may be a view into a frame
+    return out;
   }
-  cv::compare(labels, best, mask, cv::CMP_EQ);  // in place: mask may be a view into a frame
-  return bestArea;
+  for (int y = 0; y < mask.rows; ++y) {
+    const int* label = labels[y];
+    uint8_t* m = mask[y];
+    for (int x = 0; x < mask.cols; ++x) m[x] = keep[label[x]];
+  }
+  return out;
+}
+
+std::string PartsKept::warning(const PartRule& rule) const {
+  if (dropped == 0) return std::string();
+  char text[200];
+  std::snprintf(text, sizeof text,
+                "region: kept %d part%s (%d px), dropped %d speck%s (%d px) under %d px or %.0f%% "
+                "of the largest part",
+                kept, kept == 1 ? "" : "s", area, dropped, dropped == 1 ? "" : "s", droppedArea,
+                rule.minArea, 100.0 * rule.minShare);
+  return text;
+}
+
+void RegionMask::addWarning(std::string* warning, const std::string& text) {
+  if (!warning || text.empty()) return;
+  *warning += (warning->empty() ? "" : "; ") + text;
 }
 
 }  // namespace retexture

@@ -245,5 +245,61 @@ TEST_F(EngineTest, ReacquiresARegionThatLeftAndCameBack) {
   EXPECT_GT(texturedPixels, 50 * 50 * 9 / 10);
 }
 
+// A shirt split by its tie: the square with a dark stripe down its middle, moving together; the
+// key mask (with a speck of brush spatter) leaves the tie out. Both parts are textured and
+// tracked, the tie never is, and the speck is reported and dropped.
+TEST_F(EngineTest, BothPartsOfASplitSurfaceAreTexturedAndTracked) {
+  const cv::Rect tie(34, 0, 12, 80);  // in square coordinates
+  auto truthAt = [&](int i) {
+    cv::Mat1b t(240, 320, uchar(0));
+    const cv::Rect sq(squareAt(i), square_.size());
+    t(sq).setTo(255);
+    t(tie + sq.tl()).setTo(0);
+    return t;
+  };
+  cv::Mat1b mask = truthAt(0);
+  mask(cv::Rect(10, 10, 2, 2)).setTo(255);
+  cv::imwrite(dir_ + "split.png", mask);
+  config_.regionMaskPath = dir_ + "split.png";
+  for (int variant = 0; variant < 3; ++variant) {
+    const char* name[] = {"lk", "lk + visibility", "dense"};
+    SCOPED_TRACE(name[variant]);
+    EngineConfig c = config_;
+    c.visibility = variant == 1;
+    if (variant == 2) c.tracker = TrackerKind::Dense;
+    Engine e(c);
+    ASSERT_TRUE(e.valid()) << e.error().message();
+    double worstIou = 1.0;
+    for (int i = 0; i < 30; ++i) {
+      cv::Mat3b f = frame(i);
+      const cv::Rect sq(squareAt(i), square_.size());
+      f(tie + sq.tl()).setTo(cv::Vec3b(30, 20, 150));
+      FrameView v = view(f);
+      const FrameStats s = e.process(v);
+      ASSERT_EQ(s.state, EngineState::Tracking) << "frame " << i << ": " << s.message;
+      if (i == 0) {
+        EXPECT_NE(s.warning.find("dropped 1 speck"), std::string::npos) << s.warning;
+        EXPECT_NE(s.warning.find("kept 2 parts"), std::string::npos) << s.warning;
+      }
+      const cv::Mat1b tex = textured(f), truth = truthAt(i);
+      // Both parts' insides (2 px margin) are texture; the tie's (2 px margin) is not.
+      for (const cv::Rect part :
+           {cv::Rect(0, 0, tie.x, 80), cv::Rect(tie.br().x, 0, 80 - tie.br().x, 80)}) {
+        const cv::Rect inner(sq.x + part.x + 2, sq.y + 2, part.width - 4, part.height - 4);
+        EXPECT_GE(cv::countNonZero(tex(inner)), inner.area() * 99 / 100) << "frame " << i;
+      }
+      const cv::Rect tieInner(sq.x + tie.x + 2, sq.y + 2, tie.width - 4, tie.height - 4);
+      EXPECT_EQ(cv::countNonZero(tex(tieInner)), 0) << "frame " << i;
+      const double iou = double(cv::countNonZero(tex & truth)) / cv::countNonZero(tex | truth);
+      worstIou = std::min(worstIou, iou);
+    }
+    std::printf("%s: worst IoU %.4f\n", name[variant], worstIou);
+    // Only exact texture colour counts, and the key outline's 1 px feather blends each part's
+    // edge: of 2 x 34 x 80 px with 2 x 228 px of outline that leaves about 0.92; one part alone
+    // would be 0.5.
+    EXPECT_GT(worstIou, 0.9);
+  }
+}
+
 }  // namespace
 }  // namespace retexture

@@ -11,6 +11,8 @@
 #include "grid_mesh.hpp"
 #include "mapping/poisson_mapper.hpp"
 #include "mapping/poisson_system.hpp"
+#include "mapping/spring_mapper.hpp"
+#include "mesh/mesh_builder.hpp"
 
 namespace retexture {
 namespace {
@@ -28,6 +30,12 @@ cv::Mat1b texturedLuma(cv::Size size) {
       luma(y, x) = cv::saturate_cast<uchar>(128 + 100 * std::sin(x / 5.0) * std::cos(y / 7.0) +
                                             20 * std::sin((x + 2 * y) / 3.0));
   return luma;
+}
+
+// A 42-level zigzag in x, period 12 px (|I_x| = 42 / 255 everywhere).
+void zigzag(cv::Mat1b& luma) {
+  for (int y = 0; y < luma.rows; ++y)
+    for (int x = 0; x < luma.cols; ++x) luma(y, x) = 42 * std::min(x % 12, 12 - x % 12);
 }
 
 cv::Mat1b discMask(cv::Size size, cv::Point centre, int radius) {
@@ -308,8 +316,7 @@ TEST(PoissonMapper, ExtrapolationContinuesSmoothlyAcrossTheOutline) {
   Fixture f = texturedDisc();
   // A zigzag in x (|I_x| = 42 / 255 everywhere): in Free mode u stretches by ~0.05 px per px, so
   // the displacement grows to px at the outline.
-  for (int y = 0; y < f.luma.rows; ++y)
-    for (int x = 0; x < f.luma.cols; ++x) f.luma(y, x) = 42 * std::min(x % 12, 12 - x % 12);
+  zigzag(f.luma);
   PoissonOptions options;
   options.boundary = PoissonBoundary::Free;
   options.k1 = 2.0;
@@ -401,6 +408,141 @@ TEST(PoissonMapper, FreeModeAnchorsEveryDisconnectedPart) {
   EXPECT_EQ(report.unknowns, cv::countNonZero(mask) - 3);
   EXPECT_LT(report.residual, options.tolerance);
   EXPECT_TRUE(cv::checkRange(map.uv));
+}
+
+// ---- 8. A region in several parts: one surface split by an occluder (a shirt and its tie).
+
+// The shirt's shading everywhere, and the same with a flat dark tie over columns [100, 116);
+// the two-part mask leaves the tie out, the one-part mask is the shirt as if nothing covered it.
+struct SplitShirt {
+  cv::Mat1b shirt, tied;  // luma
+  cv::Mat1b whole, parts;
+  static constexpr int kLeftEdge = 99, kRightEdge = 116;  // the parts' columns facing the tie
+};
+
+SplitShirt splitShirt() {
+  SplitShirt s;
+  const cv::Size size(220, 130);
+  s.shirt = texturedLuma(size);
+  s.tied = s.shirt.clone();
+  s.tied(cv::Rect(100, 0, 16, size.height)).setTo(40);
+  s.whole = cv::Mat1b::zeros(size);
+  s.whole(cv::Rect(10, 15, 196, 100)).setTo(255);
+  s.parts = s.whole.clone();
+  s.parts(cv::Rect(100, 0, 16, size.height)).setTo(0);
+  return s;
+}
+
+// The phase mismatch across the tie, px: per row, the step of (u, v) from the left part's edge
+// column to the right part's, against the step the surface's own texel rate on either side
+// gives over the gap (each side's slope over its last 4 px, averaged); the worst row. Nothing
+// is known under the tie, so continuing the rate the parts show is what "one surface" means.
+double tieMismatch(const UvMap& map, int kL = SplitShirt::kLeftEdge,
+                   int kR = SplitShirt::kRightEdge, int y0 = 25, int y1 = 105) {
+  double worst = 0.0;
+  for (int y = y0; y < y1; ++y) {
+    const cv::Vec2d step = uvAt(map, kR, y) - uvAt(map, kL, y);
+    const cv::Vec2d rate =
+        0.125 * (uvAt(map, kL, y) - uvAt(map, kL - 4, y) + uvAt(map, kR + 4, y) - uvAt(map, kR, y));
+    worst = std::max(worst, cv::norm(step - rate * (kR - kL)));
+  }
+  return worst;
+}
+
+Mesh builtMesh(const cv::Mat1b& luma, const cv::Mat1b& mask) {
+  Mesh mesh;
+  EXPECT_TRUE(MeshBuilder(MeshOptions{}).build(luma, mask, mesh).ok());
+  return mesh;
+}
+
+TEST(PoissonMapper, TextureContinuesAcrossTheGapBetweenParts) {
+  const SplitShirt s = splitShirt();
+  for (PoissonBoundary mode : {PoissonBoundary::MeshEdges, PoissonBoundary::Free}) {
+    SCOPED_TRACE(mode == PoissonBoundary::MeshEdges ? "mesh edges" : "free");
+    PoissonOptions options;
+    options.boundary = mode;
+    Mesh partsMesh = builtMesh(s.tied, s.parts), wholeMesh = builtMesh(s.shirt, s.whole);
+    UvMap parts, whole;
+    ASSERT_TRUE(PoissonMapper(options).compute(s.tied, s.parts, partsMesh, parts).ok());
+    ASSERT_TRUE(PoissonMapper(options).compute(s.shirt, s.whole, wholeMesh, whole).ok());
+    // Both parts are covered and mapped, the tie is not.
+    EXPECT_EQ(cv::countNonZero(parts.coverage), cv::countNonZero(s.parts));
+    EXPECT_TRUE(cv::checkRange(parts.uv));
+    // Mesh edges pin every part to eq. 7 about the flat layout (at most sqrt(1 + k1^2) - 1 =
+    // 0.17 px at k1 = 0.6); the free parts are centred on it. Either way the step across the
+    // tie is the one-surface step within half a pixel: a 32-texel checker lines up to 1/64 of
+    // a cell, well under what shows.
+    const double mismatch = tieMismatch(parts);
+    EXPECT_LT(mismatch, 0.5) << mismatch;
+    std::printf("tie mismatch (%s): %.4f px (one surface: %.4f)\n",
+                mode == PoissonBoundary::MeshEdges ? "mesh edges" : "free", mismatch,
+                tieMismatch(whole));
+  }
+}
+
+TEST(PoissonMapper, FreePartsAreCentredOnTheFlatLayout) {
+  // A strong stretch (k1 = 2 on a 42-level zigzag) that a single anchor pixel would integrate
+  // into px of drift across each part.
+  SplitShirt s = splitShirt();
+  zigzag(s.tied);
+  PoissonOptions options;
+  options.boundary = PoissonBoundary::Free;
+  options.k1 = 2.0;
+  Mesh none;
+  UvMap map;
+  SolveReport report;
+  ASSERT_TRUE(PoissonMapper(options).compute(s.tied, s.parts, none, map, &report).ok());
+  EXPECT_EQ(report.unknowns, cv::countNonZero(s.parts) - 2);  // an anchor per part
+  const cv::Rect bbox = cv::boundingRect(s.parts);
+  cv::Vec2d sum[2] = {{0, 0}, {0, 0}};
+  int count[2] = {0, 0};
+  double spread = 0.0;
+  for (int y = bbox.y; y < bbox.br().y; ++y)
+    for (int x = bbox.x; x < bbox.br().x; ++x) {
+      if (!s.parts(y, x)) continue;
+      const cv::Vec2d d = uvAt(map, x, y) - cv::Vec2d(x - bbox.x, y - bbox.y);
+      const int part = x > 108;
+      sum[part] += d;
+      ++count[part];
+      spread = std::max(spread, cv::norm(d));
+    }
+  EXPECT_GT(spread, 1.0);  // the stretch is real
+  for (int part = 0; part < 2; ++part) {
+    EXPECT_LT(cv::norm(sum[part] / count[part]), 1e-6) << "part " << part;
+  }
+}
+
+TEST(SpringMapper, TextureContinuesAcrossTheGapBetweenParts) {
+  // The lattice spans the box, the tie included: springs there (flat normals, at the outside
+  // weight) carry the coordinates across the gap, so the parts are one network and need no
+  // gauge of their own. A frontally lit Lambertian cylinder whose shading the normals follow,
+  // with a flat dark tie down its middle.
+  const cv::Size size(200, 120);
+  const double cx = (size.width - 1) / 2.0, r = 90.0;
+  cv::Mat1b luma(size, uchar(30)), whole(size, uchar(0));
+  for (int y = 10; y < 110; ++y)
+    for (int x = 0; x < size.width; ++x) {
+      const double dx = (x - cx) / r;
+      if (std::abs(dx) >= 1.0) continue;
+      whole(y, x) = 255;
+      luma(y, x) = cv::saturate_cast<uchar>(220 * (0.3 + 0.7 * std::sqrt(1.0 - dx * dx)));
+    }
+  const cv::Mat1b shirt = luma.clone();
+  cv::Mat1b parts = whole.clone();
+  const cv::Rect tie(92, 0, 16, size.height);
+  parts(tie).setTo(0);
+  luma(tie).setTo(40);
+  SpringOptions options;
+  options.shape.light = {0, 0, 1};
+  Mesh partsMesh = builtMesh(luma, parts), wholeMesh = builtMesh(shirt, whole);
+  UvMap split, one;
+  ASSERT_TRUE(SpringMapper(options, PoissonOptions()).compute(luma, parts, partsMesh, split).ok());
+  ASSERT_TRUE(SpringMapper(options, PoissonOptions()).compute(shirt, whole, wholeMesh, one).ok());
+  EXPECT_EQ(cv::countNonZero(split.coverage), cv::countNonZero(parts));
+  const double mismatch = tieMismatch(split, tie.x - 1, tie.br().x, 20, 100);
+  const double reference = tieMismatch(one, tie.x - 1, tie.br().x, 20, 100);
+  std::printf("spring tie mismatch: %.4f px (one surface: %.4f)\n", mismatch, reference);
+  EXPECT_LT(mismatch, 0.5) << mismatch;
 }
 
 }  // namespace

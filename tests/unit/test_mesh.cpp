@@ -437,12 +437,42 @@ TEST(MeshBuilderTest, RegionOffsetInTheFrameKeepsFrameCoordinates) {
         << corner;
 }
 
-TEST(MeshBuilderTest, MeshesTheLargestComponentOnly) {
-  cv::Mat1b mask = disc();
-  cv::circle(mask, {20, 20}, 10, 255, cv::FILLED);
-  Mesh mesh;
-  ASSERT_TRUE(MeshBuilder(MeshOptions{}).build(flatLuma(), mask, mesh).ok());
-  expectValidMesh(mesh, disc(), 16, true);
+// A shirt on both sides of a tie: two parts, one with a hole, 12 px apart, and a small third.
+cv::Mat1b splitShirt() {
+  cv::Mat1b m = cv::Mat1b::zeros(kFrame);
+  cv::rectangle(m, cv::Rect(30, 40, 140, 200), 255, cv::FILLED);
+  cv::circle(m, {90, 140}, 25, 0, cv::FILLED);  // a hole in the left part
+  cv::rectangle(m, cv::Rect(182, 40, 140, 200), 255, cv::FILLED);
+  cv::circle(m, {340, 20}, 10, 255, cv::FILLED);
+  return m;
+}
+
+TEST(MeshBuilderTest, MeshesEveryPartWithItsHoles) {
+  for (bool textured : {false, true}) {
+    SCOPED_TRACE(textured ? "textured" : "flat");
+    const cv::Mat1b mask = splitShirt();
+    Mesh mesh;
+    ASSERT_TRUE(
+        MeshBuilder(MeshOptions{}).build(textured ? texturedLuma() : flatLuma(), mask, mesh).ok());
+    // Every invariant over the union: each part covered up to its outline, its hole left out, no
+    // triangle across the gap (>= 90% of every triangle is region).
+    expectValidMesh(mesh, mask, 16, !textured);
+    cv::Mat1i labels;
+    const int parts = cv::connectedComponents(mask, labels, 8, CV_32S);
+    ASSERT_EQ(parts, 4);
+    std::vector<int> triangles(parts, 0);
+    for (const cv::Vec3i& t : mesh.triangles) {
+      const cv::Point2f g =
+          (mesh.positions[t[0]] + mesh.positions[t[1]] + mesh.positions[t[2]]) / 3;
+      std::set<int> of;  // the parts of its nodes: one
+      for (int k = 0; k < 3; ++k)
+        of.insert(labels(cvRound(mesh.positions[t[k]].y), cvRound(mesh.positions[t[k]].x)));
+      EXPECT_EQ(of.size(), 1u);
+      ++triangles[labels(cvRound(g.y), cvRound(g.x))];
+    }
+    for (int l = 1; l < parts; ++l) EXPECT_GT(triangles[l], 2) << "part " << l;
+    EXPECT_EQ(triangles[0], 0);
+  }
 }
 
 TEST(MeshBuilderTest, EmptyTinyOrMismatchedInputIsAnError) {

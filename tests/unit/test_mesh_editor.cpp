@@ -377,5 +377,50 @@ TEST(MeshEditor, RejectsMismatchedInput) {
   EXPECT_FALSE(MeshEditor().edit(cv::Mat1b(), {0, 0}, mesh, keys, report));
 }
 
+// Two cushions (or a shirt on both sides of a tie): a key mesh in two parts, both growing. Each
+// part's outline gets nodes and the new surface continues its texture; a speck the cut left
+// far from both gets none.
+TEST(MeshEditor, EveryPartOfTheRegionGrows) {
+  const cv::Point2d centres[2] = {{90.0, 120.0}, {225.0, 120.0}};
+  const double radii[2] = {45.0, 40.0};  // the second is the smaller
+  cv::Mat1b key = disc(centres[0], radii[0]) | disc(centres[1], radii[1]);
+  Mesh mesh;
+  ASSERT_TRUE(MeshBuilder(MeshOptions{}).build(cv::Mat1b(kFrame, 128), key, mesh));
+  std::vector<cv::Point2f> keys = mesh.positions;
+  for (size_t i = 0; i < mesh.size(); ++i) {
+    mesh.uvs[i] = cv::Point2f(uvOfKey(keys[i]));
+    mesh.positions[i] = cv::Point2f(apply(kToCurrent, keys[i]));
+  }
+  const Mesh before = mesh;
+  const std::vector<cv::Point2f> keysBefore = keys;
+  cv::Mat1b region = cv::Mat1b::zeros(kFrame);
+  cv::Point2d moved[2];
+  for (int k = 0; k < 2; ++k) {
+    moved[k] = apply(kToCurrent, centres[k]);
+    region |= disc(moved[k], radii[k] * 1.05 + 12.0);
+  }
+  region(cv::Rect(150, 225, 3, 3)).setTo(255);  // a speck of the cut
+  MeshEditReport report;
+  ASSERT_TRUE(MeshEditor().edit(region, {0, 0}, mesh, keys, report));
+  ASSERT_TRUE(report.changed);
+  const Invariants inv = checkInvariants(mesh, keys, region);
+  EXPECT_LE(inv.worstUncovered, 3.0) << "at " << inv.where;
+  EXPECT_GT(checkSurvivors(before, keysBefore, mesh, keys), int(before.size()) / 2);
+  const UvField field = uvField(mesh);
+  EXPECT_LT(field.worstError, 0.05);
+  EXPECT_LT(field.worstStep, 2.0);
+  int added[2] = {0, 0};
+  const std::map<int, size_t> old = byId(before);
+  for (size_t i = 0; i < mesh.size(); ++i) {
+    EXPECT_GT(cv::norm(cv::Point2d(mesh.positions[i]) - cv::Point2d(151, 226)), 10.0);
+    if (old.count(mesh.ids[i])) continue;
+    for (int k = 0; k < 2; ++k)
+      added[k] += cv::norm(cv::Point2d(mesh.positions[i]) - moved[k]) < radii[k] * 1.05 + 13.0;
+  }
+  // The outline of each grown part, 12 px out, is 2 pi r / 16 nodes or so.
+  EXPECT_GT(added[0], 15);
+  EXPECT_GT(added[1], 15);
+}
+
 }  // namespace
 }  // namespace retexture

@@ -123,23 +123,41 @@ TEST(RegionMaskTest, EmptyMaskIsAnError) {
   EXPECT_FALSE(status.ok());
 }
 
-TEST(RegionMaskTest, KeepsTheLargestEightConnectedComponent) {
+TEST(RegionMaskTest, KeepsEveryPartAndDropsSpecksWithAWarning) {
   cv::Mat1b raw = cv::Mat1b::zeros(100, 120);
-  cv::circle(raw, {30, 50}, 15, 255, cv::FILLED);  // smaller blob
+  cv::circle(raw, {30, 50}, 15, 255, cv::FILLED);  // a second part: kept
   cv::rectangle(raw, cv::Rect(60, 20, 40, 50), 255, cv::FILLED);
   cv::rectangle(raw, cv::Rect(100, 70, 10, 10), 255, cv::FILLED);  // touches only diagonally
-  const cv::Mat1b small = discMask(raw.size(), {30, 50}, 15);
+  const cv::Mat1b parts = raw.clone();
+  raw(5, 5) = 255;                         // brush spatter: 1 px
+  raw(cv::Rect(110, 5, 7, 7)).setTo(255);  // 49 px: under the 64 px floor
   cv::Mat1b region;
-  ASSERT_TRUE(RegionMask::prepare(raw, raw.size(), false, region).ok());
-  EXPECT_EQ(cv::countNonZero(region), 40 * 50 + 10 * 10);
-  EXPECT_EQ(cv::countNonZero(region & small), 0);
+  std::string warning;
+  ASSERT_TRUE(RegionMask::prepare(raw, raw.size(), false, region, &warning).ok());
+  EXPECT_EQ(cv::countNonZero(region != parts), 0);
   EXPECT_EQ(region(75, 105), 255);
+  EXPECT_EQ(region(50, 30), 255);
+  EXPECT_NE(warning.find("dropped 2 specks (50 px)"), std::string::npos) << warning;
+  EXPECT_NE(warning.find("kept 2 parts"), std::string::npos) << warning;
+  // Nothing dropped: no warning.
+  warning.clear();
+  ASSERT_TRUE(RegionMask::prepare(parts, parts.size(), false, region, &warning).ok());
+  EXPECT_TRUE(warning.empty()) << warning;
 
+  // The share: a part under minShare of the largest goes even above minArea; the largest
+  // always stays, however small.
   cv::Mat1b copy = raw.clone();
-  EXPECT_EQ(RegionMask::keepLargestComponent(copy), 40 * 50 + 10 * 10);
-  EXPECT_EQ(cv::countNonZero(copy != region), 0);
+  const PartsKept kept = RegionMask::keepParts(copy, PartRule{64, 0.5});
+  EXPECT_EQ(kept.kept, 1);
+  EXPECT_EQ(kept.area, 40 * 50 + 10 * 10);
+  EXPECT_EQ(kept.dropped, 3);
+  EXPECT_EQ(copy(50, 30), 0);
+  cv::Mat1b dot = cv::Mat1b::zeros(10, 10);
+  dot(3, 3) = 255;
+  EXPECT_EQ(RegionMask::keepParts(dot, PartRule{}).area, 1);
   cv::Mat1b none = cv::Mat1b::zeros(10, 10);
-  EXPECT_EQ(RegionMask::keepLargestComponent(none), 0);
+  EXPECT_EQ(RegionMask::keepParts(none, PartRule{}).area, 0);
+  EXPECT_EQ(cv::countNonZero(none), 0);
 }
 
 // A textured reddish square on a textured bluish-green background.
@@ -263,7 +281,22 @@ TEST(ColorRegionTest, FindsAColouredDisc) {
   EXPECT_TRUE(isBinary(region));
   EXPECT_GT(iou(region, truth), 0.95) << iou(region, truth);
   EXPECT_EQ(region(101, 141), 255);  // hole closed
-  EXPECT_EQ(region(40, 290), 0);     // only the largest component
+  EXPECT_EQ(region(40, 290), 0);     // a part under a tenth of the largest: a look-alike
+}
+
+// A shirt split by a tie, keyed by its colour: both sides are the surface.
+TEST(ColorRegionTest, KeepsBothPartsOfASurfaceSplitByAnOccluder) {
+  cv::Mat1b truth, region;
+  cv::Mat3b image = discScene(&truth);
+  image(cv::Rect(140, 40, 16, 150)).setTo(cv::Vec3b(40, 40, 160));  // the tie
+  truth(cv::Rect(140, 40, 16, 150)).setTo(0);
+  std::string warning;
+  const Status status = ColorRegion::select(image, ColorRgb{60, 180, 50}, 30, region, &warning);
+  ASSERT_TRUE(status.ok()) << status.message();
+  EXPECT_GT(iou(region, truth), 0.95) << iou(region, truth);
+  EXPECT_EQ(region(110, 100), 255);
+  EXPECT_EQ(region(110, 200), 255);
+  EXPECT_NE(warning.find("dropped 1 speck"), std::string::npos) << warning;  // the small disc
 }
 
 TEST(ColorRegionTest, FarColourIsAnErrorNamingIt) {
