@@ -82,6 +82,9 @@ Status SpringMapper::compute(const cv::Mat1b& luma, const cv::Mat1b& mask, Mesh&
     local.normalsUs = since(t);
 
     // Unplaced coordinates start as the pixel's offset from the region's box (as Poisson's).
+    // The lattice covers the whole box: a region in several parts (a shirt split by its tie) is
+    // one network, the gaps held by flat springs at the outside weight, so the parts continue
+    // each other's coordinates and need no gauge of their own.
     const cv::Vec2d origin(box.x - bbox.x, box.y - bbox.y);
     lattice_.cover(box, options_.fineSpacing);
     for (cv::Vec2d& v : lattice_.u) v += origin;

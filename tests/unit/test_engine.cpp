@@ -301,5 +301,58 @@ TEST_F(EngineTest, BothPartsOfASplitSurfaceAreTexturedAndTracked) {
   }
 }
 
+// The same split square with a texture whose colour is its coordinate (R = u, G = v, 1 level per
+// texel): through tracking, the coordinates step across the tie as the parts' own texel rate
+// continues them, as on one surface.
+TEST_F(EngineTest, TextureContinuesAcrossTheTieWhileTracked) {
+  cv::Mat3b ramp(256, 256);
+  for (int y = 0; y < 256; ++y)
+    for (int x = 0; x < 256; ++x) ramp(y, x) = cv::Vec3b(100, uchar(y), uchar(x));
+  cv::imwrite(dir_ + "ramp.png", ramp);
+  const cv::Rect tie(34, 0, 12, 80);
+  cv::Mat1b mask(240, 320, uchar(0));
+  const cv::Rect sq0(squareAt(0), square_.size());
+  mask(sq0).setTo(255);
+  mask(tie + sq0.tl()).setTo(0);
+  cv::imwrite(dir_ + "split.png", mask);
+  config_.regionMaskPath = dir_ + "split.png";
+  config_.texturePath = dir_ + "ramp.png";
+  for (TrackerKind tracker : {TrackerKind::Lk, TrackerKind::Dense}) {
+    SCOPED_TRACE(tracker == TrackerKind::Lk ? "lk" : "dense");
+    EngineConfig c = config_;
+    c.tracker = tracker;
+    Engine e(c);
+    ASSERT_TRUE(e.valid()) << e.error().message();
+    double worst = 0.0;
+    for (int i = 0; i < 30; ++i) {
+      cv::Mat3b f = frame(i);
+      const cv::Rect sq(squareAt(i), square_.size());
+      f(tie + sq.tl()).setTo(cv::Vec3b(30, 20, 150));
+      FrameView v = view(f);
+      ASSERT_EQ(e.process(v).state, EngineState::Tracking) << "frame " << i;
+      // Columns 2 px inside each part's edge facing the tie (clear of the feather), and the
+      // parts' rate over the 8 px beyond them.
+      const int xl = sq.x + tie.x - 3, xr = sq.x + tie.br().x + 2;
+      cv::Vec2d sum(0, 0), rates(0, 0);
+      int rows = 0;
+      for (int y = sq.y + 4; y < sq.br().y - 4; ++y, ++rows) {
+        auto uv = [&](int x) { return cv::Vec2d(f(y, x)[2], f(y, x)[1]); };
+        const cv::Vec2d rate = (uv(xl) - uv(xl - 8) + uv(xr + 8) - uv(xr)) / 16.0;
+        sum += uv(xr) - uv(xl) - rate * (xr - xl);
+        rates += rate;
+      }
+      worst = std::max(worst, cv::norm(sum / rows));
+      // The ramp shows: u advances a texel per px, v not at all along a row.
+      EXPECT_NEAR(rates[0] / rows, 1.0, 0.05) << "frame " << i;
+      EXPECT_NEAR(rates[1] / rows, 0.0, 0.05) << "frame " << i;
+    }
+    std::printf("%s: worst mean phase step across the tie %.3f texels\n",
+                tracker == TrackerKind::Lk ? "lk" : "dense", worst);
+    // 1 level per texel: rounding is +-0.5 level per pixel, averaged over 72 rows; a part that
+    // started its own coordinates would be tens of texels off.
+    EXPECT_LT(worst, 1.0);
+  }
+}
+
 }  // namespace
 }  // namespace retexture
