@@ -190,6 +190,25 @@ TEST(RectRegionTest, GrabCutRecoversATexturedSquare) {
   EXPECT_GT(iou(region, truth), 0.9) << iou(region, truth);
 }
 
+// Two cushions side by side, the background showing between them: one rectangle around both
+// gives both.
+TEST(RectRegionTest, GrabCutKeepsBothPartsOfASplitSurface) {
+  const cv::Rect square(110, 70, 90, 80), gap(150, 70, 12, 80);
+  const cv::Mat3b whole = squareScene(square), background = squareScene(cv::Rect());
+  cv::Mat3b image = whole.clone();
+  background(gap).copyTo(image(gap));
+  cv::Mat1b region;
+  std::string warning;
+  ASSERT_TRUE(RectRegion::select(image, {90, 50, 135, 125}, region, &warning).ok());
+  cv::Mat1b truth = cv::Mat1b::zeros(image.size());
+  truth(square) = 255;
+  truth(gap) = 0;
+  EXPECT_GT(iou(region, truth), 0.9) << iou(region, truth) << " " << warning;
+  EXPECT_EQ(region(110, 130), 255);
+  EXPECT_EQ(region(110, 180), 255);
+  EXPECT_EQ(region(110, 156), 0);
+}
+
 // GrabCut's k-means starts from cv::theRNG(). Whatever drew from it before (another engine in the
 // process, a test) must not change the region: two engines on one clip would otherwise key
 // differently, and a re-acquisition could not be reproduced.
