@@ -160,6 +160,13 @@ struct EngineConfig {
   // Reuse the graph cut's graph and flow from the previous frame when its band is unchanged
   // (libmaxflow's reuse_trees); false rebuilds every frame, to measure what reuse saves.
   bool visibilityReuse = true;
+  // Side in px of the local colour windows along the outline (Video SnapCut): each learns its own
+  // colours at the key frame, and where they do not separate the outline follows the tracked
+  // shape. 0 = one colour model for the whole outline. Off by default until the occluder mask
+  // lands: at 48 the blazer clip's occluder share fell from 63 % to 39 % and its loop p90 from
+  // 48 to 3 px, but the lookalike scene's table (an occluder the windows never saw at the key
+  // frame) got textured throughout (IoU min 0.61 -> 0.56).
+  int visibilityWindow = 0;
 
   bool debugOverlay = false;
 

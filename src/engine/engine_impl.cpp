@@ -57,6 +57,7 @@ VisibilityOptions visibilityOptions(const EngineConfig& c) {
   VisibilityOptions o;
   o.spacing = c.meshSpacing;
   o.reuse = c.visibilityReuse;
+  o.window = c.visibilityWindow;
   return o;
 }
 

@@ -42,6 +42,15 @@ void BandCut::tabulate() {
                                         -options_.maxDataCost, options_.maxDataCost);
     costs_.data[bin] = static_cast<int>(std::lround(dataScale * d));
   }
+  // log(p / (1 - p)) of a probability map, as clamped as the colour table's.
+  constexpr int kSteps = CutCosts::kProbabilitySteps;
+  costs_.probability.resize(kSteps + 1);
+  for (int k = 0; k <= kSteps; ++k) {
+    const double p = std::clamp((k + 0.0) / kSteps, 0.25 / kSteps, 1.0 - 0.25 / kSteps);
+    const double d =
+        std::clamp(std::log(p / (1.0 - p)), -options_.maxDataCost, options_.maxDataCost);
+    costs_.probability[k] = static_cast<int>(std::lround(dataScale * d));
+  }
   // gamma * exp(-beta d^2) / dist, tabulated over d^2 up to where it rounds to zero.
   const double top = kUnitsPerNat * options_.gamma;
   const double beta = model_.beta();
@@ -131,7 +140,7 @@ void BandCut::refineProblem(const Trimap& coarse, const cv::Mat1b& coarseForegro
 }
 
 Status BandCut::solve(const Trimap& trimap, const cv::Mat3b& colour, cv::Point colourOrigin,
-                      cv::Mat1b& region, BandCutReport& report) {
+                      cv::Mat1b& region, BandCutReport& report, const cv::Mat1w* probability) {
   const auto start = std::chrono::steady_clock::now();
   report = BandCutReport();
   if (costs_.empty()) return Status::error("graph cut: no colour model");
@@ -144,11 +153,11 @@ Status BandCut::solve(const Trimap& trimap, const cv::Mat3b& colour, cv::Point c
   try {
     if (trimap.scale == 1) {
       st = fine_.solve(trimap, colour, colourOrigin, costs_, options_.margin, options_.forceRebuild,
-                       region, report.fine);
+                       region, report.fine, probability);
       report.reused = report.fine.reused;
     } else {
       st = coarse_.solve(trimap, colour, colourOrigin, costs_, options_.margin,
-                         options_.forceRebuild, coarseForeground_, report.coarse);
+                         options_.forceRebuild, coarseForeground_, report.coarse, probability);
       const Trimap* last = &trimap;
       const cv::Mat1b* lastForeground = &coarseForeground_;
       int radius = options_.refineRadius;
@@ -156,7 +165,7 @@ Status BandCut::solve(const Trimap& trimap, const cv::Mat3b& colour, cv::Point c
         // 4 -> 2 -> 1: each band is narrower, and a narrow band is what keeps the max flow cheap.
         refineProblem(trimap, coarseForeground_, 2, options_.midRadius, midTrimap_);
         st = mid_.solve(midTrimap_, colour, colourOrigin, costs_, options_.fineMargin,
-                        options_.forceRebuild, midForeground_, report.mid);
+                        options_.forceRebuild, midForeground_, report.mid, probability);
         last = &midTrimap_;
         lastForeground = &midForeground_;
         radius = options_.midRadius;
@@ -164,7 +173,7 @@ Status BandCut::solve(const Trimap& trimap, const cv::Mat3b& colour, cv::Point c
       if (st) {
         refineProblem(*last, *lastForeground, 1, radius, fineTrimap_);
         st = fine_.solve(fineTrimap_, colour, colourOrigin, costs_, options_.fineMargin,
-                         options_.forceRebuild, region, report.fine);
+                         options_.forceRebuild, region, report.fine, probability);
       }
       report.reused = report.coarse.reused && report.fine.reused &&
                       (report.mid.nodes == 0 || report.mid.reused);

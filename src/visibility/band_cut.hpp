@@ -57,9 +57,10 @@ class BandCut {
 
   // colour: the current frame (same colour space as the model), colour(0, 0) = frame pixel
   // colourOrigin, covering trimap.box. region: trimap.box-sized at full resolution, 255 = T_F +
-  // T_U cut foreground.
+  // T_U cut foreground. probability (optional): colour-sized local foreground probabilities
+  // (LocalModels::probability), the data term wherever they reach (see BandGraph::solve).
   Status solve(const Trimap& trimap, const cv::Mat3b& colour, cv::Point colourOrigin,
-               cv::Mat1b& region, BandCutReport& report);
+               cv::Mat1b& region, BandCutReport& report, const cv::Mat1w* probability = nullptr);
 
   const CutCosts& costs() const { return costs_; }
 

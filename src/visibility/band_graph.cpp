@@ -80,12 +80,14 @@ struct BandGraph::State {
   // Per call.
   const Trimap* trimap = nullptr;
   const cv::Mat3b* image = nullptr;
-  cv::Point imageOffset;  // image pixel of label cell (0, 0)'s top-left
-  bool direct = false;    // scale 1 and the image covers every cell: no clamping
+  const cv::Mat1w* probability = nullptr;  // optional, same geometry as image
+  cv::Point imageOffset;                   // image pixel of label cell (0, 0)'s top-left
+  bool direct = false;                     // scale 1 and the image covers every cell: no clamping
   std::vector<uint8_t> status, mark, reach, dirty;
   std::vector<uint8_t> foldLabel;  // per fold, as the t-links were last computed
   std::vector<cv::Vec3b> foldColour;
   std::vector<cv::Vec3b> colour;
+  std::vector<int> data;  // per node: data capacity before the scale weight
   std::vector<int> flowShift, queue;
 
   size_t nodes() const { return pixel.size(); }
@@ -103,7 +105,13 @@ struct BandGraph::State {
     return clampedColour(cell);
   }
   cv::Vec3b clampedColour(cv::Point cell) const;
-  void classify(int hysteresis, bool reuse);  // status and colour of every node and fold
+  int cellProbability(cv::Point cell) const;  // mean, in kProbabilitySteps; -1: none
+  int cellData(int node, const CutCosts& costs) const {
+    const int p = probability ? cellProbability(pixel[node]) : -1;
+    return p >= 0 ? costs.probability[p] : costs.data[ColorModel::binOf(colour[node].val)];
+  }
+  // Status, colour and data of every node and fold.
+  void classify(int hysteresis, bool reuse, const CutCosts& costs);
   int edgeCapacity(int e, const SmoothTable& smooth) const {
     const int i = ends[e][0], j = ends[e][1];
     // Between two fixed cells the edge cannot change the cut: leave it empty.
@@ -263,7 +271,25 @@ cv::Vec3b BandGraph::State::clampedColour(cv::Point cell) const {
                    static_cast<uint8_t>((r + half) / count));
 }
 
-void BandGraph::State::classify(int hysteresis, bool reuse) {
+int BandGraph::State::cellProbability(cv::Point cell) const {
+  const cv::Mat1w& map = *probability;
+  const int s = trimap->scale;
+  const int x0 = std::clamp(imageOffset.x + s * cell.x, 0, map.cols - 1);
+  const int y0 = std::clamp(imageOffset.y + s * cell.y, 0, map.rows - 1);
+  const int x1 = std::min(x0 + s, map.cols), y1 = std::min(y0 + s, map.rows);
+  int64_t sum = 0;
+  for (int y = y0; y < y1; ++y) {
+    const uint16_t* row = map[y];
+    for (int x = x0; x < x1; ++x) {
+      if (row[x] == CutCosts::kNoProbability) return -1;
+      sum += row[x];
+    }
+  }
+  const int64_t count = int64_t(x1 - x0) * (y1 - y0) * CutCosts::kProbabilityOne;
+  return static_cast<int>((sum * CutCosts::kProbabilitySteps + count / 2) / count);
+}
+
+void BandGraph::State::classify(int hysteresis, bool reuse, const CutCosts& costs) {
   const size_t n = nodes();
   const cv::Mat1b& labels = trimap->labels;
   const int h = reuse ? hysteresis : 0;
@@ -274,13 +300,19 @@ void BandGraph::State::classify(int hysteresis, bool reuse) {
   colour.resize(n);
   foldLabel.resize(folds.size());
   foldColour.resize(folds.size());
+  data.resize(n);
   dirty.assign(n, reuse ? 0 : 1);
   // On reuse, remember which nodes changed: only their edges and t-links need new capacities.
   for (size_t i = 0; i < n; ++i) {
     const uint8_t l = labels(pixel[i]);
     const cv::Vec3b c = cellColour(pixel[i]);
-    if (!reuse || l != status[i]) status[i] = l, dirty[i] = 1;
+    const bool relabelled = !reuse || l != status[i];
+    if (relabelled) status[i] = l, dirty[i] = 1;
     if (!reuse || differs(c, colour[i])) colour[i] = c, dirty[i] = 1;
+    if (l == Trimap::kUnknown) {  // only T_U nodes have a data term
+      const int d = cellData(static_cast<int>(i), costs);
+      if (relabelled || std::abs(d - data[i]) > h) data[i] = d, dirty[i] = 1;
+    }
     for (int f = foldBegin[i]; f < foldBegin[i + 1]; ++f) {
       const uint8_t fl = labels(folds[f].cell);
       const cv::Vec3b fc = cellColour(folds[f].cell);
@@ -293,7 +325,7 @@ void BandGraph::State::classify(int hysteresis, bool reuse) {
 int BandGraph::State::tlink(int node, const SmoothTable& smooth, const CutCosts& costs) const {
   switch (status[node]) {
     case Trimap::kUnknown: {
-      int tr = trimap->scale * costs.data[ColorModel::binOf(colour[node].val)];
+      int tr = trimap->scale * data[node];
       // n-links to fixed cells that are not nodes: to the source (T_F) or the sink (T_B).
       for (int f = foldBegin[node]; f < foldBegin[node + 1]; ++f) {
         const uint8_t l = foldLabel[f];
@@ -427,17 +459,21 @@ void BandGraph::clear() {
 
 Status BandGraph::solve(const Trimap& trimap, const cv::Mat3b& colour, cv::Point colourOrigin,
                         const CutCosts& costs, int margin, bool forceRebuild, cv::Mat1b& foreground,
-                        BandSolveReport& report) {
+                        BandSolveReport& report, const cv::Mat1w* probability) {
   const auto start = std::chrono::steady_clock::now();
   report = BandSolveReport();
   if (trimap.labels.empty() || trimap.unknownPixels != static_cast<int>(trimap.unknown.size()))
     return Status::error("graph cut: the trimap is empty or its cell list does not match");
   if (costs.empty()) return Status::error("graph cut: no costs (learn the colour model first)");
   if (colour.empty()) return Status::error("graph cut: no colour image");
+  if (probability && (probability->size() != colour.size() ||
+                      costs.probability.size() != size_t(CutCosts::kProbabilitySteps) + 1))
+    return Status::error("graph cut: the probability map does not match the colour image");
   try {
     State& s = *state_;
     s.trimap = &trimap;
     s.image = &colour;
+    s.probability = probability;
     s.imageOffset = trimap.box.tl() - colourOrigin;
     s.direct = trimap.scale == 1 && s.imageOffset.x >= 0 && s.imageOffset.y >= 0 &&
                s.imageOffset.x + trimap.labels.cols <= colour.cols &&
@@ -457,7 +493,7 @@ Status BandGraph::solve(const Trimap& trimap, const cv::Mat3b& colour, cv::Point
             !forceRebuild && (!s.built || moved <= kStillCells + trimap.unknownPixels / 50);
         s.rebuildDomain(still ? std::max(margin, 0) : 0);
       }
-      s.classify(hysteresis_, reuse);
+      s.classify(hysteresis_, reuse, costs);
       if (reuse) {
         report.marked = s.update(costs);
       } else {
@@ -472,6 +508,7 @@ Status BandGraph::solve(const Trimap& trimap, const cv::Mat3b& colour, cv::Point
     }
     s.trimap = nullptr;
     s.image = nullptr;
+    s.probability = nullptr;
     report.us = std::chrono::duration_cast<std::chrono::microseconds>(
                     std::chrono::steady_clock::now() - start)
                     .count();

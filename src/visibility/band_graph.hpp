@@ -14,7 +14,12 @@ namespace retexture {
 
 // Integer capacities of the cut (BandCut derives them from the ColorModel and its weights).
 struct CutCosts {
-  std::vector<int> data;         // per ColorModel bin: source minus sink capacity (> 0: foreground)
+  std::vector<int> data;  // per ColorModel bin: source minus sink capacity (> 0: foreground)
+  // The same by foreground probability, kProbabilitySteps + 1 levels, for probability maps
+  // (LocalModels): 16-bit, kProbabilityOne = 1, kNoProbability = no estimate at that pixel.
+  static constexpr int kProbabilitySteps = 4096;
+  static constexpr uint16_t kProbabilityOne = 0xfffe, kNoProbability = 0xffff;
+  std::vector<int> probability;
   std::vector<int> orthogonal;   // n-link capacity by quantised squared colour difference
   std::vector<int> diagonal;     // the same divided by sqrt(2)
   float smoothIndexScale = 0.f;  // table index = min(d^2 * scale, size - 1)
@@ -53,14 +58,18 @@ class BandGraph {
   // foreground: labels-sized, 255 = T_F or T_U labelled foreground. Labels are the nodes
   // reachable from the source in the residual graph, the same for every maximum flow, so reuse
   // and rebuild agree exactly.
+  // probability (optional): colour-sized foreground probabilities (LocalModels: kOne = 1, kNone =
+  // no local model there). A cell's data term is then that of its pixels' mean probability, or
+  // the colour table's where any of its pixels has none.
   Status solve(const Trimap& trimap, const cv::Mat3b& colour, cv::Point colourOrigin,
                const CutCosts& costs, int margin, bool forceRebuild, cv::Mat1b& foreground,
-               BandSolveReport& report);
+               BandSolveReport& report, const cv::Mat1w* probability = nullptr);
 
   void clear();
   // On reuse, a cell whose mean colour moved by at most this many levels in every channel keeps
-  // last frame's colour, so that sensor noise changes no capacity: a still outline then costs
-  // almost no augmentation and cannot flicker. 0 = off (reuse then equals a rebuild exactly).
+  // last frame's colour, and one whose data term moved by at most this many capacity units keeps
+  // last frame's, so that sensor noise changes no capacity: a still outline then costs almost no
+  // augmentation and cannot flicker. 0 = off (reuse then equals a rebuild exactly).
   void setColourHysteresis(int levels) { hysteresis_ = levels; }
 
  private:

@@ -58,6 +58,8 @@ struct Trimap {
     const cv::Point p = framePixel - box.tl();
     return labels(p.y / scale, p.x / scale);
   }
+  // The mesh outline of the last build(): (triangle, k) = edge k -> k + 1 of that triangle.
+  const std::vector<cv::Vec2i>& boundaryEdges() const { return boundaryEdges_; }
 
  private:
   std::vector<cv::Vec3i> topology_;       // the triangles boundaryEdges_ was found for

@@ -45,7 +45,13 @@ Status VisibilityStage::learn(const FrameView& keyFrame, const cv::Mat1b& region
   if (!st) return st;
   st = model_.learn(colour_, region(box), modelOptions);
   if (!st) return st;
-  st = separable(region(box), band);
+  LocalModelsOptions localOptions;
+  localOptions.window = options_.window;
+  st = local_.learn(colour_, box.tl(), region(box), localOptions, &model_);
+  if (!st) return st;
+  // Windows whose colours do not separate follow the tracked shape on their own; without
+  // windows the global model must separate, or the stage stays off.
+  if (local_.empty()) st = separable(region(box), band);
   if (!st) return st;
   st = cut_.setModel(model_);
   if (!st) return st;
@@ -145,17 +151,30 @@ Status VisibilityStage::update(const FrameView& frame, Mesh& mesh,
   if (!st) return st;
   st = FrameColour::crop(frame, trimap_.box, colour_);
   if (!st) return st;
+  rasterizeMesh(mesh, positions);  // the local models' shape prior, and the checks below
+  const cv::Mat1w* probability = nullptr;
+  if (!local_.empty()) {
+    local_.place(mesh, positions);
+    local_.probability(trimap_, positions, mesh.triangles, colour_, meshMask_, probability_);
+    probability = &probability_;
+    report.windows = static_cast<int>(local_.windows().size());
+    report.separabilityMin = local_.separabilityMin();
+    report.separabilityMean = local_.separabilityMean();
+  }
   BandCutReport cut;
-  st = cut_.solve(trimap_, colour_, trimap_.box.tl(), region_, cut);
+  st = cut_.solve(trimap_, colour_, trimap_.box.tl(), region_, cut, probability);
   if (!st) return st;
   report.bandPixels = cut.bandPixels;
   report.cutUs = cut.us;
   keepAttached();
 
-  rasterizeMesh(mesh, positions);
   const double meshPixels = cv::countNonZero(meshMask_);
   const double cutPixels = cv::countNonZero(region_);
-  if (std::abs(cutPixels - meshPixels) > options_.maxAreaChange * meshPixels) {
+  // Only without windows: with them, where the colours do not separate, the shape prior already
+  // holds the cut to the tracked mesh, and refusing the frames where it rightly moves (hands in
+  // front of the blazer's shirt, then gone) only made it worse (blazer IoU min / mean 0.43 / 0.65
+  // with the rule, 0.59 / 0.72 without; the lookalike scene the same either way).
+  if (local_.empty() && std::abs(cutPixels - meshPixels) > options_.maxAreaChange * meshPixels) {
     char text[160];
     std::snprintf(text, sizeof text,
                   "visibility: the cut differs from the tracked mesh by %.0f%% of its area; "

@@ -16,6 +16,7 @@
 #include "visibility/band_cut.hpp"
 #include "visibility/color_model.hpp"
 #include "visibility/feather.hpp"
+#include "visibility/local_models.hpp"
 #include "visibility/trimap.hpp"
 
 namespace retexture {
@@ -34,9 +35,14 @@ struct VisibilityOptions {
   // At the key frame, the colour models must tell this fraction of the region's pixels and of
   // its surroundings' apart, or the stage stays off for that key frame.
   double minSeparation = 0.8;
-  // A cut whose area differs from the tracked mesh's by more than this fraction is not trusted
-  // for that frame (a lighting flash, or an occluder of the region's colour).
+  // Without local windows (window 0): a cut whose area differs from the tracked mesh's by more
+  // than this fraction is not trusted for that frame (a lighting flash, or an occluder of the
+  // region's colour). The windows' shape prior makes it unnecessary (see update()).
   double maxAreaChange = 0.25;
+  // Side in px of the local colour windows along the outline (LocalModels); 0 = one global
+  // colour model for the whole band. Off by default: on the lookalike scene the table is an
+  // occluder the windows never saw at the key frame, and they texture it (see EngineConfig).
+  int window = 0;
 };
 
 struct VisibilityReport {
@@ -84,6 +90,8 @@ class VisibilityStage {
   VisibilityOptions options_;
   bool ready_ = false;
   ColorModel model_;
+  LocalModels local_;
+  cv::Mat1w probability_;  // local foreground probabilities, trimap box sized
   BandCut cut_;
   Trimap trimap_;
   Feather feather_;
