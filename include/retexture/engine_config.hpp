@@ -163,9 +163,10 @@ struct EngineConfig {
   // Side in px of the local colour windows along the outline (Video SnapCut): each learns its own
   // colours at the key frame, and where they do not separate the outline follows the tracked
   // shape. 0 = one colour model for the whole outline. Off by default until the occluder mask
-  // lands: at 48 the blazer clip's occluder share fell from 63 % to 39 % and its loop p90 from
-  // 48 to 3 px, but the lookalike scene's table (an occluder the windows never saw at the key
-  // frame) got textured throughout (IoU min 0.61 -> 0.56).
+  // and hidden nodes land: at 48 the blazer clip's occluder share falls from 63 % to 35 % and its
+  // loop p90 from 48 to 7 px, but the cut eats the shirt under the hands (IoU mean 0.76 -> 0.65),
+  // and the lookalike scene's table (an occluder the windows never saw at the key frame) is
+  // textured throughout (IoU min 0.61 -> 0.56).
   int visibilityWindow = 0;
 
   bool debugOverlay = false;
