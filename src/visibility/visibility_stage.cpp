@@ -47,7 +47,13 @@ Status VisibilityStage::learn(const FrameView& keyFrame, const cv::Mat1b& region
   if (!st) return st;
   st = model_.learn(colour_, region(box), modelOptions);
   if (!st) return st;
-  st = separable(region(box), band);
+  LocalModelsOptions localOptions;
+  localOptions.window = options_.window;
+  st = local_.learn(colour_, box.tl(), region(box), localOptions, &model_);
+  if (!st) return st;
+  // Windows whose colours do not separate follow the tracked shape on their own; without
+  // windows the global model must separate, or the stage stays off.
+  if (local_.empty()) st = separable(region(box), band);
   if (!st) return st;
   st = cut_.setModel(model_);
   if (!st) return st;
@@ -182,8 +188,20 @@ Status VisibilityStage::update(const FrameView& frame, Mesh& mesh,
   if (!st) return st;
   st = FrameColour::crop(frame, trimap_.box, colour_);
   if (!st) return st;
+  const cv::Mat1w* probability = nullptr;
+  if (!local_.empty()) {
+    // The shape prior is what was shown last frame (SnapCut's warped previous mask): hidden
+    // surface behind an occluder must not pull the cut over the occluder.
+    rasterizeMesh(drawn, positions);
+    local_.place(mesh, positions);
+    local_.probability(trimap_, positions, drawn, colour_, meshMask_, probability_);
+    probability = &probability_;
+    report.windows = static_cast<int>(local_.windows().size());
+    report.separabilityMin = local_.separabilityMin();
+    report.separabilityMean = local_.separabilityMean();
+  }
   BandCutReport cut;
-  st = cut_.solve(trimap_, colour_, trimap_.box.tl(), region_, cut);
+  st = cut_.solve(trimap_, colour_, trimap_.box.tl(), region_, cut, probability);
   if (!st) return st;
   report.bandPixels = cut.bandPixels;
   report.cutUs = cut.us;
@@ -191,11 +209,13 @@ Status VisibilityStage::update(const FrameView& frame, Mesh& mesh,
 
   // Only growth is guarded: a cut smaller than the mesh merely hides triangles, which come back
   // when the cut covers them again, but a cut that floods beyond the whole mesh (drawn or hidden)
-  // would grow it onto look-alike surroundings.
+  // would grow it onto look-alike surroundings. Only without windows: with them, where the colours
+  // do not separate, the shape prior already holds the cut to the tracked mesh (measured: with
+  // windows the rule never changed a result on blazer and the lookalike scene).
   rasterizeMesh(mesh.triangles, positions);
   const double meshPixels = cv::countNonZero(meshMask_);
   const double cutPixels = cv::countNonZero(region_);
-  if (cutPixels - meshPixels > options_.maxAreaChange * meshPixels) {
+  if (local_.empty() && cutPixels - meshPixels > options_.maxAreaChange * meshPixels) {
     char text[160];
     std::snprintf(text, sizeof text,
                   "visibility: the cut exceeds the tracked mesh by %.0f%% of its area; "
