@@ -160,6 +160,9 @@ struct EngineConfig {
   // Reuse the graph cut's graph and flow from the previous frame when its band is unchanged
   // (libmaxflow's reuse_trees); false rebuilds every frame, to measure what reuse saves.
   bool visibilityReuse = true;
+  // Dense tracker: leave what is in front of the region (its outliers that look like an occluder:
+  // a hand, a cup) untouched, and keep the mesh under it.
+  bool occluderMask = true;
 
   bool debugOverlay = false;
 

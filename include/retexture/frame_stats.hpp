@@ -34,7 +34,7 @@ struct StageTimes {
   int64_t stabilize = 0;   // unstable-node detection and repair
   int64_t anchor = 0;      // re-alignment of the nodes to the key frame's appearance
   int64_t recover = 0;     // while Lost: registration of the frame to the key frame
-  int64_t visibility = 0;  // trimap + graph cut + mesh update
+  int64_t visibility = 0;  // trimap + graph cut + mesh update + occluder mask
   int64_t warp = 0;        // UV transfer from the key frame
   int64_t composite = 0;   // texture sampling + YCbCr compositing
   int64_t mapping = 0;     // key frame: the texture coordinates (Poisson, or normals + spring)

@@ -435,6 +435,11 @@ void EngineImpl::initialise(FrameView& frame, FrameStats& stats, const cv::Mat1b
       stats.warning += (stats.warning.empty() ? "" : "; ") +
                        std::string("visibility off for this key frame: ") + learnt.message();
   }
+  OccluderOptions occluderOptions;
+  occluderOptions.cell = frame.height >= 600 ? 4 : 2;  // the cut's cost follows its cells
+  occluder_.setOptions(occluderOptions);
+  if (const Status learnt = occluder_.learn(frame, region); !learnt)
+    stats.warning += (stats.warning.empty() ? "" : "; ") + learnt.message();
   lastBox_ = cv::boundingRect(region);
   keyHistogram_ = chromaHistogram(frame, region);
   if (lk) {
@@ -598,6 +603,7 @@ void EngineImpl::finishFrame(FrameView& frame, FrameStats& stats) {
     enterLost(stats, "region collapsed");
     return;
   }
+  const bool occluded = updateOccluder(frame, stats);
   const bool cut = updateVisibility(frame, stats);
   const bool lk = config_.tracker == TrackerKind::Lk;
   // Next frame's templates: the final mesh (edited or not) bounds what they may see.
@@ -617,6 +623,7 @@ void EngineImpl::finishFrame(FrameView& frame, FrameStats& stats) {
   warper_.warp(perFrame ? frameMap_ : keyMap_, mesh_.positions, positions_, mesh_.triangles, size_,
                currentMap_, cut ? visibility_.coverageBox() : cv::Rect());
   if (cut) visibility_.applyCoverage(currentMap_);
+  if (occluded) occluder_.apply(currentMap_);
   stats.us.warp = since(t);
   render(frame, stats, currentMap_);
   if (cut && config_.debugOverlay) {
@@ -636,12 +643,29 @@ bool EngineImpl::updateVisibility(const FrameView& frame, FrameStats& stats) {
   stats.nodesAdded = report.added;
   stats.nodesRemoved = report.removed;
   stats.hiddenNodes = report.hiddenNodes;
-  stats.occluderPixels = report.occluderPixels;
   stats.outlineWindows = report.windows;
   stats.separabilityMin = report.separabilityMin;
   stats.separabilityMean = report.separabilityMean;
   stats.us.visibility = since(t);
   return static_cast<bool>(st);
+}
+
+bool EngineImpl::updateOccluder(const FrameView& frame, FrameStats& stats) {
+  if (!config_.occluderMask || config_.tracker != TrackerKind::Dense || !occluder_.ready()) {
+    occluder_.clear();
+    visibility_.keepUnder(cv::Mat1b(), cv::Rect());
+    return false;
+  }
+  const Clock::time_point t = Clock::now();
+  const OutlierMap& o = registrar_.outliers();
+  OccluderReport report;
+  const Status st = occluder_.update(frame, positions_, mesh_.triangles, o.mask, o.box, report);
+  if (!st) stats.warning += (stats.warning.empty() ? "" : "; ") + st.message();
+  stats.occluderPixels = report.pixels;
+  stats.us.visibility += since(t);
+  // The cut keeps the mesh under the occluder: the surface is still there behind it.
+  visibility_.keepUnder(occluder_.mask(), occluder_.box());
+  return !occluder_.empty();
 }
 
 void EngineImpl::remapNodes(const std::vector<int>& source) {
@@ -883,6 +907,10 @@ void EngineImpl::capture(MeshFrame& out) {
     out.coverageBox = crop.box;
     out.coverage = crop.coverage;
   }
+  if (!occluder_.empty()) {
+    out.occluderBox = occluder_.box();
+    out.occluder = occluder_.mask().clone();
+  }
 }
 
 void EngineImpl::warpState(const MeshFrame& state, cv::Size size, UvMap& out) {
@@ -894,11 +922,22 @@ void EngineImpl::warpState(const MeshFrame& state, cv::Size size, UvMap& out) {
 }
 
 void EngineImpl::applyCut(const MeshFrame& state, UvMap& map) {
-  if (state.coverage.empty() || map.empty()) return;
-  map.coverage.setTo(0);
-  const cv::Rect common = map.box & state.coverageBox;
-  if (!common.empty())
-    state.coverage(common - state.coverageBox.tl()).copyTo(map.coverage(common - map.box.tl()));
+  if (map.empty()) return;
+  if (!state.coverage.empty()) {
+    map.coverage.setTo(0);
+    const cv::Rect common = map.box & state.coverageBox;
+    if (!common.empty())
+      state.coverage(common - state.coverageBox.tl()).copyTo(map.coverage(common - map.box.tl()));
+  }
+  // What was in front of the surface stays untouched.
+  const cv::Rect front = map.box & state.occluderBox;
+  for (int y = front.y; y < front.br().y; ++y) {
+    uint8_t* cov = map.coverage.ptr<uint8_t>(y - map.box.y) + (front.x - map.box.x);
+    const uint8_t* occ =
+        state.occluder.ptr<uint8_t>(y - state.occluderBox.y) + (front.x - state.occluderBox.x);
+    for (int x = 0; x < front.width; ++x)
+      cov[x] = static_cast<uint8_t>((cov[x] * (255 - occ[x]) + 127) / 255);
+  }
 }
 
 void EngineImpl::compositeMap(FrameView& frame, const UvMap& map, FrameStats& stats) {
@@ -922,6 +961,7 @@ void EngineImpl::enterLost(FrameStats& stats, const char* why) {
   lostAt_ = stats.frameIndex;
   stats.event = FrameEvent::TrackingLost;
   stats.message = why;
+  occluder_.clear();
 }
 
 cv::Mat EngineImpl::chromaHistogram(const FrameView& frame, const cv::Mat1b& region) const {

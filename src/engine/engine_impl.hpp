@@ -23,6 +23,7 @@
 #include "tracking/mesh_stabilizer.hpp"
 #include "tracking/node_tracker.hpp"
 #include "tracking/patch_sampler.hpp"
+#include "visibility/occluder_mask.hpp"
 #include "visibility/visibility_stage.hpp"
 
 namespace retexture {
@@ -103,6 +104,8 @@ class EngineImpl {
   void anchorNodes(const cv::Mat1b& luma, std::vector<cv::Point2f>& positions);
   // Visibility shift: cut the outline, edit the mesh where it moved. False: not run this frame.
   bool updateVisibility(const FrameView& frame, FrameStats& stats);
+  // The dense tracker's outliers cleaned into what is in front of the surface. False: none.
+  bool updateOccluder(const FrameView& frame, FrameStats& stats);
   // Carries per-node state across a mesh edit; source[i] = old index of node i or -1 (new).
   void remapNodes(const std::vector<int>& source);
   // Per-mesh state that follows from mesh_ (rings, key areas, stabilizer and anchor topology).
@@ -188,6 +191,7 @@ class EngineImpl {
   std::vector<cv::Point2f> velocity_, predicted_;  // dense: per node, px per frame
 
   VisibilityStage visibility_;
+  OccluderMask occluder_;
   UvWarper warper_;
   Compositor compositor_;
   cv::Mat1b lumaScratch_;

@@ -29,6 +29,9 @@ struct MeshFrame {
   // The visibility cut's feathered coverage over coverageBox; empty: the key map's coverage.
   cv::Rect coverageBox;
   cv::Mat1b coverage;
+  // What was in front of the surface (OccluderMask, 0-255) over occluderBox; empty: nothing.
+  cv::Rect occluderBox;
+  cv::Mat1b occluder;
 };
 
 }  // namespace retexture

@@ -50,6 +50,14 @@ void fitAffine(const std::vector<cv::Point2f>& from, const std::vector<cv::Point
   }
 }
 
+// A size x size view of `buffer`, which only ever grows: no allocation once warmed up.
+cv::Mat1b viewOf(cv::Mat1b& buffer, cv::Size size) {
+  if (buffer.cols < size.width || buffer.rows < size.height)
+    buffer.create(std::max(buffer.rows, size.height + size.height / 4),
+                  std::max(buffer.cols, size.width + size.width / 4));
+  return buffer(cv::Rect(cv::Point(), size));
+}
+
 inline float bilinear(const cv::Mat1f& m, float x, float y) {
   const int ix = static_cast<int>(x), iy = static_cast<int>(y);
   const float fx = x - ix, fy = y - iy;
@@ -284,17 +292,16 @@ void DenseRegistrar::summarise(const SampleLevel& level, double sigma,
                                RegistrationResult& result) const {
   // Judged against the key's own contrast, not the robust sigma: that grows with a bad fit and
   // must not excuse it. An unrelated image leaves residuals of about the contrast.
-  const float fit = static_cast<float>(
-      std::max(options_.inlierResidual, options_.inlierContrast * level.contrast));
+  const float fit = fitThreshold(level);
   size_t inside = 0, inliers = 0, keyInliers = 0;
   double sk = 0, so = 0, skk = 0, soo = 0, sko = 0;
   for (size_t i = 0; i < level.samples.size(); ++i) {
     if (!observed_[i].inside) continue;
     ++inside;
     const Residual& r = residuals_[i];
-    const bool key = r.keyWeight > 0.f && std::abs(r.key) < fit;
+    const bool key = fitsKey(r, fit);
     keyInliers += key;
-    inliers += key || (r.prevWeight > 0.f && std::abs(r.prev) < fit);
+    inliers += key || fitsPrev(r, fit);
     const double k = level.samples[i].keyValue, o = observed_[i].value;
     sk += k;
     so += o;
@@ -362,6 +369,9 @@ cv::Point2f DenseRegistrar::searchShift(const BoxPyramid::Level& image, const Sa
 RegistrationResult DenseRegistrar::run(const BoxPyramid& current,
                                        std::vector<cv::Point2f>& positions) {
   RegistrationResult result;
+  outliers_.box = cv::Rect();  // until the finest level says otherwise
+  outliers_.mask = cv::Mat1b();
+  outliers_.outliers = outliers_.samples = 0;
   if (levels_.empty() || positions.size() != keyPositions_.size()) return result;
   result.solved = true;
   prevGain_ = gain_;
@@ -410,9 +420,51 @@ RegistrationResult DenseRegistrar::run(const BoxPyramid& current,
     weigh(level, sigma);
     updateAppearance(level);
     for (size_t i = 0; i < n; ++i) positions[i] = p[i] / s;
-    if (&level == &levels_.back()) summarise(level, sigma, result);
+    if (&level == &levels_.back()) {
+      summarise(level, sigma, result);
+      mapOutliers(level, p);
+    }
   }
   return result;
+}
+
+void DenseRegistrar::mapOutliers(const SampleLevel& level, const std::vector<cv::Point2f>& p) {
+  OutlierMap& m = outliers_;
+  m.box = cv::Rect();
+  m.mask = cv::Mat1b();
+  m.outliers = m.samples = 0;
+  const int scale = 1 << level.level, step = std::max(1, level.step);
+  m.cell = scale * step;
+  const float fit = fitThreshold(level);
+  outlierPoints_.clear();
+  for (size_t i = 0; i < level.samples.size(); ++i) {
+    if (!observed_[i].inside) continue;
+    ++m.samples;
+    const Residual& r = residuals_[i];
+    if (fitsKey(r, fit) || fitsPrev(r, fit)) continue;
+    const RegistrationSample& s = level.samples[i];
+    const cv::Vec3i& t = triangles_[s.triangle];
+    const cv::Point2f x = s.bary[0] * p[t[0]] + s.bary[1] * p[t[1]] + s.bary[2] * p[t[2]];
+    outlierPoints_.emplace_back(cvFloor(x.x + 0.5f), cvFloor(x.y + 0.5f));
+  }
+  m.outliers = static_cast<int>(outlierPoints_.size());
+  if (outlierPoints_.empty()) return;
+  // Each sample stands for the step x step cell of the sampling grid around it.
+  const int before = step / 2;
+  cv::Rect box = cv::boundingRect(outlierPoints_);
+  box = cv::Rect(box.x - before, box.y - before, box.width + step, box.height + step);
+  cv::Mat1b cells = viewOf(levelOutliers_, box.size());
+  cells.setTo(0);
+  for (const cv::Point& q : outlierPoints_)
+    for (int y = q.y - before - box.y, y1 = y + step; y < y1; ++y) {
+      uint8_t* row = cells[y] + (q.x - before - box.x);
+      for (int x = 0; x < step; ++x) row[x] = 255;
+    }
+  // Level px x is frame px x * scale: its frame cell starts half a level px before that.
+  m.box = cv::Rect(box.x * scale - scale / 2, box.y * scale - scale / 2, box.width * scale,
+                   box.height * scale);
+  m.mask = viewOf(frameOutliers_, m.box.size());
+  cv::resize(cells, m.mask, m.box.size(), 0, 0, cv::INTER_NEAREST);
 }
 
 }  // namespace retexture

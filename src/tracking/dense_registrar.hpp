@@ -3,6 +3,7 @@
 // Gauss-Newton).
 #pragma once
 
+#include <cmath>
 #include <opencv2/core.hpp>
 #include <vector>
 
@@ -56,6 +57,18 @@ struct RegistrationResult {
   int iterations = 0;
 };
 
+// The finest solved level's samples that fit neither the key nor the previous frame's appearance,
+// at their warped positions: where something is in front of the surface (or it changed beyond
+// what the photometric model follows). Each sample marks the cell of the sampling grid it stands
+// for, scaled up to frame px.
+struct OutlierMap {
+  cv::Rect box;      // frame px (may reach past the frame's edge); empty: no outliers
+  cv::Mat1b mask;    // box-sized, 255 = outlier; a view into buffers kept across frames
+  int outliers = 0;  // outlier samples
+  int samples = 0;   // samples in view
+  int cell = 1;      // frame px between samples (2^level * the sampling step)
+};
+
 // The residual of a region pixel x of the key frame is I(W(x)) - (1 + a(x)) K(x) - b(x): the
 // current frame I sampled through the mesh warp W against the key luma K under a smooth
 // photometric model (gain a and bias b per node, interpolated like positions), after Hilsmann &
@@ -90,6 +103,8 @@ class DenseRegistrar {
   }
   // positions: in, the prediction (full-resolution px); out, the registered positions.
   RegistrationResult run(const BoxPyramid& current, std::vector<cv::Point2f>& positions);
+  // The outliers of the last run(); valid until the next run().
+  const OutlierMap& outliers() const { return outliers_; }
 
  private:
   struct Observed {  // the current frame at one sample's warped position
@@ -115,6 +130,19 @@ class DenseRegistrar {
   void updateAppearance(SampleLevel& level);
   double keyResidual(const RegistrationSample& s, const Observed& o) const;
   void summarise(const SampleLevel& level, double sigma, RegistrationResult& result) const;
+  // Residuals below this fit (key contrast based, see summarise()).
+  float fitThreshold(const SampleLevel& level) const {
+    return static_cast<float>(
+        std::max(options_.inlierResidual, options_.inlierContrast * level.contrast));
+  }
+  static bool fitsKey(const Residual& r, float fit) {
+    return r.keyWeight > 0.f && std::abs(r.key) < fit;
+  }
+  static bool fitsPrev(const Residual& r, float fit) {
+    return r.prevWeight > 0.f && std::abs(r.prev) < fit;
+  }
+  // outliers_ from the level's residuals at positions p (level px).
+  void mapOutliers(const SampleLevel& level, const std::vector<cv::Point2f>& p);
 
   RegistrationOptions options_;
   BoxPyramid key_;
@@ -130,6 +158,9 @@ class DenseRegistrar {
   std::vector<double> offset_;
   std::vector<cv::Point2f> fitted_, scaledKey_;
   double meanEdge_ = 1.0;  // key mesh, full-resolution px
+  OutlierMap outliers_;
+  std::vector<cv::Point> outlierPoints_;
+  cv::Mat1b levelOutliers_, frameOutliers_;  // grow-only buffers behind outliers_.mask
 };
 
 }  // namespace retexture

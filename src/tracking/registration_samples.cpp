@@ -45,6 +45,7 @@ SampleLevel RegistrationSamples::buildLevel(const BoxPyramid::Level& key, const 
   // Thin to maxSamples on a regular grid: every step-th pixel in x and y.
   const double count = cv::countNonZero(mask(out.box) > 127);
   const int step = std::max(1, static_cast<int>(std::ceil(std::sqrt(count / maxSamples))));
+  out.step = step;
   cv::Mat1b taken(mask.size(), uint8_t{0});
   for (size_t t = 0; t < triangles.size(); ++t) {
     const cv::Vec3i& tri = triangles[t];

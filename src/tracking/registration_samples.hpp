@@ -25,6 +25,7 @@ struct SampleLevel {
   int level = 0;         // pyramid level (px at this level = full-res px / 2^level)
   cv::Rect box;          // the key region's box at this level, in this level's px of the frame
   float contrast = 0.f;  // robust spread of the key values: 1.4826 * median |value - median|
+  int step = 1;          // level px between samples (the thinning grid)
   std::vector<RegistrationSample> samples;
 };
 

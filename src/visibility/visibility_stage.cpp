@@ -122,6 +122,27 @@ void VisibilityStage::rasterizeMesh(const Mesh& mesh, const std::vector<cv::Poin
   }
 }
 
+int VisibilityStage::keepOccluded() {
+  // The surface behind an occluder is still there: its mesh stays, the composite skips it.
+  const cv::Rect common = occluderBox_ & trimap_.box;
+  int kept = 0;
+  if (!common.empty() && occluder_.size() == occluderBox_.size()) {
+    for (int y = common.y; y < common.br().y; ++y) {
+      const uint8_t* o = occluder_.ptr<uint8_t>(y - occluderBox_.y) + (common.x - occluderBox_.x);
+      const uint8_t* m = meshMask_.ptr<uint8_t>(y - trimap_.box.y) + (common.x - trimap_.box.x);
+      uint8_t* r = region_.ptr<uint8_t>(y - trimap_.box.y) + (common.x - trimap_.box.x);
+      for (int x = 0; x < common.width; ++x)
+        if (o[x] >= 128 && m[x]) {
+          r[x] = 255;
+          ++kept;
+        }
+    }
+  }
+  occluder_ = cv::Mat1b();
+  occluderBox_ = cv::Rect();
+  return kept;
+}
+
 bool VisibilityStage::needsEdit() {
   const int k = 2 * slack() + 1;
   const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, {k, k});
@@ -153,6 +174,7 @@ Status VisibilityStage::update(const FrameView& frame, Mesh& mesh,
   keepAttached();
 
   rasterizeMesh(mesh, positions);
+  report.occluderPixels = keepOccluded();
   const double meshPixels = cv::countNonZero(meshMask_);
   const double cutPixels = cv::countNonZero(region_);
   if (std::abs(cutPixels - meshPixels) > options_.maxAreaChange * meshPixels) {

@@ -67,6 +67,13 @@ class VisibilityStage {
   Status update(const FrameView& frame, Mesh& mesh, std::vector<cv::Point2f>& positions,
                 VisibilityReport& report);
 
+  // What is in front of the surface this frame (OccluderMask, 0-255 over box, frame px): the
+  // next update() keeps the mesh under it. The mask must stay valid until then.
+  void keepUnder(const cv::Mat1b& occluder, const cv::Rect& box) {
+    occluder_ = occluder;
+    occluderBox_ = box;
+  }
+
   // Replaces map.coverage by the feathered cut (0 outside the trimap's box).
   void applyCoverage(UvMap& map) const;
   // Frame pixels the feathered cut touches: the UV map must reach that far.
@@ -77,7 +84,8 @@ class VisibilityStage {
  private:
   void keepAttached();
   void rasterizeMesh(const Mesh& mesh, const std::vector<cv::Point2f>& positions);
-  bool needsEdit();  // after rasterizeMesh()
+  bool needsEdit();    // after rasterizeMesh()
+  int keepOccluded();  // after rasterizeMesh(): region_ |= occluder within the mesh; its px
   Status separable(const cv::Mat1b& region, int band) const;
   int slack() const { return std::max(options_.editSlack, 0); }
 
@@ -93,6 +101,8 @@ class VisibilityStage {
   cv::Mat1b meshMask_, grown_, scratch_;
   cv::Mat1i components_;
   std::vector<uint8_t> attached_;
+  cv::Mat1b occluder_;  // keepUnder()'s, for one update()
+  cv::Rect occluderBox_;
 };
 
 }  // namespace retexture

@@ -194,6 +194,10 @@ void addMethods(metrics::ClipRunner& runner, bool accuracy) {
   runner.add(std::make_unique<EngineMethod>("engine"));
   runner.add(std::make_unique<EngineMethod>(
       "dense", [](EngineConfig& c) { c.tracker = TrackerKind::Dense; }));
+  runner.add(std::make_unique<EngineMethod>("dense-no-occluder", [](EngineConfig& c) {
+    c.tracker = TrackerKind::Dense;
+    c.occluderMask = false;
+  }));
   if (accuracy) runner.add(std::make_unique<metrics::StaticPaste>());
   runner.add(std::make_unique<FlowMethod>());
   runner.add(
