@@ -930,14 +930,7 @@ void EngineImpl::applyCut(const MeshFrame& state, UvMap& map) {
       state.coverage(common - state.coverageBox.tl()).copyTo(map.coverage(common - map.box.tl()));
   }
   // What was in front of the surface stays untouched.
-  const cv::Rect front = map.box & state.occluderBox;
-  for (int y = front.y; y < front.br().y; ++y) {
-    uint8_t* cov = map.coverage.ptr<uint8_t>(y - map.box.y) + (front.x - map.box.x);
-    const uint8_t* occ =
-        state.occluder.ptr<uint8_t>(y - state.occluderBox.y) + (front.x - state.occluderBox.x);
-    for (int x = 0; x < front.width; ++x)
-      cov[x] = static_cast<uint8_t>((cov[x] * (255 - occ[x]) + 127) / 255);
-  }
+  OccluderMask::leaveUntouched(map.coverage, map.box, state.occluder, state.occluderBox);
 }
 
 void EngineImpl::compositeMap(FrameView& frame, const UvMap& map, FrameStats& stats) {

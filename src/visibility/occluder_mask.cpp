@@ -429,19 +429,21 @@ Status OccluderMask::update(const FrameView& frame, const std::vector<cv::Point2
   return st;
 }
 
-void OccluderMask::apply(cv::Mat1b& coverage, const cv::Rect& coverageBox) const {
-  const cv::Rect common = coverageBox & box_;
-  if (common.empty() || coverage.size() != coverageBox.size()) return;
+void OccluderMask::leaveUntouched(cv::Mat1b& coverage, const cv::Rect& coverageBox,
+                                  const cv::Mat1b& mask, const cv::Rect& maskBox) {
+  const cv::Rect common = coverageBox & maskBox;
+  if (common.empty() || coverage.size() != coverageBox.size() || mask.size() != maskBox.size())
+    return;
   for (int y = common.y; y < common.br().y; ++y) {
     uint8_t* cov = coverage.ptr<uint8_t>(y - coverageBox.y) + (common.x - coverageBox.x);
-    const uint8_t* occ = mask_.ptr<uint8_t>(y - box_.y) + (common.x - box_.x);
+    const uint8_t* occ = mask.ptr<uint8_t>(y - maskBox.y) + (common.x - maskBox.x);
     for (int x = 0; x < common.width; ++x)
       cov[x] = static_cast<uint8_t>((cov[x] * (255 - occ[x]) + 127) / 255);
   }
 }
 
 void OccluderMask::apply(UvMap& map) const {
-  apply(map.coverage, map.box);
+  leaveUntouched(map.coverage, map.box, mask_, box_);
 }
 
 }  // namespace retexture

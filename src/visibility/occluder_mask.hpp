@@ -86,8 +86,9 @@ class OccluderMask {
   cv::Rect cellBox() const { return cellBox_; }
   // map.coverage *= 1 - mask, where they overlap.
   void apply(UvMap& map) const;
-  // coverage (over coverageBox, frame px) *= 1 - mask.
-  void apply(cv::Mat1b& coverage, const cv::Rect& coverageBox) const;
+  // coverage (over coverageBox, frame px) *= 1 - mask (over maskBox), where they overlap.
+  static void leaveUntouched(cv::Mat1b& coverage, const cv::Rect& coverageBox,
+                             const cv::Mat1b& mask, const cv::Rect& maskBox);
 
  private:
   static constexpr int kBins = 8 * 16 * 16;  // Y' 8 levels, Cr and Cb 16

@@ -262,7 +262,8 @@ TEST(OccluderMask, CostAt720p) {
   ASSERT_GT(with, 10);
   ASSERT_GT(without, 5);
   std::printf(
-      "occluder mask at 1280x720, median thread CPU: %.3f ms per frame with nothing in front, %.3f ms with "
+      "occluder mask at 1280x720, median thread CPU: %.3f ms per frame with nothing in front, "
+      "%.3f ms with "
       "the blob (%.2f %% of it textured)\n",
       median(usWithout) / 1000.0, median(usWith) / 1000.0, 100.0 * pxWith / with);
   EXPECT_LT(pxWith / with, 0.01);  // the mask is the blob at this scale too
