@@ -168,6 +168,9 @@ struct EngineConfig {
   // and the lookalike scene's table (an occluder the windows never saw at the key frame) is
   // textured throughout (IoU min 0.61 -> 0.56).
   int visibilityWindow = 0;
+  // Dense tracker: leave what is in front of the region (its outliers that look like an occluder:
+  // a hand, a cup) untouched, and keep the mesh under it.
+  bool occluderMask = true;
 
   bool debugOverlay = false;
 

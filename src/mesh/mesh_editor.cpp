@@ -289,6 +289,10 @@ Status MeshEditor::edit(const cv::Mat1b& regionMask, cv::Point regionOrigin, Mes
     std::vector<uint8_t> alive(n0, 0);
     const std::vector<cv::Vec3i>& tris = mesh.triangles;
 
+    auto keyNode = [&](size_t i) { return options_.keepAll && mesh.ids[i] < options_.keyIds; };
+    auto keyTriangle = [&](const cv::Vec3i& t) {
+      return keyNode(t[0]) && keyNode(t[1]) && keyNode(t[2]);
+    };
     // 1. Nodes that stay: their incident triangles together are covered enough, and one of them
     // is on its own. Triangles that stay: counter-clockwise, covered enough, nodes staying.
     std::vector<uint8_t> good(tris.size(), 0), hasGood(n0, 0);
@@ -297,7 +301,7 @@ Status MeshEditor::edit(const cv::Mat1b& regionMask, cv::Point regionOrigin, Mes
       const Pt a = cur[tris[t][0]], b = cur[tris[t][1]], c = cur[tris[t][2]];
       const bool ccw = Mesh::signedArea(cur, tris[t]) > 0.0;
       const Cover fan = ccw ? cover(a, b, c, region) : Cover{std::abs(cross(a, b, c)) / 2 + 1, 0.0};
-      good[t] = options_.keepAll || (ccw && fan.fraction() >= options_.minCoverage);
+      good[t] = keyTriangle(tris[t]) || (ccw && fan.fraction() >= options_.minCoverage);
       for (int k = 0; k < 3; ++k) {
         fanOwned[tris[t][k]] += fan.owned;
         fanInside[tris[t][k]] += fan.inside;
@@ -305,8 +309,7 @@ Status MeshEditor::edit(const cv::Mat1b& regionMask, cv::Point regionOrigin, Mes
       }
     }
     for (size_t i = 0; i < n0; ++i) {
-      alive[i] =
-          options_.keepAll || (hasGood[i] && fanInside[i] >= options_.minCoverage * fanOwned[i]);
+      alive[i] = keyNode(i) || (hasGood[i] && fanInside[i] >= options_.minCoverage * fanOwned[i]);
     }
     bool anyBad = false;
     cv::Rect2f all = n0 ? boundsOf(cur.data(), static_cast<int>(n0), spacing) : cv::Rect2f();
@@ -520,7 +523,7 @@ Status MeshEditor::edit(const cv::Mat1b& regionMask, cv::Point regionOrigin, Mes
     // 6. Thinning: nodes that go, next to a new node.
     if (thinDistance > 0 && total > firstNew) {
       for (size_t i = 0; i < n0; ++i) {
-        if (!goes[i]) continue;
+        if (!goes[i] || keyNode(i)) continue;
         bool near = false;
         nodeGrid.visit(
 

@@ -33,6 +33,7 @@ void VisibilityStage::setOptions(const VisibilityOptions& options) {
 Status VisibilityStage::learn(const FrameView& keyFrame, const cv::Mat1b& region) {
   ready_ = false;
   meshKnown_ = false;
+  keyNextId_ = -1;
   visible_.reset({});
   const ColorModelOptions modelOptions;
   // The models see the region and a band around it only: crop to that, not the whole frame.
@@ -131,12 +132,45 @@ void VisibilityStage::rasterizeMesh(const std::vector<cv::Vec3i>& triangles,
   }
 }
 
-bool VisibilityStage::needsEdit() {
-  // Only region that no triangle reaches, drawn or hidden, needs nodes: mesh that the region left
-  // is hidden, not deleted, and surface coming back is shown by its own hidden triangles.
+int VisibilityStage::keepOccluded() {
+  // The surface behind an occluder is still there: its mesh stays, the composite skips it.
+  const cv::Rect common = occluderBox_ & trimap_.box;
+  int kept = 0;
+  if (!common.empty() && occluder_.size() == occluderBox_.size()) {
+    for (int y = common.y; y < common.br().y; ++y) {
+      const uint8_t* o = occluder_.ptr<uint8_t>(y - occluderBox_.y) + (common.x - occluderBox_.x);
+      const uint8_t* m = meshMask_.ptr<uint8_t>(y - trimap_.box.y) + (common.x - trimap_.box.x);
+      uint8_t* r = region_.ptr<uint8_t>(y - trimap_.box.y) + (common.x - trimap_.box.x);
+      for (int x = 0; x < common.width; ++x)
+        if (o[x] >= 128 && m[x]) {
+          r[x] = 255;
+          ++kept;
+        }
+    }
+  }
+  occluder_ = cv::Mat1b();
+  occluderBox_ = cv::Rect();
+  return kept;
+}
+
+bool VisibilityStage::needsEdit(const Mesh& mesh, const std::vector<cv::Point2f>& positions) {
+  // Region that no triangle reaches, drawn or hidden, needs nodes. Key-frame mesh that the region
+  // left is hidden, not deleted, and comes back with its own coordinates; only appended mesh
+  // (extrapolated coordinates) that the region left goes.
   const int k = 2 * slack() + 1;
-  cv::dilate(meshMask_, scratch_, cv::getStructuringElement(cv::MORPH_RECT, {k, k}));
+  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, {k, k});
+  cv::dilate(meshMask_, scratch_, kernel);
   cv::bitwise_and(region_, ~scratch_, grown_);
+  if (cv::countNonZero(grown_) > options_.editPixels) return true;
+  appended_.clear();
+  for (const cv::Vec3i& t : mesh.triangles)
+    if (mesh.ids[t[0]] >= keyNextId_ || mesh.ids[t[1]] >= keyNextId_ ||
+        mesh.ids[t[2]] >= keyNextId_)
+      appended_.push_back(t);
+  if (appended_.empty()) return false;
+  rasterizeMesh(appended_, positions);
+  cv::dilate(region_, scratch_, kernel);
+  cv::bitwise_and(meshMask_, ~scratch_, grown_);
   return cv::countNonZero(grown_) > options_.editPixels;
 }
 
@@ -156,6 +190,7 @@ void VisibilityStage::editMesh(Mesh& mesh, std::vector<cv::Point2f>& positions,
   editOptions.spacing = options_.spacing;
   editOptions.appendDistance = slack();
   editOptions.keepAll = true;
+  editOptions.keyIds = keyNextId_;
   MeshEditReport edit;
   const Status st = MeshEditor(editOptions).edit(region_, trimap_.box.tl(), current, keys, edit);
   // A failed edit keeps the tracked mesh; the cut still draws the outline this frame.
@@ -179,6 +214,7 @@ Status VisibilityStage::update(const FrameView& frame, Mesh& mesh,
   trimapOptions.scale = options_.trimapScale;
   trimapOptions.boxSlack = 2 * options_.trimapScale;
   if (!meshKnown_) visible_.reset(mesh.triangles);
+  if (keyNextId_ < 0) keyNextId_ = mesh.nextId;  // the first update after a key frame
   meshKnown_ = true;
   // The band follows the outline of what is shown: an occluder's hole in the drawn mesh has its
   // own band, and hidden surface is T_B until the band reaches it again.
@@ -213,6 +249,7 @@ Status VisibilityStage::update(const FrameView& frame, Mesh& mesh,
   // do not separate, the shape prior already holds the cut to the tracked mesh (measured: with
   // windows the rule never changed a result on blazer and the lookalike scene).
   rasterizeMesh(mesh.triangles, positions);
+  report.occluderPixels = keepOccluded();
   const double meshPixels = cv::countNonZero(meshMask_);
   const double cutPixels = cv::countNonZero(region_);
   if (local_.empty() && cutPixels - meshPixels > options_.maxAreaChange * meshPixels) {
@@ -223,7 +260,7 @@ Status VisibilityStage::update(const FrameView& frame, Mesh& mesh,
                   100 * (cutPixels - meshPixels) / std::max(meshPixels, 1.0));
     return Status::error(text);
   }
-  if (needsEdit()) editMesh(mesh, positions, report);
+  if (needsEdit(mesh, positions)) editMesh(mesh, positions, report);
   classify(mesh, positions);
   report.hiddenNodes = visible_.hiddenNodeCount();
   st = feather_.apply(region_, coverage_);

@@ -77,6 +77,13 @@ class VisibilityStage {
   Status update(const FrameView& frame, Mesh& mesh, std::vector<cv::Point2f>& positions,
                 VisibilityReport& report);
 
+  // What is in front of the surface this frame (OccluderMask, 0-255 over box, frame px): the
+  // next update() keeps the mesh under it. The mask must stay valid until then.
+  void keepUnder(const cv::Mat1b& occluder, const cv::Rect& box) {
+    occluder_ = occluder;
+    occluderBox_ = box;
+  }
+
   // Replaces map.coverage by the feathered cut (0 outside the trimap's box).
   void applyCoverage(UvMap& map) const;
   // Frame pixels the feathered cut touches: the UV map must reach that far.
@@ -92,9 +99,11 @@ class VisibilityStage {
   void keepAttached();
   void rasterizeMesh(const std::vector<cv::Vec3i>& triangles,
                      const std::vector<cv::Point2f>& positions);
-  bool needsEdit();  // after rasterizeMesh()
+  // After rasterizeMesh(all triangles); overwrites meshMask_.
+  bool needsEdit(const Mesh& mesh, const std::vector<cv::Point2f>& positions);
   void classify(const Mesh& mesh, const std::vector<cv::Point2f>& positions);
   void editMesh(Mesh& mesh, std::vector<cv::Point2f>& positions, VisibilityReport& report);
+  int keepOccluded();  // after rasterizeMesh(): region_ |= occluder within the mesh; its px
   Status separable(const cv::Mat1b& region, int band) const;
   int slack() const { return std::max(options_.editSlack, 0); }
 
@@ -108,13 +117,17 @@ class VisibilityStage {
   Feather feather_;
   TriangleVisibility visible_;
   bool meshKnown_ = false;  // visible_ describes the mesh update() was given last
+  int keyNextId_ = -1;      // node ids below this are the key frame's (never thinned)
   std::vector<double> keyAreas_;
+  std::vector<cv::Vec3i> appended_;  // scratch: triangles with a node appended since the key
   cv::Mat3b colour_;
   cv::Mat1b region_, coverage_;  // trimap box sized, full resolution
   cv::Rect coverageBox_;
   cv::Mat1b meshMask_, grown_, scratch_;
   cv::Mat1i components_;
   std::vector<uint8_t> attached_;
+  cv::Mat1b occluder_;  // keepUnder()'s, for one update()
+  cv::Rect occluderBox_;
 };
 
 }  // namespace retexture
