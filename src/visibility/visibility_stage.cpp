@@ -161,17 +161,28 @@ bool VisibilityStage::needsEdit(const Mesh& mesh, const std::vector<cv::Point2f>
   const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, {k, k});
   cv::dilate(meshMask_, scratch_, kernel);
   cv::bitwise_and(region_, ~scratch_, grown_);
-  if (cv::countNonZero(grown_) > options_.editPixels) return true;
+  // Growth waits for about four triangles' worth of new region: the cut draws the outline either
+  // way (the warp extrapolates the coordinates beyond the mesh), and one edit that appends a run
+  // of nodes costs what one that appends a node does (720p: with 24 px the mesh was edited on most
+  // frames, 7 ms each; webcam's visibility stage went from 11.7 to 5.3 ms, still-shirt's from 19.3
+  // to 9.1, their IoU unchanged or better).
+  const int growth = std::max(options_.editPixels, 2 * options_.spacing * options_.spacing);
+  if (cv::countNonZero(grown_) > growth) return true;
   appended_.clear();
   for (const cv::Vec3i& t : mesh.triangles)
     if (mesh.ids[t[0]] >= keyNextId_ || mesh.ids[t[1]] >= keyNextId_ ||
         mesh.ids[t[2]] >= keyNextId_)
       appended_.push_back(t);
   if (appended_.empty()) return false;
+  // Appended mesh goes once the region left it by half a spacing over half a triangle's area: on
+  // a wobbling outline a slack of a few px made this fire nearly every frame (webcam at 720p: 151
+  // of 165 frames, 7.4 ms each).
   rasterizeMesh(appended_, positions);
-  cv::dilate(region_, scratch_, kernel);
+  const int reach = 2 * std::max(slack(), options_.spacing / 2) + 1;
+  cv::dilate(region_, scratch_, cv::getStructuringElement(cv::MORPH_RECT, {reach, reach}));
   cv::bitwise_and(meshMask_, ~scratch_, grown_);
-  return cv::countNonZero(grown_) > options_.editPixels;
+  return cv::countNonZero(grown_) >
+         std::max(options_.editPixels, options_.spacing * options_.spacing / 4);
 }
 
 void VisibilityStage::classify(const Mesh& mesh, const std::vector<cv::Point2f>& positions) {
