@@ -46,15 +46,16 @@ struct HardLimit {
 // The hand drags the mesh off the garment, the turned-away surface comes back with extrapolated
 // coordinates and the look-alike table gets textured: what the dense-tracking and visibility
 // issues are to fix (their targets: drift median <= 1.5 px, p90 <= 5, occluder < 1 %).
-// Hidden, not deleted (issue 15, key-frame mesh kept, appended mesh still goes): turn-back 8.81 /
-// 21.90, iou 0.999, ret.med 22.7; hand 82.9 / 116.0, iou 0.572, occl 90.6 %; lookalike 0.62 /
-// 4.45, iou 0.565, occl 87.6 %, ret.med 10.7. The look-alike table rises in front of the shirt:
-// an occluder of the shirt's colour, which the global colour model cannot tell from it and which
-// the key frame's local windows never saw (lookalike limits are set from these).
+// Hidden, not deleted (issue 15, key-frame mesh kept, appended mesh still goes; 2d40c34):
+// turn-back 8.57 / 22.44, iou 0.996, ret.med 25.4; hand 82.0 / 106.4, iou 0.541, occl 74 %;
+// lookalike 0.56 / 3.87, iou 0.565, occl 72 %, ret.med 9.9. Turn-back and hand limits are set
+// from these; lookalike's from the worst of the merges (occl 87.6 %): its table rises in front of
+// the shirt, an occluder of the shirt's colour that the global colour model cannot tell from it
+// and that the key frame's local windows never saw.
 const HardLimit kLimits[] = {
     {SceneKind::Satin, 30, 11.5, 22.5, kUnchecked, kUnchecked, kUnchecked, 9},
-    {SceneKind::Hand, 80, 131, 175, 0.49, 1.0, 250, 0},
-    {SceneKind::TurnBack, 120, 32, 143, 0.95, kUnchecked, 140, 0},
+    {SceneKind::Hand, 80, 131, 175, 0.49, 0.9, 250, 0},
+    {SceneKind::TurnBack, 120, 13, 34, 0.95, kUnchecked, 38, 0},
     {SceneKind::Exposure, 70, 0.4, 0.85, 0.94, kUnchecked, kUnchecked, 0},
     {SceneKind::H264, 30, 0.72, 1.65, 0.95, kUnchecked, kUnchecked, 0},
     {SceneKind::Lookalike, 70, 0.86, 5.9, 0.50, 0.95, 13, 0},
