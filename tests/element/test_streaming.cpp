@@ -36,9 +36,11 @@ TEST_F(StreamingTest, StatsMessagesCarryEveryField) {
   EXPECT_EQ(push(h, square_, info_, 0, 7).size(), 7u);
   const auto all = stats();
   ASSERT_EQ(all.size(), 3u);  // frames 1, 3 and 5
-  const char* ints[] = {
-      "nodes",           "tracked-nodes", "unstable",    "unstable-match", "unstable-orientation",
-      "unstable-motion", "repaired",      "band-pixels", "nodes-added",    "nodes-removed"};
+  const char* ints[] = {"nodes",          "tracked-nodes",        "unstable",
+                        "unstable-match", "unstable-orientation", "unstable-motion",
+                        "repaired",       "band-pixels",          "nodes-added",
+                        "nodes-removed",  "hidden-nodes",         "occluder-pixels",
+                        "outline-windows"};
   const char* times[] = {"cut-us",    "us-init",       "us-pyramid", "us-track",     "us-stabilize",
                          "us-anchor", "us-visibility", "us-warp",    "us-composite", "us-total"};
   for (size_t k = 0; k < all.size(); ++k) {
@@ -61,6 +63,12 @@ TEST_F(StreamingTest, StatsMessagesCarryEveryField) {
       gint64 v = -1;
       EXPECT_TRUE(gst_structure_get_int64(s, f, &v)) << f;
       EXPECT_GE(v, 0) << f;
+    }
+    for (const char* f : {"separability-min", "separability-mean"}) {
+      gdouble v = -1;
+      EXPECT_TRUE(gst_structure_get_double(s, f, &v)) << f;
+      EXPECT_GE(v, 0.0) << f;
+      EXPECT_LE(v, 1.0) << f;
     }
   }
   EXPECT_STREQ(gst_structure_get_string(all.back(), "state"), "tracking");
