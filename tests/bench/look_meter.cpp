@@ -8,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "engine_method.hpp"
 #include "generator/scene_renderer.hpp"
 #include "metrics/temp_dir.hpp"
 #include "retexture/engine.hpp"
@@ -15,16 +16,6 @@
 namespace retexture::bench {
 
 namespace {
-
-FrameView viewOf(cv::Mat3b& bgr) {
-  FrameView v;
-  v.format = PixelFormat::BGR;
-  v.width = bgr.cols;
-  v.height = bgr.rows;
-  v.data[0] = bgr.data;
-  v.stride[0] = static_cast<int>(bgr.step[0]);
-  return v;
-}
 
 double median(std::vector<float>& v) {
   if (v.empty()) return -1;
@@ -57,7 +48,7 @@ Status runEngines(const std::vector<synth::ClipFrame>& frames, const cv::Mat3b& 
   for (size_t i = 0; i < frames.size(); ++i) {
     for (size_t e = 0; e < engines.size(); ++e) {
       out[e] = frames[i].image.clone();
-      FrameView v = viewOf(out[e]);
+      FrameView v = EngineMethod::viewOf(out[e]);
       stats[e] = engines[e]->process(v);
     }
     fn(i, out, stats);
