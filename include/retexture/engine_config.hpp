@@ -74,7 +74,11 @@ struct EngineConfig {
   uint64_t keyFrame = 0;  // frames before it pass through
 
   // Mesh (Guo et al., "Mesh Generation").
-  int meshSpacing = 16;    // px between boundary samples and fill nodes, 4-128
+  int meshSpacing = 16;  // px between boundary samples and fill nodes, 4-128
+  // Processing resolution: a region larger than this (the square root of its area, px) is meshed
+  // and tracked as if the video were smaller, so that 1080p costs what 480p does: mesh spacing
+  // and the trackers' first pyramid level grow with the region. 0: always full resolution.
+  int processingSize = 300;
   double cannyLow = 50.0;  // Canny hysteresis thresholds on 8-bit luma
   double cannyHigh = 150.0;
 

@@ -33,16 +33,13 @@ constexpr double kMinVisible = 0.2;
 // most of the region in view.
 constexpr double kRecoverFraction = 0.5;
 constexpr double kRecoverCorrelation = 0.6;
-// Regions larger than this (px) are registered at half resolution, and so on: the solve's cost
-// follows the region's size in samples, not the frame's.
-constexpr int kProcessingSize = 400;
 
 int64_t since(Clock::time_point start) {
   return std::chrono::duration_cast<std::chrono::microseconds>(Clock::now() - start).count();
 }
 
-TrackerOptions trackerOptions(const EngineConfig& c) {
-  return TrackerOptions{c.lkWindow, c.lkLevels, c.fbThreshold, c.trackHighPass};
+TrackerOptions trackerOptions(const EngineConfig& c, const ProcessingScale& s) {
+  return TrackerOptions{c.lkWindow, c.lkLevels, c.fbThreshold, c.trackHighPass, s.level};
 }
 
 DetectorOptions detectorOptions(const EngineConfig& c) {
@@ -53,17 +50,17 @@ DetectorOptions detectorOptions(const EngineConfig& c) {
   return o;
 }
 
-VisibilityOptions visibilityOptions(const EngineConfig& c) {
+VisibilityOptions visibilityOptions(const EngineConfig& c, const ProcessingScale& s) {
   VisibilityOptions o;
-  o.spacing = c.meshSpacing;
+  o.spacing = s.spacing;
   o.reuse = c.visibilityReuse;
   o.window = c.visibilityWindow;
   return o;
 }
 
-AnchorOptions anchorOptions(const EngineConfig& c) {
+AnchorOptions anchorOptions(const EngineConfig& c, const ProcessingScale& s) {
   AnchorOptions o;
-  o.level = c.anchorLevel;
+  o.level = std::max(c.anchorLevel, s.level);
   return o;
 }
 
@@ -91,7 +88,8 @@ bool structural(const EngineConfig& a, const EngineConfig& b) {
          a.regionRect.height != b.regionRect.height || a.regionColor.r != b.regionColor.r ||
          a.regionColor.g != b.regionColor.g || a.regionColor.b != b.regionColor.b ||
          a.regionTolerance != b.regionTolerance || a.meshSpacing != b.meshSpacing ||
-         a.cannyLow != b.cannyLow || a.cannyHigh != b.cannyHigh || a.k1 != b.k1 || a.k2 != b.k2 ||
+         a.processingSize != b.processingSize || a.cannyLow != b.cannyLow ||
+         a.cannyHigh != b.cannyHigh || a.k1 != b.k1 || a.k2 != b.k2 ||
          a.poissonBoundary != b.poissonBoundary || a.lkWindow != b.lkWindow ||
          a.lkLevels != b.lkLevels || a.trackHighPass != b.trackHighPass || a.mapping != b.mapping ||
          a.springCoarseSpacing != b.springCoarseSpacing ||
@@ -100,13 +98,13 @@ bool structural(const EngineConfig& a, const EngineConfig& b) {
          a.maxSlant != b.maxSlant || a.springPerFrame != b.springPerFrame;
 }
 
-FrameSpringOptions frameSpringOptions(const EngineConfig& c) {
+FrameSpringOptions frameSpringOptions(const EngineConfig& c, const ProcessingScale& s) {
   FrameSpringOptions o;
   o.coarseSpacing = c.springCoarseSpacing;
   o.iterations = c.springFrameIterations;
   o.featureWeight = c.featureWeight;
   // The paper tracks a few feature points: one node per 4 x 4 mesh cells.
-  o.featureSpacing = 4.0 * c.meshSpacing;
+  o.featureSpacing = 4.0 * s.spacing;
   o.shape.light = cv::Vec3d(c.lightX, c.lightY, c.lightZ);
   o.shape.maxSlantDeg = c.maxSlant;
   return o;
@@ -159,10 +157,11 @@ cv::Size coverSize(const UvMap& map, bool repeat, int cap) {
 
 EngineImpl::EngineImpl(const EngineConfig& config)
     : config_(config),
-      tracker_(trackerOptions(config)),
+      scale_{1.0, 0, config.meshSpacing},
+      tracker_(trackerOptions(config, scale_)),
       stabilizer_(detectorOptions(config)),
-      anchor_(anchorOptions(config)),
-      visibility_(visibilityOptions(config)) {
+      anchor_(anchorOptions(config, scale_)),
+      visibility_(visibilityOptions(config, scale_)) {
   error_ = config_.check();
   if (error_.ok()) error_ = loadInputs(config_, true, true);
 }
@@ -198,6 +197,14 @@ Status EngineImpl::loadInputs(const EngineConfig& config, bool texture, bool mas
   return Status::success();
 }
 
+void EngineImpl::setScale(const ProcessingScale& scale) {
+  const bool levelChanged = scale.level != scale_.level;
+  scale_ = scale;
+  if (levelChanged) tracker_ = NodeTracker(trackerOptions(config_, scale_));
+  anchor_.setOptions(anchorOptions(config_, scale_));  // for the setKey to come
+  visibility_.setOptions(visibilityOptions(config_, scale_));
+}
+
 Status EngineImpl::update(const EngineConfig& config) {
   Status st = config.check();
   if (!st) return st;
@@ -224,7 +231,7 @@ Status EngineImpl::update(const EngineConfig& config) {
   // A new pyramid shape needs a new key frame (structural); the threshold keeps the pyramids.
   if (config.lkWindow != config_.lkWindow || config.lkLevels != config_.lkLevels ||
       config.trackHighPass != config_.trackHighPass)
-    tracker_ = NodeTracker(trackerOptions(config));
+    tracker_ = NodeTracker(trackerOptions(config, scale_));
   else
     tracker_.setFbThreshold(config.fbThreshold);
   stabilizer_.setOptions(detectorOptions(config));
@@ -232,11 +239,11 @@ Status EngineImpl::update(const EngineConfig& config) {
   const bool reanchor = config.anchorLevel != config_.anchorLevel;
   // Turning visibility on needs the key frame's colour models and its wider UV map.
   const bool relearn = config.visibility && !config_.visibility;
-  visibility_.setOptions(visibilityOptions(config));
+  visibility_.setOptions(visibilityOptions(config, scale_));
   config_ = config;
   error_ = Status::success();
   if (reanchor) {
-    anchor_.setOptions(anchorOptions(config));
+    anchor_.setOptions(anchorOptions(config, scale_));
     if (state_ == EngineState::Tracking) needInit_ = true;
   }
   if ((reinitNeeded || relearn) && state_ != EngineState::WaitingForKeyFrame) needInit_ = true;
@@ -356,10 +363,11 @@ void EngineImpl::initialise(FrameView& frame, FrameStats& stats, const cv::Mat1b
     }
   }
   const cv::Mat1b luma = FrameLuma::luma(frame, lumaScratch_);
+  setScale(ProcessingScale::of(region, config_));
 
   Mesh mesh;
-  Status st = MeshBuilder({config_.meshSpacing, config_.cannyLow, config_.cannyHigh})
-                  .build(luma, region, mesh);
+  Status st =
+      MeshBuilder({scale_.spacing, config_.cannyLow, config_.cannyHigh}).build(luma, region, mesh);
   UvMap map;
   if (st) {
     PoissonOptions po;
@@ -375,7 +383,7 @@ void EngineImpl::initialise(FrameView& frame, FrameStats& stats, const cv::Mat1b
     po.texelScale = texelScale();
     // With visibility, nodes appended later take key positions extrapolated beyond the region:
     // the key map reaches that far, continuing the coordinates smoothly.
-    const int margin = config_.visibility ? 4 * config_.meshSpacing : 4;
+    const int margin = config_.visibility ? 4 * scale_.spacing : 4;
     const Clock::time_point mapStart = Clock::now();
     if (config_.mapping == MappingKind::Spring) {
       spring_ = std::make_unique<SpringMapper>(springOptions(config_), po);
@@ -415,7 +423,7 @@ void EngineImpl::initialise(FrameView& frame, FrameStats& stats, const cv::Mat1b
   frameSpring_ = SpringFrameSolver();
   if (spring_ && config_.springPerFrame) {
     const Status fs = frameSpring_.setKey(spring_->lattice(), spring_->normals().light(), luma,
-                                          region, mesh_, frameSpringOptions(config_));
+                                          region, mesh_, frameSpringOptions(config_, scale_));
     if (!fs)
       stats.warning += (stats.warning.empty() ? "" : "; ") +
                        std::string("spring per frame off for this key frame: ") + fs.message();
@@ -598,9 +606,7 @@ bool EngineImpl::registerDense(const cv::Mat1b& luma, std::vector<cv::Point2f>& 
 void EngineImpl::setDenseKey(const cv::Mat1b& luma, const cv::Mat1b& region) {
   RegistrationOptions o;
   o.highPassSigma = config_.trackHighPass;
-  const cv::Rect box = cv::boundingRect(region);
-  while (std::max(box.width, box.height) > (kProcessingSize << o.finestLevel) && o.finestLevel < 2)
-    ++o.finestLevel;
+  o.finestLevel = std::min(scale_.level, o.levels - 1);
   registrar_.setOptions(o);
   registrar_.setKey(luma, region, mesh_.positions, mesh_.triangles);
   keyMatcher_.setKey(luma, region);
@@ -901,7 +907,7 @@ void EngineImpl::renderAt(FrameView& frame, FrameStats& stats, const UvMap& map,
   if (config_.debugOverlay) {
     if (spring_ && drawNormals_) {
       const NormalField& n = spring_->normals();
-      DebugOverlay::drawNormals(frame, n.normals(), n.box(), std::max(8, config_.meshSpacing / 2));
+      DebugOverlay::drawNormals(frame, n.normals(), n.box(), std::max(8, scale_.spacing / 2));
     }
     if (positions.size() == stable_.size())
       DebugOverlay::draw(frame, positions, triangles, stable_, mesh_.onBoundary);

@@ -8,6 +8,7 @@
 
 #include "engine/frame_hold.hpp"
 #include "engine/mesh_frame.hpp"
+#include "engine/processing_scale.hpp"
 #include "mapping/spring_frame_solver.hpp"
 #include "mapping/spring_mapper.hpp"
 #include "mapping/uv_map.hpp"
@@ -76,6 +77,8 @@ class EngineImpl {
  private:
   Status loadInputs(const EngineConfig& config, bool texture, bool mask);
   void runFrame(FrameView& frame, FrameStats& stats);
+  // The key frame's processing resolution, into the stages that follow it.
+  void setScale(const ProcessingScale& scale);
   // Key frame: region -> mesh -> Poisson -> composite. `region` overrides the config's source.
   void initialise(FrameView& frame, FrameStats& stats, const cv::Mat1b* region = nullptr);
   void track(FrameView& frame, FrameStats& stats);
@@ -153,6 +156,7 @@ class EngineImpl {
   PixelFormat format_ = PixelFormat::BGR;
   cv::Size size_;
 
+  ProcessingScale scale_;  // the key frame's; declared before the stages it configures
   NodeTracker tracker_;
   Mesh mesh_;                           // key-frame mesh: positions are key positions
   std::vector<cv::Point2f> positions_;  // current node positions

@@ -91,6 +91,10 @@ std::vector<EngineOption> meshAndMappingRows() {
   return {
       field("mesh-spacing", "Mesh spacing", "Pixels between mesh nodes on the boundary and inside",
             G::Mesh, &C::meshSpacing, 4, 128),
+      field("processing-size", "Processing size",
+            "Region size (square root of its area, px) above which mesh spacing and the trackers' "
+            "pyramid grow with the region, so that cost stays flat from 480p to 1080p; 0 = off",
+            G::Mesh, &C::processingSize, 0, 8192),
       field("canny-low", "Canny low", "Lower Canny threshold of the edges that become mesh nodes",
             G::Mesh, &C::cannyLow, 0.0, 1000.0),
       field("canny-high", "Canny high",

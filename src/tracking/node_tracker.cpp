@@ -44,7 +44,26 @@ void NodeTracker::bandPass(int level, bool below, const cv::Rect& box, cv::Mat1b
   subtractLowPass(image(box), low_, out);
 }
 
-void NodeTracker::pushFrame(const cv::Mat1b& luma) {
+const cv::Mat1b& NodeTracker::baseOf(const cv::Mat1b& luma) {
+  if (options_.baseLevel <= 0) return luma;
+  base_.resize(options_.baseLevel);
+  const cv::Mat1b* from = &luma;
+  for (cv::Mat1b& level : base_) {
+    cv::pyrDown(*from, level);
+    from = &level;
+  }
+  return base_.back();
+}
+
+void NodeTracker::toBase(const std::vector<cv::Point2f>& in, std::vector<cv::Point2f>& out) const {
+  const float s = baseScale();
+  out.resize(in.size());
+  // pyrDown's pixel i covers full-resolution pixels 2i - 1 .. 2i + 1: centres map by s exactly.
+  for (size_t i = 0; i < in.size(); ++i) out[i] = in[i] * s;
+}
+
+void NodeTracker::pushFrame(const cv::Mat1b& frameLuma) {
+  const cv::Mat1b& luma = baseOf(frameLuma);
   std::swap(previous_, current_);
   unrestricted_.clear();
   const cv::Size window(options_.window, options_.window);
@@ -82,6 +101,13 @@ void NodeTracker::pushFrame(const cv::Mat1b& luma) {
 
 void NodeTracker::restrictTo(const std::vector<cv::Point2f>& positions,
                              const std::vector<cv::Vec3i>& triangles) {
+  if (options_.baseLevel <= 0) return restrictBase(positions, triangles);
+  toBase(positions, scaled_);
+  restrictBase(scaled_, triangles);
+}
+
+void NodeTracker::restrictBase(const std::vector<cv::Point2f>& positions,
+                               const std::vector<cv::Vec3i>& triangles) {
   if (current_.empty() || positions.empty()) return;
   // The engine restricts again at the end of a frame whose mesh an edit already restricted to.
   if (!unrestricted_.empty() && positions == restrictedPositions_ &&
@@ -142,10 +168,11 @@ void NodeTracker::reset() {
 std::vector<uint8_t> NodeTracker::trackable(const std::vector<cv::Point2f>& points) {
   std::vector<uint8_t> status(points.size(), 0);
   if (current_.empty() || points.empty()) return status;
-  std::vector<cv::Point2f> found = points;
+  toBase(points, scaled_);
+  found_ = scaled_;
   const cv::Size window(options_.window, options_.window);
   cv::calcOpticalFlowPyrLK(
-      current_, current_, points, found, status, errors_, window, options_.levels,
+      current_, current_, scaled_, found_, status, errors_, window, options_.levels,
       cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 5, 0.1),
       cv::OPTFLOW_USE_INITIAL_FLOW);
   return status;
@@ -160,31 +187,36 @@ void NodeTracker::track(const std::vector<cv::Point2f>& previous, TrackResult& r
   result.goodCount = 0;
   if (!canTrack() || n == 0) return;
 
+  toBase(previous, scaled_);
+  found_ = scaled_;
   const cv::Size window(options_.window, options_.window);
   const cv::TermCriteria criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 20, 0.03);
-  cv::calcOpticalFlowPyrLK(previous_, current_, previous, result.positions, statusForward_, errors_,
-                           window, options_.levels, criteria, cv::OPTFLOW_USE_INITIAL_FLOW);
+  cv::calcOpticalFlowPyrLK(previous_, current_, scaled_, found_, statusForward_, errors_, window,
+                           options_.levels, criteria, cv::OPTFLOW_USE_INITIAL_FLOW);
   if (triangles) {
     // Points LK lost keep their old place, so that their triangles stay where the mesh was.
-    masked_ = result.positions;
+    masked_ = found_;
     for (size_t i = 0; i < n; ++i)
-      if (!statusForward_[i]) masked_[i] = previous[i];
-    restrictTo(masked_, *triangles);
+      if (!statusForward_[i]) masked_[i] = scaled_[i];
+    restrictBase(masked_, *triangles);
   }
-  back_ = previous;
-  cv::calcOpticalFlowPyrLK(current_, previous_, result.positions, back_, statusBackward_, errors_,
-                           window, options_.levels, criteria, cv::OPTFLOW_USE_INITIAL_FLOW);
+  back_ = scaled_;
+  cv::calcOpticalFlowPyrLK(current_, previous_, found_, back_, statusBackward_, errors_, window,
+                           options_.levels, criteria, cv::OPTFLOW_USE_INITIAL_FLOW);
   // Next frame's band-pass box: where these nodes are, plus what LK may travel and its window.
   const int margin = options_.window + 32;
-  roi_ = cv::boundingRect(result.positions);
+  roi_ = cv::boundingRect(found_);
   roi_ =
       cv::Rect(roi_.x - margin, roi_.y - margin, roi_.width + 2 * margin, roi_.height + 2 * margin);
   const float limit = static_cast<float>(options_.fbThreshold);
+  const float f = static_cast<float>(1 << std::max(0, options_.baseLevel));
   for (size_t i = 0; i < n; ++i) {
+    result.positions[i] = found_[i] * f;
     if (!statusForward_[i] || !statusBackward_[i]) continue;
-    const cv::Point2f d = back_[i] - previous[i];
-    result.fbError[i] = std::sqrt(d.dot(d));
-    if (result.fbError[i] <= limit) {
+    const cv::Point2f d = back_[i] - scaled_[i];
+    const float error = std::sqrt(d.dot(d));
+    result.fbError[i] = error * f;
+    if (error <= limit) {
       result.good[i] = 1;
       ++result.goodCount;
     }

@@ -12,6 +12,10 @@ struct TrackerOptions {
   int levels = 3;
   double fbThreshold = 1.0;    // px
   double highPassSigma = 0.0;  // > 0: track on each level minus its Gaussian blur (sigma, level px)
+  // Pyramid level LK starts at: a large region is tracked as if its video were 2^baseLevel times
+  // smaller, so that the cost follows the node count, not the pixels. Points and results stay in
+  // full-resolution px; fbThreshold is in px of that level, as for the smaller video.
+  int baseLevel = 0;
 };
 
 struct TrackResult {
@@ -57,9 +61,19 @@ class NodeTracker {
   // Level `level` of raw_ minus its low-pass, inside box (level px); 128 elsewhere. below: blur
   // one level down and pyrUp the result.
   void bandPass(int level, bool below, const cv::Rect& box, cv::Mat1b& band);
+  // restrictTo with positions in base-level px.
+  void restrictBase(const std::vector<cv::Point2f>& positions,
+                    const std::vector<cv::Vec3i>& triangles);
+
+  // The frame at baseLevel (luma itself at 0); points into its px.
+  const cv::Mat1b& baseOf(const cv::Mat1b& luma);
+  float baseScale() const { return 1.0f / static_cast<float>(1 << options_.baseLevel); }
+  void toBase(const std::vector<cv::Point2f>& in, std::vector<cv::Point2f>& out) const;
 
   TrackerOptions options_;
-  std::vector<cv::Mat> raw_, one_;  // the plain pyramid; one level of LK's pyramid
+  std::vector<cv::Mat1b> base_;              // pyrDown steps from the frame to baseLevel
+  std::vector<cv::Point2f> scaled_, found_;  // base-level px
+  std::vector<cv::Mat> raw_, one_;           // the plain pyramid; one level of LK's pyramid
   cv::Mat1b low_, lowBelow_, band_, region_, regionLevel_, outside_;
   cv::Rect roi_;  // where the last tracked nodes are, with a margin; empty = whole frame
   std::vector<cv::Mat> previous_, current_;

@@ -55,6 +55,31 @@ TEST(NodeTracker, RecoversSubpixelTranslation) {
   }
 }
 
+// A tracker that starts one level down (processing resolution) reports full-resolution px: the
+// same translation at twice the size, within twice the full-resolution tolerance.
+TEST(NodeTracker, BaseLevelTracksInFullResolutionPixels) {
+  cv::Mat1b a = texturedImage({640, 480}, 3);
+  cv::GaussianBlur(a, a, cv::Size(0, 0), 2.0);  // detail that survives one pyrDown
+  const cv::Point2f d(6.8f, -4.6f);
+  for (const double highPass : {0.0, 4.0}) {
+    TrackerOptions options{21, 3, 1.0, highPass, 1};
+    NodeTracker tracker(options);
+    tracker.pushFrame(a);
+    tracker.pushFrame(shifted(a, d));
+    std::vector<cv::Point2f> pts;
+    for (int y = 120; y <= 360; y += 60)
+      for (int x = 120; x <= 520; x += 80) pts.emplace_back(x + 0.5f, y + 0.25f);
+    TrackResult r;
+    tracker.track(pts, r);
+    EXPECT_EQ(r.goodCount, static_cast<int>(pts.size())) << "high pass " << highPass;
+    for (size_t i = 0; i < pts.size(); ++i) {
+      EXPECT_NEAR(r.positions[i].x, pts[i].x + d.x, 0.1) << "high pass " << highPass;
+      EXPECT_NEAR(r.positions[i].y, pts[i].y + d.y, 0.1) << "high pass " << highPass;
+    }
+    EXPECT_EQ(tracker.currentPyramid()[0].cols, 320) << "LK's first level is half size";
+  }
+}
+
 TEST(NodeTracker, FlagsPointsWhoseContentVanished) {
   cv::Mat1b a = texturedImage({320, 240}, 2);
   cv::Mat1b b = shifted(a, {2.f, 1.f});
