@@ -5,13 +5,17 @@ add_library(retexture_bench_support STATIC engine_method.cpp flow_method.cpp loo
                                            result_table.cpp drift_plot.cpp
                                            contact_sheet.cpp real_clip_list.cpp mask_score.cpp
                                            engine_options.cpp stage_timing.cpp real_result.cpp
-                                           real_table.cpp real_bench.cpp
+                                           real_table.cpp real_bench.cpp speed_table.cpp
                                            look_meter.cpp shape_bench.cpp clip_scene_run.cpp)
 target_include_directories(retexture_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(retexture_bench_support PUBLIC retexture_metrics retexture ${OpenCV_LIBS})
 
-add_executable(retexture-bench bench_main.cpp)
-target_link_libraries(retexture-bench PRIVATE retexture_bench_support)
+# The allocation counter is a malloc hook: only the binaries that link this object carry it.
+add_library(retexture_alloc_counter OBJECT alloc_counter.cpp)
+target_include_directories(retexture_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
+add_executable(retexture-bench bench_main.cpp speed_bench.cpp speed_pass.cpp)
+target_link_libraries(retexture-bench PRIVATE retexture_bench_support retexture_alloc_counter)
 
 add_executable(test_quality_gate test_quality_gate.cpp)
 target_link_libraries(test_quality_gate PRIVATE retexture_bench_support GTest::gtest_main)
@@ -20,6 +24,11 @@ gtest_discover_tests(test_quality_gate DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ga
 add_executable(test_bench_tools test_bench_tools.cpp)
 target_link_libraries(test_bench_tools PRIVATE retexture_bench_support GTest::gtest_main)
 gtest_discover_tests(test_bench_tools DISCOVERY_TIMEOUT 60 PROPERTIES LABELS bench)
+
+add_executable(test_alloc_counter test_alloc_counter.cpp)
+target_link_libraries(test_alloc_counter PRIVATE retexture_alloc_counter ${OpenCV_LIBS}
+  GTest::gtest_main)
+gtest_discover_tests(test_alloc_counter DISCOVERY_TIMEOUT 60 PROPERTIES LABELS bench)
 
 # Still-image timings (foundation issue): built, not a test. Run build/tests/bench/retexture-image-bench.
 add_executable(retexture-image-bench image_bench.cpp)

@@ -27,6 +27,7 @@
 #include "real_bench.hpp"
 #include "result_table.hpp"
 #include "shape_bench.hpp"
+#include "speed_bench.hpp"
 
 using namespace retexture;
 using namespace retexture::bench;
@@ -52,6 +53,8 @@ struct Options {
   std::vector<synth::SceneKind> scenes = synth::allScenes();
   std::string palindrome, mask, texture;  // one real clip's loop closure
   bool real = false;                      // --real: the clips of tests/real/clips.txt
+  bool speedBench = false;                // --speed: the real-time table (issue 16)
+  bool scenesGiven = false;
   bool outGiven = false, framesGiven = false;
   RealBench::Options realOptions;
 };
@@ -84,6 +87,13 @@ void usage() {
       "--real: loop closure, events, IoU against the committed reference masks and 720p stage\n"
       "  timings per clip (frames from tests/real/extract_clip.sh); writes real.csv,\n"
       "  real_frames.csv and sheet_<clip>.png into --out (default bench-out/real).\n"
+      "       retexture-bench --speed [--real tests/real/clips.txt --cache DIR] [--clips a,b]\n"
+      "                       [--scenes a,b|none] [--frames N] [--out DIR] [--engine-opt k=v]\n"
+      "--speed: per stage mean / p99 / max ms, the key frame, the compositing floor (warp +\n"
+      "  composite of the key frame's mesh) and DIS-fast on the same frames, at 1280x720 and\n"
+      "  1920x1080 (a real clip keeps its aspect), 1 and 2 threads, and heap allocations per\n"
+      "  frame after the key frame; writes speed.csv and speed.md (default bench-out/speed).\n"
+      "  Frames: every extracted one of a real clip, 30 per rendered scene (--frames caps both).\n"
       "--engine-opt keys: %s\n",
       EngineOptions::keys().c_str());
 }
@@ -121,6 +131,8 @@ bool parse(int argc, char** argv, Options& o) {
     bool ok = true;
     if (parseReal(a, i, argc, argv, o, ok)) {
       if (!ok) return false;
+    } else if (a == "--speed") {
+      o.speedBench = true;
     } else if (a == "--quick") {
       o.quick = true;
     } else if (a == "--no-speed") {
@@ -160,9 +172,11 @@ bool parse(int argc, char** argv, Options& o) {
       o.texture = argv[++i];
     } else if (a == "--scenes" && more) {
       o.scenes.clear();
+      o.scenesGiven = true;
       std::stringstream list(argv[++i]);
       std::string name;
       while (std::getline(list, name, ',')) {
+        if (name == "none") continue;
         if (name == "default" || name == "hard") {
           const auto more = name == "hard" ? synth::hardScenes() : synth::allScenes();
           o.scenes.insert(o.scenes.end(), more.begin(), more.end());
@@ -330,6 +344,19 @@ int runPalindrome(const Options& o) {
   return 0;
 }
 
+int runSpeed(const Options& o) {
+  SpeedBench::Options s;
+  if (o.real) s.list = o.realOptions.list;
+  s.cache = o.realOptions.cache;
+  s.clips = o.realOptions.clips;
+  s.engine = o.realOptions.engine;
+  if (o.scenesGiven) s.scenes = o.scenes;
+  s.frames = o.frames;
+  s.seed = o.seed;
+  if (o.outGiven) s.out = o.out;
+  return SpeedBench::run(s);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -347,6 +374,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (!o.palindrome.empty()) return runPalindrome(o);
+  if (o.speedBench) return runSpeed(o);
   if (o.real) {
     if (o.outGiven) o.realOptions.out = o.out;
     o.realOptions.frames = o.framesGiven ? o.frames : 0;

@@ -144,9 +144,7 @@ void RealBench::score(const RealClip& clip, const std::vector<cv::Mat3b>& frames
 
 void RealBench::time(const std::vector<cv::Mat3b>& frames, const cv::Mat1b& key, const Options& o,
                      const std::string& texture, RealResult& r) {
-  // The pixel count of 1280x720 at the clip's own aspect (a portrait clip becomes 720x1280).
-  const double s = std::sqrt(1280.0 * 720.0 / (r.width * r.height));
-  const cv::Size size(2 * int(r.width * s / 2 + 0.5), 2 * int(r.height * s / 2 + 0.5));
+  const cv::Size size = scaledSize({r.width, r.height}, {1280, 720});
   cv::Mat1b scaledKey;
   cv::resize(key, scaledKey, size, 0, 0, cv::INTER_NEAREST);
   const std::string keyPath = o.out + "/key_720p_" + r.clip + ".png";
@@ -172,6 +170,11 @@ void RealBench::time(const std::vector<cv::Mat3b>& frames, const cv::Mat1b& key,
     FrameView v = EngineMethod::viewOf(big);
     r.timing.add(engine.process(v));
   }
+}
+
+cv::Size RealBench::scaledSize(cv::Size clip, cv::Size target) {
+  const double s = std::sqrt(double(target.area()) / clip.area());
+  return {2 * int(clip.width * s / 2 + 0.5), 2 * int(clip.height * s / 2 + 0.5)};
 }
 
 cv::Mat1b RealBench::textured(const std::vector<cv::Mat3b>& outs) {

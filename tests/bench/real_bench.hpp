@@ -27,6 +27,9 @@ class RealBench {
   };
   // Prints the markdown table, writes CSV and contact sheets into out; 0 when every clip ran.
   static int run(const Options& o);
+  // `target`'s pixel count at the clip's aspect, even sides (a portrait clip at 1280x720 becomes
+  // 720x1280).
+  static cv::Size scaledSize(cv::Size clip, cv::Size target);
   // The engine's own coverage from its coarse- and fine-code outputs (alpha >= 0.5).
   static cv::Mat1b textured(const std::vector<cv::Mat3b>& outputs);
 

@@ -5,22 +5,9 @@
 #include <cstdio>
 #include <fstream>
 
+#include "table_number.hpp"
+
 namespace retexture::bench {
-
-namespace {
-std::string num(double v, const char* fmt = "%.2f") {
-  if (v < 0) return "-";
-  char b[32];
-  std::snprintf(b, sizeof b, fmt, v);
-  return b;
-}
-
-std::string ms(const StageTiming& t, const std::string& stage) {
-  if (!t.frames()) return "-";
-  const StageTiming::Summary s = t.summary(stage);
-  return num(s.mean) + " / " + num(s.p99) + " / " + num(s.max, "%.1f");
-}
-}  // namespace
 
 void RealTable::printMarkdown(const std::vector<RealResult>& rows, std::ostream& out) {
   out << "| clip | config | size, frames | loop median / p90 px (decoded) | lost / reacq / re-key"
@@ -35,13 +22,14 @@ void RealTable::printMarkdown(const std::vector<RealResult>& rows, std::ostream&
     }
     const double occ = r.occluderMax();
     out << "| " << r.clip << " | " << r.config << " | " << r.width << "x" << r.height << ", "
-        << r.frames << " | " << num(r.loopMedian) << " / " << num(r.loopP90) << " ("
-        << num(100 * r.loopMeasured, "%.0f") << "%) | " << r.lost << " / " << r.reacquired << " / "
-        << r.rekeys << " | " << r.lostFrames << " | " << num(r.iouMin()) << " / "
-        << num(r.iouMean()) << " / " << num(r.iouAt(r.frames - 1)) << " | " << num(r.coverageMax())
-        << " | " << (occ < 0 ? "-" : num(100 * occ, "%.1f%%")) << " | "
-        << num(r.nativeTotalMs, "%.1f") << " | " << ms(r.timing, "tracking") << " | "
-        << ms(r.timing, "visibility") << " | " << ms(r.timing, "total") << " |\n";
+        << r.frames << " | " << tableNumber(r.loopMedian) << " / " << tableNumber(r.loopP90) << " ("
+        << tableNumber(100 * r.loopMeasured, "%.0f") << "%) | " << r.lost << " / " << r.reacquired
+        << " / " << r.rekeys << " | " << r.lostFrames << " | " << tableNumber(r.iouMin()) << " / "
+        << tableNumber(r.iouMean()) << " / " << tableNumber(r.iouAt(r.frames - 1)) << " | "
+        << tableNumber(r.coverageMax()) << " | "
+        << (occ < 0 ? "-" : tableNumber(100 * occ, "%.1f%%")) << " | "
+        << tableNumber(r.nativeTotalMs, "%.1f") << " | " << r.timing.cell("tracking") << " | "
+        << r.timing.cell("visibility") << " | " << r.timing.cell("total") << " |\n";
   }
 }
 

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <numeric>
 
+#include "table_number.hpp"
+
 namespace retexture::bench {
 
 const std::vector<std::string>& StageTiming::stages() {
@@ -35,6 +37,12 @@ StageTiming::Summary StageTiming::summary(const std::string& stage) const {
   r.p99 = v[static_cast<size_t>(0.99 * (v.size() - 1) + 0.5)];
   r.max = v.back();
   return r;
+}
+
+std::string StageTiming::cell(const std::string& stage) const {
+  if (!frames()) return "-";
+  const Summary s = summary(stage);
+  return tableNumber(s.mean) + " / " + tableNumber(s.p99) + " / " + tableNumber(s.max, "%.1f");
 }
 
 }  // namespace retexture::bench

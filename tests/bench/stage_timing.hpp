@@ -18,6 +18,8 @@ class StageTiming {
   static const std::vector<std::string>& stages();
   void add(const FrameStats& stats);  // frames that were not tracked (key, lost) are skipped
   Summary summary(const std::string& stage) const;
+  // "mean / p99 / max" in ms for a table, "-" without tracked frames.
+  std::string cell(const std::string& stage) const;
   size_t frames() const { return samples_.empty() ? 0 : samples_[0].size(); }
 
  private:

@@ -15,6 +15,7 @@
 #include "metrics/clip_runner.hpp"
 #include "metrics/static_paste.hpp"
 #include "result_table.hpp"
+#include "speed_table.hpp"
 
 using namespace retexture;
 using namespace retexture::bench;
@@ -34,6 +35,18 @@ BenchRow row(const std::string& method, double drift, bool measured) {
     f.index = i;
     f.driftMedian = drift * i;
     r.result.metrics.frames.push_back(f);
+  }
+  return r;
+}
+SpeedRow speedRow(int threads, double totalMs) {
+  SpeedRow r;
+  r.source = "vest", r.real = true, r.width = 1280, r.height = 720, r.threads = threads;
+  r.frames = 3, r.floorMs = 2, r.disMs = 8;
+  for (int i = 0; i < 2; ++i) {
+    FrameStats s;
+    s.state = EngineState::Tracking;
+    s.us.total = static_cast<int64_t>(totalMs * 1000);
+    r.timing.add(s);
   }
   return r;
 }
@@ -104,4 +117,28 @@ TEST(DriftPlot, DrawsOneLinePerMeasuredMethod) {
   EXPECT_GT(blue, 50);
   EXPECT_GT(red, 50);
   EXPECT_EQ(DriftPlot::tile({img, img, img}).size(), cv::Size(2 * img.cols, 2 * img.rows));
+}
+
+TEST(SpeedTable, ReadsTheRatiosAndTheSpeedupOffOneRow) {
+  const std::vector<SpeedRow> rows = {speedRow(1, 12), speedRow(2, 6)};
+  EXPECT_LT(SpeedTable::speedup(rows, rows[0]), 0);  // the one-thread row has none
+  EXPECT_DOUBLE_EQ(SpeedTable::speedup(rows, rows[1]), 2.0);
+  std::ostringstream md;
+  SpeedTable::printMarkdown(rows, md);
+  // total / floor 3.0, total / DIS 0.75, speedup 2.00 on the two-thread row.
+  EXPECT_NE(md.str().find("| 1280x720 | 2 | 3 (2) | 6.00 / 6.00 / 6.0 | - | - | 2.00 | 8.00 | 3.0 "
+                          "| 0.75 | 2.00 |"),
+            std::string::npos)
+      << md.str();
+  const std::string path = ::testing::TempDir() + "retexture_speed_rows.csv";
+  ASSERT_TRUE(SpeedTable::writeCsv(rows, path));
+  std::ifstream in(path);
+  std::string header, first;
+  std::getline(in, header);
+  std::getline(in, first);
+  EXPECT_EQ(header.rfind("clip,real,width,height,threads,frames,tracked,untracked,pyramid_mean", 0),
+            0u);
+  EXPECT_EQ(first.rfind("vest,1,1280,720,1,3,2,0,", 0), 0u);
+  in.close();
+  std::remove(path.c_str());
 }
