@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <memory>
 #include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
@@ -12,34 +11,16 @@
 #include "render/frame_buffer.hpp"
 #include "render/frame_luma.hpp"
 #include "render/mip_sampler.hpp"
+#include "render/parallel_rows.hpp"
 
 namespace retexture {
 
 namespace {
 
-constexpr int kStripRows = 8;           // rows folded and sampled at a time (stays in cache)
-constexpr int kParallelPixels = 32768;  // below this, threads cost more than they save
+constexpr int kStripRows = 8;  // rows folded and sampled at a time (stays in cache)
 
 inline uint8_t clampByte(int v) {
   return static_cast<uint8_t>(std::min(std::max(v, 0), 255));
-}
-
-// Runs f(r0, r1) over strips of `stripRows` rows, on several threads when the area pays.
-template <typename F>
-void forStrips(int rows, int stripRows, long pixels, F&& f) {
-  const int strips = (rows + stripRows - 1) / stripRows;
-  auto body = [&](const cv::Range& range) {
-    try {
-      for (int s = range.start; s < range.end; ++s)
-        f(s * stripRows, std::min(rows, (s + 1) * stripRows));
-    } catch (const cv::Exception&) {
-      // Leaves this strip as it was: the frame path must not throw.
-    }
-  };
-  if (pixels < kParallelPixels)
-    body(cv::Range(0, strips));
-  else
-    cv::parallel_for_(cv::Range(0, strips), body);
 }
 
 // One chroma row: mean uv of each block's pixels inside the box, and mean coverage over the
@@ -505,7 +486,7 @@ void lumaStrip(const Pass& p, const cv::Mat& sampled, int r0, int r1) {
 
 // Chroma rows [c0, c1) at their own resolution: mean uv and mean coverage of each block.
 void chromaStrip(const Pass& p, cv::Mat2f& chromaUv, cv::Mat1b& chromaCoverage,
-                 cv::Mat3b& chromaSampled, int c0, int c1) {
+                 cv::Mat3b& chromaSampled, int c0, int c1, MipSampler::Scratch& scratch) {
   const FrameView& f = *p.frame;
   const ChromaLayout& cl = p.cl;
   const int bx0 = p.cx0 * cl.sx - p.roi.x;
@@ -518,7 +499,7 @@ void chromaStrip(const Pass& p, cv::Mat2f& chromaUv, cv::Mat1b& chromaCoverage,
   }
   cv::Mat sampled = chromaSampled;
   MipSampler::sampleRows(*p.levels, chromaUv, chromaCoverage, c0, c1, p.options.wrap,
-                         p.options.filter == TextureFilter::Trilinear, sampled);
+                         p.options.filter == TextureFilter::Trilinear, sampled, &scratch);
   for (int c = c0; c < c1; ++c) {
     uint8_t* cb = cl.cb + static_cast<size_t>(p.cy0 + c) * cl.stride + p.cx0 * cl.step;
     uint8_t* cr = cl.cr + static_cast<size_t>(p.cy0 + c) * p.crStride + p.cx0 * cl.step;
@@ -566,13 +547,14 @@ void Compositor::composite(const UvMap& map, Texture& texture, const CompositeOp
     const cv::Mat& tex = p.levels->front();
     p.lumaChannel = p.yuv ? 0 : 3, p.texChannels = tex.channels();
     // Ratio shading reads the frame's luma over the box before anything is written.
-    std::unique_ptr<RatioShade> ratio;
+    RatioShade ratio{shade_, p.m, 0.f};
     if (options.shading == ShadingModel::Ratio && p.m < 1.f) {
       const int black = p.yuv && frame.limitedRange ? 16 : 0;
       shade_.estimate(roiLuma(frame, roi, lumaScratch_), p.coverage, black);
-      if (shade_.valid()) ratio.reset(new RatioShade{shade_, p.m, static_cast<float>(black)});
+      ratio.black = static_cast<float>(black);
+      if (shade_.valid()) p.ratio = &ratio;
     }
-    p.ratio = ratio.get(), p.gain = &shade_.gain();
+    p.gain = &shade_.gain();
 
     // Work goes in strips of whole chroma rows, so that each strip's uv rows are read from
     // memory once and are still in cache for the chroma block means.
@@ -593,13 +575,22 @@ void Compositor::composite(const UvMap& map, Texture& texture, const CompositeOp
       FrameBuffer::reuseAs(chromaSampled_, {p.cw, ch}, chromaSize, CV_8UC3);
     }
     const bool trilinear = options.filter == TextureFilter::Trilinear;
-    forStrips(ch, kStripRows / p.cl.sy, roi.area(), [&](int c0, int c1) {
+    const int stripRows = kStripRows / p.cl.sy, strips = (ch + stripRows - 1) / stripRows;
+    const int chunks = ParallelRows::chunks(strips, roi.area());
+    if (scratch_.size() < static_cast<size_t>(chunks)) scratch_.resize(chunks);
+    ParallelRows::forEach(strips, chunks, [&](int strip, int chunk) {
+      const int c0 = strip * stripRows, c1 = std::min(ch, c0 + stripRows);
       const int r0 = std::max((p.cy0 + c0) * p.cl.sy - roi.y, 0);
       const int r1 = std::min((p.cy0 + c1) * p.cl.sy - roi.y, roi.height);
-      MipSampler::sampleRows(*p.levels, p.uv, p.coverage, r0, r1, options.wrap, trilinear,
-                             sampled_);
-      lumaStrip(p, sampled_, r0, r1);
-      if (p.yuv) chromaStrip(p, chromaUv_, chromaCoverage_, chromaSampled_, c0, c1);
+      try {
+        MipSampler::sampleRows(*p.levels, p.uv, p.coverage, r0, r1, options.wrap, trilinear,
+                               sampled_, &scratch_[chunk]);
+        lumaStrip(p, sampled_, r0, r1);
+        if (p.yuv)
+          chromaStrip(p, chromaUv_, chromaCoverage_, chromaSampled_, c0, c1, scratch_[chunk]);
+      } catch (const cv::Exception&) {
+        // Leaves this strip as it was: the frame path must not throw.
+      }
     });
   } catch (const cv::Exception&) {
     // The frame path must not throw; a failed composite leaves the frame (partly) unchanged.

@@ -3,8 +3,10 @@
 #pragma once
 
 #include <opencv2/core.hpp>
+#include <vector>
 
 #include "mapping/uv_map.hpp"
+#include "render/mip_sampler.hpp"
 #include "render/shade_field.hpp"
 #include "render/texture.hpp"
 #include "retexture/engine_config.hpp"
@@ -49,6 +51,7 @@ class Compositor {
   cv::Mat3b chromaSampled_;
   cv::Mat1b lumaScratch_;
   ShadeField shade_;
+  std::vector<MipSampler::Scratch> scratch_;  // one per chunk of strips (ParallelRows)
 };
 
 }  // namespace retexture

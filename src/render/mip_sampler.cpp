@@ -9,11 +9,14 @@
 #include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "render/frame_buffer.hpp"
+
 namespace retexture {
 
 namespace {
 
 constexpr float kLevelZeroMost = 1.41421356f;  // squared footprint: 2^(1/4) texels per pixel
+const cv::Size kNoCap(1 << 20, 1 << 20);       // scratch grows with the strips, 25 % slack
 
 inline float noNan(float x) {
   return x == x ? x : 0.f;
@@ -121,7 +124,7 @@ inline cv::v_float32x4 footprint4(const cv::Vec2f* a, const cv::Vec2f* b, const 
 // column / row of the range). Returns the largest, and in `least` the smallest over drawn pixels.
 float footprints(const cv::Mat2f& uv, const cv::Mat1b& coverage, int r0, int r1, cv::Mat1f& rho2,
                  float& least) {
-  rho2.create(r1 - r0, uv.cols);
+  FrameBuffer::reuseAs(rho2, {uv.cols, r1 - r0}, kNoCap, CV_32FC1);
   const float none = std::numeric_limits<float>::max();
   float most = 0.f;
   least = none;
@@ -179,7 +182,7 @@ void remapLevel(const std::vector<cv::Mat>& levels, int lv, const cv::Mat2f& uv,
                 int x0, int x1, TextureWrap wrap, cv::Mat2f& fold, cv::Mat& dst) {
   const cv::Mat& tex = levels[lv];
   const int n = x1 - x0;
-  fold.create(r1 - r0, n);
+  FrameBuffer::reuseAs(fold, {n, r1 - r0}, kNoCap, CV_32FC2);
   if (lv == 0) {
     for (int r = r0; r < r1; ++r) foldRow(uv[r][x0].val, fold[r - r0][0].val, n, wrap, tex.size());
   } else {
@@ -261,8 +264,8 @@ void planRow(const float* q, const uint8_t* c, int n, int lo, int hi, int top, u
 // level of [lo, hi] the column span [first, last] of the pixels that read it (a and a + 1).
 void planLevels(const cv::Mat1f& rho2, const cv::Mat1b& coverage, int r0, int lo, int hi, int top,
                 cv::Mat1b& lower, cv::Mat1f& frac, std::vector<cv::Vec2i>& spans) {
-  lower.create(rho2.size());
-  frac.create(rho2.size());
+  FrameBuffer::reuseAs(lower, rho2.size(), kNoCap, CV_8UC1);
+  FrameBuffer::reuseAs(frac, rho2.size(), kNoCap, CV_32FC1);
   spans.assign(hi - lo + 1, cv::Vec2i(rho2.cols, -1));
   for (int r = 0; r < rho2.rows; ++r) {
     const uint8_t* a = lower[r];
@@ -383,19 +386,19 @@ float MipSampler::level(cv::Vec2f ddx, cv::Vec2f ddy) {
 
 void MipSampler::sampleRows(const std::vector<cv::Mat>& levels, const cv::Mat2f& uv,
                             const cv::Mat1b& coverage, int r0, int r1, TextureWrap wrap,
-                            bool trilinear, cv::Mat& sampled) {
+                            bool trilinear, cv::Mat& sampled, Scratch* scratch) {
   if (levels.empty() || r0 >= r1) return;
-  cv::Mat2f fold;
+  Scratch local;
+  Scratch& s = scratch ? *scratch : local;
   cv::Mat dst = sampled.rowRange(r0, r1);
-  cv::Mat1f rho2;
   const bool filtered = trilinear && levels.size() > 1 && coverage.size() == uv.size();
   float most = filtered ? sparseMost(uv, coverage, r0, r1) : 0.f;
   float least = 0.f;
-  if (most > 0.9f * kLevelZeroMost) most = footprints(uv, coverage, r0, r1, rho2, least);
+  if (most > 0.9f * kLevelZeroMost) most = footprints(uv, coverage, r0, r1, s.rho2, least);
   // Bilinear on level 0 where the strip is magnified, or minified by at most 2^(1/4) (aliasing
   // is negligible there, and the Poisson map's ~1:1 scale would otherwise pay for two levels).
   if (!(most > kLevelZeroMost)) {
-    remapLevel(levels, 0, uv, r0, r1, 0, uv.cols, wrap, fold, dst);
+    remapLevel(levels, 0, uv, r0, r1, 0, uv.cols, wrap, s.fold, dst);
     return;
   }
   // The levels the drawn pixels' footprints reach; each is sampled once over the whole strip.
@@ -403,19 +406,17 @@ void MipSampler::sampleRows(const std::vector<cv::Mat>& levels, const cv::Mat2f&
   const int lo =
       least > 1.f && least <= most ? std::min(static_cast<int>(0.5f * fastLog2(least)), top) : 0;
   const int hi = std::min(static_cast<int>(0.5f * fastLog2(most)) + 1, top);
-  cv::Mat1b lower;
-  cv::Mat1f frac;
-  std::vector<cv::Vec2i> spans;
-  planLevels(rho2, coverage, r0, lo, hi, top, lower, frac, spans);
+  planLevels(s.rho2, coverage, r0, lo, hi, top, s.lower, s.frac, s.spans);
   // Each level is sampled once, over the columns whose pixels read it.
-  std::vector<cv::Mat> byLevel(hi - lo + 1);
+  if (s.byLevel.size() < static_cast<size_t>(hi - lo + 1)) s.byLevel.resize(hi - lo + 1);
   for (int lv = lo; lv <= hi; ++lv) {
-    byLevel[lv - lo].create(r1 - r0, uv.cols, dst.type());
-    const cv::Vec2i span = spans[lv - lo];
+    cv::Mat& level = s.byLevel[lv - lo];
+    FrameBuffer::reuseAs(level, {uv.cols, r1 - r0}, kNoCap, dst.type());
+    const cv::Vec2i span = s.spans[lv - lo];
     if (span[1] >= span[0])
-      remapLevel(levels, lv, uv, r0, r1, span[0], span[1] + 1, wrap, fold, byLevel[lv - lo]);
+      remapLevel(levels, lv, uv, r0, r1, span[0], span[1] + 1, wrap, s.fold, level);
   }
-  blendLevels(byLevel, lower, frac, lo, hi, dst);
+  blendLevels(s.byLevel, s.lower, s.frac, lo, hi, dst);
 }
 
 }  // namespace retexture

@@ -11,6 +11,16 @@ namespace retexture {
 
 class MipSampler {
  public:
+  // Buffers sampleRows() needs, kept by the caller across frames (one per thread or chunk) so
+  // that sampling allocates nothing once they have grown to the strips' size.
+  struct Scratch {
+    cv::Mat2f fold;
+    cv::Mat1f rho2, frac;
+    cv::Mat1b lower;
+    std::vector<cv::Mat> byLevel;
+    std::vector<cv::Vec2i> spans;
+  };
+
   // The mip level (log2 of the footprint, in level-0 texels per pixel) for the UV derivatives
   // along x and y: log2 max(|duv/dx|, |duv/dy|), the isotropic footprint of OpenGL's trilinear
   // rule, from a cheap log2 (exact at powers of two, within 0.01 elsewhere). Below 0 is
@@ -24,10 +34,10 @@ class MipSampler {
   // Bilinear at level 0 where `trilinear` is false or no footprint of the rows exceeds 2^(1/4)
   // texels per pixel (the result is then exactly today's bilinear sampling); otherwise bilinear
   // in levels floor(L) and floor(L) + 1, blended by L's fraction. Derivatives are taken within
-  // the rows [r0, r1).
+  // the rows [r0, r1). Without `scratch`, the buffers are allocated for this call.
   static void sampleRows(const std::vector<cv::Mat>& levels, const cv::Mat2f& uv,
                          const cv::Mat1b& coverage, int r0, int r1, TextureWrap wrap,
-                         bool trilinear, cv::Mat& sampled);
+                         bool trilinear, cv::Mat& sampled, Scratch* scratch = nullptr);
 };
 
 }  // namespace retexture

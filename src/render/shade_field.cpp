@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <opencv2/imgproc.hpp>
 
+#include "render/frame_buffer.hpp"
+
 namespace retexture {
 
 namespace {
@@ -12,6 +14,7 @@ namespace {
 constexpr double kHalfSigma = 1.0;  // half-resolution px: about 2 px of the frame
 constexpr int kInside = 128;        // coverage counted as region for the level statistics
 constexpr double kKneeQuantile = 0.97;
+const cv::Size kNoCap(1 << 20, 1 << 20);  // the buffers follow the box, with 25 % slack
 
 // The luma (0-255 bins) at quantiles q of a histogram with `total` counts.
 float quantile(const int* hist, int total, double q) {
@@ -35,15 +38,21 @@ void ShadeField::estimate(const cv::Mat1b& luma, const cv::Mat1b& coverage, int 
   const cv::Size half(luma.cols / 2, luma.rows / 2);
   if (half.width < 1 || half.height < 1) return;
   const cv::Rect even(0, 0, 2 * half.width, 2 * half.height);
+  // The box changes size nearly every frame: views of kept buffers, so that nothing is allocated.
+  FrameBuffer::reuseAs(halfLuma_, half, kNoCap, CV_8UC1);
+  FrameBuffer::reuseAs(halfCoverage_, half, kNoCap, CV_8UC1);
+  FrameBuffer::reuseAs(num_, half, kNoCap, CV_32FC1);
+  FrameBuffer::reuseAs(den_, half, kNoCap, CV_32FC1);
+  FrameBuffer::reuseAs(smooth_, half, kNoCap, CV_32FC1);
+  FrameBuffer::reuseAs(gain_, luma.size(), kNoCap, CV_32FC1);
   cv::resize(luma(even), halfLuma_, half, 0, 0, cv::INTER_AREA);
   cv::resize(coverage(even), halfCoverage_, half, 0, 0, cv::INTER_AREA);
   // Normalised convolution: blur(luma * c) / blur(c), so that the background never counts.
   halfCoverage_.convertTo(den_, CV_32F, 1.0 / 255.0);
   halfLuma_.convertTo(num_, CV_32F, 1.0, -black);
-  num_ = num_.mul(den_);
+  cv::multiply(num_, den_, num_);
   cv::GaussianBlur(num_, num_, cv::Size(5, 5), kHalfSigma, kHalfSigma, cv::BORDER_REPLICATE);
   cv::GaussianBlur(den_, den_, cv::Size(5, 5), kHalfSigma, kHalfSigma, cv::BORDER_REPLICATE);
-  smooth_.create(half);
   int hist[256] = {};
   int total = 0;
   for (int r = 0; r < half.height; ++r) {
@@ -66,7 +75,6 @@ void ShadeField::estimate(const cv::Mat1b& luma, const cv::Mat1b& coverage, int 
   // gain = min(smooth, knee) / albedo, brought back to the box's full resolution.
   cv::min(smooth_, knee_, smooth_);
   smooth_ *= 1.f / level;
-  gain_.create(luma.size());
   cv::Mat1f evenGain = gain_(even);
   cv::resize(smooth_, evenGain, even.size(), 0, 0, cv::INTER_LINEAR);
   if (luma.cols > even.width) gain_.col(even.width - 1).copyTo(gain_.col(even.width));

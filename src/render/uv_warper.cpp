@@ -6,9 +6,9 @@
 #include <cmath>
 #include <cstring>
 #include <opencv2/core/hal/intrin.hpp>
-#include <opencv2/core/utility.hpp>
 
 #include "render/frame_buffer.hpp"
+#include "render/parallel_rows.hpp"
 
 namespace retexture {
 
@@ -19,9 +19,8 @@ constexpr double kMinArea = 0.5;     // px^2; smaller or flipped current triangl
 constexpr int kBandRows = 16;        // rows rasterized and warped together
 constexpr int kSliver = 3;           // px beyond a triangle, along a row, that keep coverage
 
-struct Affine {
-  float a, b, c, d, e, f;  // key = (a x + b y + c, d x + e y + f)
-};
+using Affine = UvWarper::Affine;
+using Triangle = UvWarper::Triangle;
 
 bool finite(const cv::Point2f& p) {
   return std::isfinite(p.x) && std::isfinite(p.y);
@@ -47,13 +46,8 @@ Affine affineBetween(const cv::Point2f* p, const cv::Point2f* q) {
 
 // Writes `value` into every pixel of `idx` whose square touches triangle p (box coordinates,
 // pixel centres at integers): like fillConvexPoly, edge pixels are covered, so pixels whose
-// centre lies just outside the mesh still get a triangle.
-struct Triangle {
-  cv::Point2f p[3];  // current position, box coordinates
-  float ymin, ymax;
-};
-
-// Rows [rowBegin, rowEnd) only, so that bands of rows can be filled in parallel.
+// centre lies just outside the mesh still get a triangle. Rows [rowBegin, rowEnd) only, so that
+// bands of rows can be filled in parallel.
 void fillTriangle(cv::Mat1i& idx, const Triangle& tri, int value, int rowBegin, int rowEnd) {
   const cv::Point2f* p = tri.p;
   const float ymin = tri.ymin, ymax = tri.ymax;
@@ -260,10 +254,10 @@ void UvWarper::warp(const UvMap& keyMapIn, const std::vector<cv::Point2f>& keyPo
     const int n = static_cast<int>(std::min(keyPositions.size(), currentPositions.size()));
     const cv::Point2f keyOrigin(static_cast<float>(keyMap.box.x), static_cast<float>(keyMap.box.y));
     const cv::Point2f boxOrigin(static_cast<float>(box.x), static_cast<float>(box.y));
-    std::vector<Affine> affines;
-    std::vector<Triangle> tris;
-    affines.reserve(triangles.size());
-    tris.reserve(triangles.size());
+    std::vector<Affine>& affines = affines_;
+    std::vector<Triangle>& tris = tris_;
+    affines.clear();
+    tris.clear();
     for (const cv::Vec3i& t : triangles) {
       if (t[0] < 0 || t[1] < 0 || t[2] < 0 || t[0] >= n || t[1] >= n || t[2] >= n) continue;
       cv::Point2f cur[3], key[3];
@@ -292,24 +286,23 @@ void UvWarper::warp(const UvMap& keyMapIn, const std::vector<cv::Point2f>& keyPo
     FrameBuffer::reuseAs(out.coverage, box.size(), frameSize, CV_8UC1);
     const KeySampler sampler{keyMap.uv.data,          keyMap.coverage.data, keyMap.uv.step[0],
                              keyMap.coverage.step[0], keyMap.uv.cols,       keyMap.uv.rows};
-    std::vector<int> firstId(box.height, 0);
+    std::vector<int>& firstId = firstId_;
+    firstId.assign(box.height, 0);
     const int bands = (box.height + kBandRows - 1) / kBandRows;
-    cv::parallel_for_(cv::Range(0, bands), [&](const cv::Range& range) {
-      for (int band = range.start; band < range.end; ++band) {
-        const int b0 = band * kBandRows, b1 = std::min(b0 + kBandRows, box.height);
-        triIndex_.rowRange(b0, b1).setTo(0);
-        for (size_t t = 0; t < tris.size(); ++t)
-          if (tris[t].ymax + 0.5f >= b0 && tris[t].ymin - 0.5f <= b1 - 1)
-            fillTriangle(triIndex_, tris[t], static_cast<int>(t + 1), b0, b1);
-        for (int r = b0; r < b1; ++r) {
-          const int* idx = triIndex_[r];
-          int first = 0;
-          for (int x = 0; x < box.width && !first; ++x) first = idx[x];
-          firstId[r] = first;
-          if (first)
-            warpRow(sampler, affines, idx, first, false, box.tl() + cv::Point(0, r), box.width,
-                    out.uv[r][0].val, out.coverage[r]);
-        }
+    ParallelRows::forEach(bands, ParallelRows::chunks(bands, box.area()), [&](int band, int) {
+      const int b0 = band * kBandRows, b1 = std::min(b0 + kBandRows, box.height);
+      triIndex_.rowRange(b0, b1).setTo(0);
+      for (size_t t = 0; t < tris.size(); ++t)
+        if (tris[t].ymax + 0.5f >= b0 && tris[t].ymin - 0.5f <= b1 - 1)
+          fillTriangle(triIndex_, tris[t], static_cast<int>(t + 1), b0, b1);
+      for (int r = b0; r < b1; ++r) {
+        const int* idx = triIndex_[r];
+        int first = 0;
+        for (int x = 0; x < box.width && !first; ++x) first = idx[x];
+        firstId[r] = first;
+        if (first)
+          warpRow(sampler, affines, idx, first, false, box.tl() + cv::Point(0, r), box.width,
+                  out.uv[r][0].val, out.coverage[r]);
       }
     });
     // Rows crossing no triangle (the grown margin) extrapolate with the nearest row's triangles.

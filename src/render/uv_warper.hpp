@@ -11,6 +11,15 @@ namespace retexture {
 
 class UvWarper {
  public:
+  // Per frame, for the implementation: a usable current triangle and its map onto the key one.
+  struct Affine {
+    float a, b, c, d, e, f;  // key = (a x + b y + c, d x + e y + f)
+  };
+  struct Triangle {
+    cv::Point2f p[3];  // current position, box coordinates
+    float ymin, ymax;
+  };
+
   // For every pixel p inside a current triangle (a, b, c), with A the affine map taking the
   // current triangle onto the key triangle: uv(p) = keyMap.uv(A p), bilinearly. Coverage is
   // keyMap.coverage at A p. The key map is always the source, so nothing is resampled twice.
@@ -24,6 +33,10 @@ class UvWarper {
 
  private:
   cv::Mat1i triIndex_;  // scratch: triangle index + 1 per box pixel, 0 = none
+  // Scratch kept across frames, so that a warp allocates nothing once they have grown.
+  std::vector<Affine> affines_;
+  std::vector<Triangle> tris_;
+  std::vector<int> firstId_;  // per box row: its first triangle index + 1, 0 = none
 };
 
 }  // namespace retexture

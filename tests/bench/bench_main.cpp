@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "bench_row.hpp"
+#include "core_bench.hpp"
 #include "drift_plot.hpp"
 #include "engine_method.hpp"
 #include "flow_method.hpp"
@@ -52,6 +53,7 @@ struct Options {
   std::vector<synth::SceneKind> scenes = synth::allScenes();
   std::string palindrome, mask, texture;  // one real clip's loop closure
   bool real = false;                      // --real: the clips of tests/real/clips.txt
+  bool cores = false;                     // --cores: with --real, 1 vs 2 threads per stage
   bool outGiven = false, framesGiven = false;
   RealBench::Options realOptions;
 };
@@ -80,10 +82,11 @@ void usage() {
       "--palindrome: plays DIR's frame_%%04d.png (or its sorted PNGs) 0..N-1..0 and reports how\n"
       "  far frame 0's texture moved by the end (loop closure, no ground truth needed).\n"
       "       retexture-bench --real tests/real/clips.txt --cache DIR [--clips a,b] [--out DIR]\n"
-      "                       [--frames N] [--no-timing] [--engine-opt key=value ...]\n"
+      "                       [--frames N] [--no-timing] [--cores] [--engine-opt key=value ...]\n"
       "--real: loop closure, events, IoU against the committed reference masks and 720p stage\n"
       "  timings per clip (frames from tests/real/extract_clip.sh); writes real.csv,\n"
       "  real_frames.csv and sheet_<clip>.png into --out (default bench-out/real).\n"
+      "--cores: instead, each stage's mean at 720p and 1080p under 1 and 2 OpenCV threads.\n"
       "--engine-opt keys: %s\n",
       EngineOptions::keys().c_str());
 }
@@ -97,6 +100,8 @@ bool parseReal(const std::string& a, int& i, int argc, char** argv, Options& o, 
     r.list = argv[++i];
   } else if (a == "--cache" && more) {
     r.cache = argv[++i];
+  } else if (a == "--cores") {
+    o.cores = true;
   } else if (a == "--no-timing") {
     r.timing = false;
   } else if (a == "--clips" && more) {
@@ -350,7 +355,7 @@ int main(int argc, char** argv) {
   if (o.real) {
     if (o.outGiven) o.realOptions.out = o.out;
     o.realOptions.frames = o.framesGiven ? o.frames : 0;
-    return RealBench::run(o.realOptions);
+    return o.cores ? CoreBench::run(o.realOptions) : RealBench::run(o.realOptions);
   }
   if (!o.shapePicture.empty()) {
     const Status st = ShapeBench::picture(o.shapePicture, o.seed);

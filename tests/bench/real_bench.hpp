@@ -29,6 +29,8 @@ class RealBench {
   static int run(const Options& o);
   // The engine's own coverage from its coarse- and fine-code outputs (alpha >= 0.5).
   static cv::Mat1b textured(const std::vector<cv::Mat3b>& outputs);
+  // Writes the clips' checker texture into dir; its path, or empty on failure.
+  static std::string checkerTexture(const std::string& dir);
 
  private:
   static RealResult runClip(const Options& o, const RealClip& clip, const std::string& texture);
@@ -37,7 +39,6 @@ class RealBench {
                     RealResult& r);
   static void time(const std::vector<cv::Mat3b>& frames, const cv::Mat1b& key, const Options& o,
                    const std::string& texture, RealResult& r);
-  static std::string checkerTexture(const std::string& dir);
 };
 
 }  // namespace retexture::bench
