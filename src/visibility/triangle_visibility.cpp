@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "mesh/mesh.hpp"
+#include "render/parallel_rows.hpp"
 
 namespace retexture {
 
@@ -100,14 +101,28 @@ void TriangleVisibility::update(const cv::Mat1b& region, cv::Point origin,
   if (state_.size() != triangles.size()) reset(triangles);
   drawn_.clear();
   hiddenNodes_.assign(positions.size(), 1);
+  // Each triangle's coverage on its own (blocks of triangles spread over the threads, about the
+  // region's pixels in all), then the hysteresis in order.
+  covered_.resize(triangles.size());
+  constexpr int kBlock = 64;
+  const int blocks = static_cast<int>((triangles.size() + kBlock - 1) / kBlock);
+  ParallelRows::forEach(blocks, ParallelRows::chunks(blocks, region.total()), [&](int b, int) {
+    const size_t end = std::min(triangles.size(), static_cast<size_t>(b + 1) * kBlock);
+    for (size_t t = static_cast<size_t>(b) * kBlock; t < end; ++t) {
+      const cv::Vec3i& tri = triangles[t];
+      const double area = Mesh::signedArea(positions, tri);
+      const double key = t < keyAreas.size() ? keyAreas[t] : area;
+      covered_[t] =
+          area > options_.minAreaRatio * std::abs(key)
+              ? coverage(region, origin, positions[tri[0]], positions[tri[1]], positions[tri[2]])
+              : -1.0;
+    }
+  });
   for (size_t t = 0; t < triangles.size(); ++t) {
     const cv::Vec3i& tri = triangles[t];
-    const double area = Mesh::signedArea(positions, tri);
-    const double key = t < keyAreas.size() ? keyAreas[t] : area;
-    bool hide = !(area > options_.minAreaRatio * std::abs(key));
+    const double f = covered_[t];
+    bool hide = f < 0.0;
     if (!hide) {
-      const double f =
-          coverage(region, origin, positions[tri[0]], positions[tri[1]], positions[tri[2]]);
       const double limit = state_[t] == kFresh    ? 0.5 * (options_.hideBelow + options_.showAbove)
                            : state_[t] == kHidden ? options_.showAbove
                                                   : options_.hideBelow;

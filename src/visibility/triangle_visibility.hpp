@@ -58,6 +58,7 @@ class TriangleVisibility {
   enum : uint8_t { kDrawn, kHidden, kFresh };
   std::vector<uint8_t> state_, hiddenNodes_;  // per triangle, per node
   std::vector<cv::Vec3i> drawn_;
+  std::vector<double> covered_;  // per triangle, this update's coverage (-1: too small to draw)
   int hiddenNodeCount_ = 0;
 };
 

@@ -13,11 +13,34 @@
 
 #include "engine_method.hpp"
 #include "retexture/engine.hpp"
-#include "stage_timing.hpp"
 
 namespace retexture::bench {
 
 namespace {
+
+// Per stage, ms of every tracked frame (key and lost frames are skipped).
+struct Samples {
+  static constexpr const char* kStages[] = {"tracking", "visibility", "warp", "composite", "total"};
+  std::vector<double> ms[5];
+
+  void add(const FrameStats& s) {
+    if (s.state != EngineState::Tracking || s.event != FrameEvent::None) return;
+    const StageTimes& u = s.us;
+    const int64_t us[5] = {u.pyramid + u.track + u.stabilize + u.anchor, u.visibility, u.warp,
+                           u.composite, u.total};
+    for (int i = 0; i < 5; ++i) ms[i].push_back(us[i] / 1000.0);
+  }
+  // Mean, median and minimum of stage i: the minimum is the frame on which the machine's other
+  // load stayed out of the way, the nearest to an idle second core.
+  cv::Vec3d summary(int i) const {
+    std::vector<double> v = ms[i];
+    if (v.empty()) return {};
+    std::sort(v.begin(), v.end());
+    double sum = 0;
+    for (double x : v) sum += x;
+    return {sum / v.size(), v[v.size() / 2], v.front()};
+  }
+};
 
 // The pixel count of `pixels` at the clip's aspect, even sides.
 cv::Size scaledSize(cv::Size clip, double pixels) {
@@ -28,7 +51,7 @@ cv::Size scaledSize(cv::Size clip, double pixels) {
 // One clip at one size: timings[0] under 1 thread, timings[1] under 2.
 std::string timeBoth(const std::vector<cv::Mat3b>& frames, const cv::Mat1b& key, cv::Size size,
                      const RealBench::Options& o, const std::string& texture,
-                     StageTiming (&timings)[2]) {
+                     Samples (&timings)[2]) {
   cv::Mat1b scaledKey;
   cv::resize(key, scaledKey, size, 0, 0, cv::INTER_NEAREST);
   const std::string keyPath = o.out + "/key_cores.png";
@@ -56,11 +79,14 @@ std::string timeBoth(const std::vector<cv::Mat3b>& frames, const cv::Mat1b& key,
   return {};
 }
 
-void printRows(const std::string& clip, cv::Size size, const StageTiming (&t)[2]) {
-  for (const char* stage : {"tracking", "visibility", "warp", "composite", "total"}) {
-    const double one = t[0].summary(stage).mean, two = t[1].summary(stage).mean;
-    std::printf("| %s | %dx%d | %s | %.2f | %.2f | %.2f |\n", clip.c_str(), size.width, size.height,
-                stage, one, two, two > 0 ? one / two : 0.0);
+void printRows(const std::string& clip, cv::Size size, const Samples (&t)[2]) {
+  for (int i = 0; i < 5; ++i) {
+    const cv::Vec3d one = t[0].summary(i), two = t[1].summary(i);
+    std::printf(
+        "| %s | %dx%d | %s | %zu | %.2f / %.2f / %.2f | %.2f / %.2f / %.2f | %.2f | %.2f |\n",
+        clip.c_str(), size.width, size.height, Samples::kStages[i], t[0].ms[i].size(), one[0],
+        one[1], one[2], two[0], two[1], two[2], two[0] > 0 ? one[0] / two[0] : 0.0,
+        two[2] > 0 ? one[2] / two[2] : 0.0);
   }
   std::fflush(stdout);
 }
@@ -81,8 +107,10 @@ int CoreBench::run(const RealBench::Options& o) {
     std::fprintf(stderr, "cannot write into %s\n", o.out.c_str());
     return 1;
   }
-  std::printf("| clip | size | stage | 1 thread ms | 2 threads ms | 1 / 2 |\n");
-  std::printf("| --- | --- | --- | ---: | ---: | ---: |\n");
+  std::printf(
+      "| clip | size | stage | frames | 1 thread ms: mean / median / min | 2 threads ms: "
+      "mean / median / min | 1 / 2, mean | 1 / 2, min |\n");
+  std::printf("| --- | --- | --- | ---: | ---: | ---: | ---: | ---: |\n");
   int failures = 0, ran = 0;
   for (const RealClip& clip : clips) {
     if (!o.clips.empty() && std::find(o.clips.begin(), o.clips.end(), clip.name) == o.clips.end())
@@ -100,7 +128,7 @@ int CoreBench::run(const RealBench::Options& o) {
     }
     for (double pixels : {1280.0 * 720.0, 1920.0 * 1080.0}) {
       const cv::Size size = scaledSize(frames[0].size(), pixels);
-      StageTiming t[2];
+      Samples t[2];
       const std::string e = timeBoth(frames, key, size, o, texture, t);
       if (!e.empty()) {
         std::fprintf(stderr, "%s: %s\n", clip.name.c_str(), e.c_str());

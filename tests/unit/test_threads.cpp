@@ -5,13 +5,16 @@
 #include <cmath>
 #include <cstring>
 #include <opencv2/core/utility.hpp>
+#include <opencv2/imgproc.hpp>
 #include <vector>
 
+#include "mesh/mesh.hpp"
 #include "owned_frame.hpp"
 #include "render/compositor.hpp"
 #include "render/parallel_rows.hpp"
 #include "render/texture.hpp"
 #include "render/uv_warper.hpp"
+#include "visibility/triangle_visibility.hpp"
 
 namespace retexture {
 namespace {
@@ -173,6 +176,34 @@ TEST(Threads, CompositeIsBitIdenticalOnOneAndTwoThreads) {
     expectSameComposite(f, ratio);
     expectSameComposite(f, guo);
   }
+}
+
+// The triangles a cut shows: a disc region over a mesh that reaches beyond it, judged twice (the
+// second update applies the hysteresis to the first one's states).
+TriangleVisibility visibilityOn(int threads) {
+  std::vector<cv::Point2f> key, current;
+  std::vector<cv::Vec3i> triangles;
+  jitteredGrid(kKeyBox, 9.f, key, current, triangles);
+  std::vector<double> keyAreas;
+  for (const cv::Vec3i& t : triangles) keyAreas.push_back(Mesh::signedArea(key, t));
+  cv::Mat1b region(kKeyBox.size() + cv::Size(20, 20), uint8_t{0});
+  cv::ellipse(region, {region.cols / 2, region.rows / 2}, {region.cols / 3, region.rows / 2 - 5},
+              20.0, 0.0, 360.0, 255, cv::FILLED);
+  TriangleVisibility visibility;
+  visibility.reset(triangles);
+  withThreads(threads, [&] {
+    for (int pass = 0; pass < 2; ++pass)
+      visibility.update(region, kKeyBox.tl() - cv::Point(10, 10), current, triangles, keyAreas);
+  });
+  return visibility;
+}
+
+TEST(Threads, TriangleVisibilityIsTheSameOnOneAndTwoThreads) {
+  const TriangleVisibility one = visibilityOn(1), two = visibilityOn(2);
+  ASSERT_GT(one.drawn().size(), 1000u);
+  EXPECT_GT(one.hiddenNodeCount(), 100);
+  EXPECT_EQ(one.drawn(), two.drawn());
+  EXPECT_EQ(one.hiddenNodes(), two.hiddenNodes());
 }
 
 }  // namespace
