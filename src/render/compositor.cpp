@@ -399,6 +399,10 @@ cv::Mat1b roiLuma(const FrameView& frame, cv::Rect roi, cv::Mat1b& scratch) {
   const cv::Mat p0 = FrameLuma::plane(frame, 0);
   if (p0.empty()) return {};
   const cv::Mat box = p0(roi);
+  // A view of a kept buffer: the conversions' create() then allocates nothing as the box moves.
+  const PixelFormat f = frame.format;
+  if (f != PixelFormat::I420 && f != PixelFormat::NV12 && f != PixelFormat::GRAY8)
+    FrameBuffer::reuseAs(scratch, roi.size(), {frame.width, frame.height}, CV_8UC1);
   switch (frame.format) {
     case PixelFormat::I420:
     case PixelFormat::NV12:
