@@ -17,6 +17,16 @@
  * With #GstRetexture:stats-interval N > 0 the element posts an element message
  * "retexture-stats" every N frames with the engine's per-frame statistics.
  *
+ * The key frame's initialisation takes hundreds of milliseconds at 720p. With
+ * #GstRetexture:key-frame-mode auto (the default) it runs on a thread of its own when the
+ * pipeline is live (upstream answers the latency query with live = TRUE, as v4l2src does): the
+ * key frame and the frames after it pass through untouched until it is ready, then the newest
+ * frame is registered to the key frame and retexturing starts there. A file pipeline stays
+ * synchronous: the key frame itself is textured and every run gives the same output. The element
+ * posts a "retexture-key-frame" message when a key frame starts aside (event key-frame-started)
+ * and when one takes effect (event initialised or rekeyed, with passed-through = the frames left
+ * untouched meanwhile).
+ *
  * ## Example launch line
  * |[
  * gst-launch-1.0 v4l2src ! videoconvert ! retexture texture=cloth.png region-rect=200,120,240,240 !
@@ -182,6 +192,30 @@ void withoutLookAhead(GstRetexture* self, EngineConfig& config) {
                       ("use retexture-clip for smoothed offline retexturing"));
 }
 
+// Asks upstream whether the stream is live (a camera) for key-frame-mode=auto.
+bool upstreamLive(GstRetexture* self) {
+  GstQuery* query = gst_query_new_latency();
+  gboolean live = FALSE;
+  if (gst_pad_peer_query(GST_BASE_TRANSFORM_SINK_PAD(self), query))
+    gst_query_parse_latency(query, &live, nullptr, nullptr);
+  gst_query_unref(query);
+  return live;
+}
+
+// The element's settings as the engine takes them: a mask of another size is scaled (with a
+// warning), no look-ahead, the element counts frames up to key-frame itself, and auto's key frame
+// is async exactly when the stream is live: a camera must not stall, a file must stay
+// deterministic.
+void forEngine(GstRetexture* self, EngineConfig& config) {
+  RetextureState& s = *self->state;
+  config.scaleMismatchedMask = true;
+  withoutLookAhead(self, config);
+  config.keyFrame = 0;
+  if (config.keyFrameMode == retexture::KeyFrameMode::Auto)
+    config.keyFrameMode = s.live ? retexture::KeyFrameMode::Async : retexture::KeyFrameMode::Sync;
+  s.asyncKey = config.keyFrameMode == retexture::KeyFrameMode::Async;
+}
+
 // Builds the engine from the pending config (streaming thread or start). Without a region there
 // is no engine and frames pass through; that is warned about, not an error. On failure the
 // status is returned and the engine stays null.
@@ -209,9 +243,7 @@ retexture::Status buildEngine(GstRetexture* self, EngineConfig* used) {
                         (nullptr));
     return retexture::Status::success();
   }
-  config.scaleMismatchedMask = true;  // a mask of another size is scaled, with a warning
-  withoutLookAhead(self, config);
-  config.keyFrame = 0;  // the element counts stream frames and feeds the engine from key-frame on
+  forEngine(self, config);
   auto engine = std::make_unique<retexture::Engine>(config);
   if (!engine->valid()) return engine->error();
   s.engine = std::move(engine);
@@ -241,9 +273,15 @@ bool report(GstRetexture* self, const retexture::FrameStats& stats) {
                             ("frames pass through until reinit"));
       s.warnedError = true;
       break;
+    case FrameEvent::KeyFrameStarted:
+      GST_INFO_OBJECT(self, "key frame %" G_GUINT64_FORMAT ": initialising aside",
+                      stats.frameIndex);
+      break;
     case FrameEvent::Initialised:
-      GST_INFO_OBJECT(self, "key frame %" G_GUINT64_FORMAT ": %d nodes", stats.frameIndex,
-                      stats.nodes);
+      GST_INFO_OBJECT(self,
+                      "key frame in use at frame %" G_GUINT64_FORMAT
+                      ": %d nodes, %d frames passed through",
+                      stats.frameIndex, stats.nodes, stats.passedThrough);
       break;
     case FrameEvent::TrackingLost:
       GST_INFO_OBJECT(self, "tracking lost at frame %" G_GUINT64_FORMAT ": %s", stats.frameIndex,
@@ -262,6 +300,14 @@ bool report(GstRetexture* self, const retexture::FrameStats& stats) {
     case FrameEvent::None:
       break;
   }
+  const bool keyEvent = stats.event == FrameEvent::KeyFrameStarted ||
+                        stats.event == FrameEvent::Initialised ||
+                        stats.event == FrameEvent::Rekeyed || stats.passedThrough > 0;
+  if (keyEvent)
+    gst_element_post_message(
+        GST_ELEMENT(self),
+        gst_message_new_element(GST_OBJECT(self),
+                                retexture_gst::keyFrameStructure(stats, s.asyncKey)));
   if (!stats.warning.empty() && stats.warning != s.lastWarning) {
     GST_ELEMENT_WARNING(self, RESOURCE, SETTINGS, ("%s", stats.warning.c_str()), (nullptr));
     s.lastWarning = stats.warning;
@@ -396,6 +442,8 @@ static gboolean gst_retexture_start(GstBaseTransform* trans) {
   RetextureState& s = *self->state;
   try {
     s.sawBuffer = false;
+    s.liveKnown = false;
+    s.live = false;
     s.buffers = 0;
     s.counted = 0;
     EngineConfig used;
@@ -453,6 +501,20 @@ bool passesThrough(const RetextureState& s, bool pending, RegionSource source, u
 
 }  // namespace
 
+namespace {
+
+void passAside(GstBaseTransform* trans, GstBuffer* buffer, RetextureState& s) {
+  GstVideoFrame frame;
+  retexture::FrameView view;
+  if (gst_video_frame_map(&frame, &GST_VIDEO_FILTER(trans)->in_info, buffer, GST_MAP_READ)) {
+    if (retexture_gst::toFrameView(&frame, &view)) s.engine->passFrame(view);
+    gst_video_frame_unmap(&frame);
+  }
+  if (!view.valid()) s.engine->passFrame(view);  // counted all the same
+}
+
+}  // namespace
+
 // Before every buffer, passthrough or not: controlled properties, the frame number, the
 // passthrough decision (GstBaseTransform reads it after this returns).
 static void gst_retexture_before_transform(GstBaseTransform* trans, GstBuffer* buffer) {
@@ -477,7 +539,11 @@ static void gst_retexture_before_transform(GstBaseTransform* trans, GstBuffer* b
     s.keyTaken = false;
     s.engine->reinit();
   }
-  gst_base_transform_set_passthrough(trans, passesThrough(s, pending, source, keyFrame));
+  // An aside key frame still being built: the buffer passes through, mapped for reading only
+  // (no copy), so that the engine can copy its luma for the catch-up.
+  const bool aside = !pending && s.keyTaken && s.engine && s.engine->initialising();
+  if (aside) passAside(trans, buffer, s);
+  gst_base_transform_set_passthrough(trans, aside || passesThrough(s, pending, source, keyFrame));
 }
 
 namespace {
@@ -487,12 +553,21 @@ namespace {
 void applyPending(GstRetexture* self) {
   RetextureState& s = *self->state;
   GST_OBJECT_LOCK(self);
-  const bool dirty = s.dirty, reinit = s.reinitRequested, resync = s.resyncRequested;
+  // key-frame-mode=auto follows liveness, known once the pipeline runs: at the first buffer.
+  const bool learnLive = !s.liveKnown;
+  const bool dirty =
+      s.dirty || (learnLive && s.engine && s.config.keyFrameMode == retexture::KeyFrameMode::Auto);
+  const bool reinit = s.reinitRequested, resync = s.resyncRequested;
   EngineConfig config = dirty ? s.config : EngineConfig();
   s.dirty = false;
   s.reinitRequested = false;
   s.resyncRequested = false;
   GST_OBJECT_UNLOCK(self);
+  if (learnLive) {
+    s.live = upstreamLive(self);
+    s.liveKnown = true;
+    GST_DEBUG_OBJECT(self, "upstream is %slive", s.live ? "" : "not ");
+  }
 
   if (dirty && !s.engine) {
     EngineConfig used;
@@ -504,9 +579,7 @@ void applyPending(GstRetexture* self) {
   }
   if (!s.engine) return;
   if (dirty) {
-    config.scaleMismatchedMask = true;
-    withoutLookAhead(self, config);
-    config.keyFrame = 0;
+    forEngine(self, config);
     const retexture::Status st = s.engine->update(config);
     if (st.ok())
       resetWarnings(s);

@@ -32,6 +32,10 @@ struct RetextureState {
   bool warnedEmpty = false;  // warnings are posted once, until reinit or a new config
   bool warnedError = false;
   bool warnedLookAhead = false;  // temporal-smoothing was turned off, once per element
+  // key-frame-mode=auto: whether upstream is live (latency query), asked at the first buffer.
+  bool liveKnown = false;
+  bool live = false;
+  bool asyncKey = false;  // the engine's config has key-frame-mode=async
   std::string lastWarning;
   uint64_t framesSinceStats = 0;
 };

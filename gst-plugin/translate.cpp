@@ -81,6 +81,8 @@ const char* toString(retexture::FrameEvent event) {
       return "rekeyed";
     case FrameEvent::Error:
       return "error";
+    case FrameEvent::KeyFrameStarted:
+      return "key-frame-started";
   }
   return "unknown";
 }
@@ -99,14 +101,25 @@ GstStructure* statsStructure(const retexture::FrameStats& s) {
       "hidden-nodes", G_TYPE_INT, s.hiddenNodes, "occluder-pixels", G_TYPE_INT, s.occluderPixels,
       "outline-windows", G_TYPE_INT, s.outlineWindows, "separability-min", G_TYPE_DOUBLE,
       double(s.separabilityMin), "separability-mean", G_TYPE_DOUBLE, double(s.separabilityMean),
-      "us-init", G_TYPE_INT64, static_cast<gint64>(s.us.init), "us-pyramid", G_TYPE_INT64,
-      static_cast<gint64>(s.us.pyramid), "us-track", G_TYPE_INT64, static_cast<gint64>(s.us.track),
-      "us-stabilize", G_TYPE_INT64, static_cast<gint64>(s.us.stabilize), "us-anchor", G_TYPE_INT64,
+      "initialising", G_TYPE_BOOLEAN, s.initialising, "passed-through", G_TYPE_INT, s.passedThrough,
+      "us-init-aside", G_TYPE_INT64, static_cast<gint64>(s.us.initAside), "us-init", G_TYPE_INT64,
+      static_cast<gint64>(s.us.init), "us-pyramid", G_TYPE_INT64, static_cast<gint64>(s.us.pyramid),
+      "us-track", G_TYPE_INT64, static_cast<gint64>(s.us.track), "us-stabilize", G_TYPE_INT64,
+      static_cast<gint64>(s.us.stabilize), "us-anchor", G_TYPE_INT64,
       static_cast<gint64>(s.us.anchor), "us-visibility", G_TYPE_INT64,
       static_cast<gint64>(s.us.visibility), "us-warp", G_TYPE_INT64, static_cast<gint64>(s.us.warp),
       "us-composite", G_TYPE_INT64, static_cast<gint64>(s.us.composite), "us-total", G_TYPE_INT64,
       static_cast<gint64>(s.us.total), "message", G_TYPE_STRING, s.message.c_str(), "warning",
       G_TYPE_STRING, s.warning.c_str(), nullptr);
+}
+
+GstStructure* keyFrameStructure(const retexture::FrameStats& s, bool async) {
+  return gst_structure_new("retexture-key-frame", "event", G_TYPE_STRING, toString(s.event),
+                           "frame-index", G_TYPE_UINT64, static_cast<guint64>(s.frameIndex), "mode",
+                           G_TYPE_STRING, async ? "async" : "sync", "passed-through", G_TYPE_INT,
+                           s.passedThrough, "nodes", G_TYPE_INT, s.nodes, "us-init-aside",
+                           G_TYPE_INT64, static_cast<gint64>(s.us.initAside), "us-init",
+                           G_TYPE_INT64, static_cast<gint64>(s.us.init), nullptr);
 }
 
 }  // namespace retexture_gst

@@ -44,6 +44,15 @@ class Engine {
   // frame or after a size change, whose pixels are left as they came and should not be shown).
   FrameStats process(FrameView& frame);
 
+  // key-frame-mode=async: the key frame is still being initialised aside, so process() would
+  // return the frame untouched. A client may then skip process() (e.g. GstBaseTransform
+  // passthrough, with the buffer mapped for reading only) and call passFrame() instead, which
+  // counts the frame and reads it (its luma is copied: once the key frame is built, the newest
+  // such frame is registered to it aside too). Once this is false, process() takes the key
+  // frame into use on the newest frame.
+  bool initialising() const;
+  void passFrame(const FrameView& frame);
+
   // Frames between a frame's input and its result: 1 with mapping=spring, spring-per-frame and
   // temporal-smoothing > 0 (the smoothing needs the next frame), else 0.
   int latencyFrames() const;

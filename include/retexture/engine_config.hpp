@@ -43,6 +43,17 @@ enum class MappingKind {
   Spring,   // Fang & Hart: a spring network foreshortened by the normals recovered from shading
 };
 
+// Where the key frame is initialised (region, mesh, mapping, colour models, texture synthesis).
+enum class KeyFrameMode {
+  // The element: Async when the pipeline is live (its upstream answers the latency query with
+  // live = true), else Sync. The engine and the offline tools: Sync.
+  Auto,
+  Sync,   // on the streaming thread, in the key frame's process(): its output is textured
+  Async,  // on a thread of its own from a copy of the frame, which passes through untouched, as
+          // do the frames after it until the key frame is ready; then the newest frame is
+          // registered to the key frame and tracking goes on from there
+};
+
 struct RectI {
   int x = 0, y = 0, width = 0, height = 0;
   bool empty() const { return width <= 0 || height <= 0; }
@@ -72,6 +83,11 @@ struct EngineConfig {
   bool scaleMismatchedMask = false;  // true: scale (nearest) with a warning; false: error
 
   uint64_t keyFrame = 0;  // frames before it pass through
+  // A live camera must not stall for the key frame's initialisation (hundreds of ms at 720p):
+  // there Async passes frames through meanwhile. Offline replay wants the key frame's own output
+  // and the same result on every run: Sync. Auto picks by liveness where it is known (the
+  // element), else Sync.
+  KeyFrameMode keyFrameMode = KeyFrameMode::Auto;
 
   // Mesh (Guo et al., "Mesh Generation").
   int meshSpacing = 16;    // px between boundary samples and fill nodes, 4-128
@@ -184,5 +200,6 @@ const char* toString(TrackerKind tracker);
 const char* toString(ShadingModel shading);
 const char* toString(TextureFilter filter);
 const char* toString(MappingKind mapping);
+const char* toString(KeyFrameMode mode);
 
 }  // namespace retexture

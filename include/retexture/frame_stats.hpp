@@ -24,6 +24,9 @@ enum class FrameEvent {
   Reacquired,    // left Lost on this frame; the dense tracker keeps the key frame and its texture
   Rekeyed,       // left Lost by taking a new key frame: the texture starts again at a new place
   Error,         // a failure; message says what
+  // This frame is the key frame, initialised aside (key-frame-mode=async): it and the frames
+  // after it pass through untouched (FrameStats::initialising) until Initialised or Rekeyed.
+  KeyFrameStarted,
 };
 
 struct StageTimes {
@@ -39,6 +42,9 @@ struct StageTimes {
   int64_t composite = 0;   // texture sampling + YCbCr compositing
   int64_t mapping = 0;     // key frame: the texture coordinates (Poisson, or normals + spring)
   int64_t spring = 0;      // per-frame spring mode: normals + solve + smoothing + new key map
+  // key-frame-mode=async, on the frame the key frame took effect: the initialisation's time on
+  // its own thread (not in total; init is then the streaming thread's share, the swap).
+  int64_t initAside = 0;
   int64_t total = 0;
 };
 
@@ -52,6 +58,13 @@ struct FrameStats {
   // The frame whose result the pixels now hold: frameIndex, or with one frame of latency
   // (Engine::latencyFrames()) the previous frame, -1 when there was none to give.
   int64_t outputFrame = -1;
+  // key-frame-mode=async: a key frame is being initialised aside and this frame passed through
+  // untouched.
+  bool initialising = false;
+  // On the frame an aside key frame took effect (Initialised, Rekeyed, or TrackingLost if the
+  // newest frame could not be registered to it): the frames that passed through untouched from
+  // the key frame on, the key frame included.
+  int passedThrough = 0;
 
   int nodes = 0;
   int trackedNodes = 0;  // LK succeeded and passed the forward-backward check

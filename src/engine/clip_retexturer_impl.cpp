@@ -24,7 +24,8 @@ constexpr double kLambdaPerWeight = 100.0;
 EngineConfig passConfig(const EngineConfig& config) {
   EngineConfig c = config;
   c.keyFrame = 0;
-  c.debugOverlay = false;  // ClipOutput gets its own overlay frame
+  c.debugOverlay = false;               // ClipOutput gets its own overlay frame
+  c.keyFrameMode = KeyFrameMode::Sync;  // offline: the key frame's own output, every run alike
   return c;
 }
 

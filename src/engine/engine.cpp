@@ -29,6 +29,15 @@ void Engine::resync() {
 FrameStats Engine::process(FrameView& frame) {
   return impl_->process(frame);
 }
+
+bool Engine::initialising() const {
+  return impl_->initialising();
+}
+
+void Engine::passFrame(const FrameView& frame) {
+  impl_->passFrame(frame);
+}
+
 int Engine::latencyFrames() const {
   return impl_->latencyFrames();
 }

@@ -72,6 +72,18 @@ const char* toString(MappingKind mapping) {
                                           : "unknown";
 }
 
+const char* toString(KeyFrameMode mode) {
+  switch (mode) {
+    case KeyFrameMode::Auto:
+      return "auto";
+    case KeyFrameMode::Sync:
+      return "sync";
+    case KeyFrameMode::Async:
+      return "async";
+  }
+  return "unknown";
+}
+
 namespace {
 // The spring mapping's rules between fields (the ranges are the option table's).
 Status checkSpring(const EngineConfig& c) {

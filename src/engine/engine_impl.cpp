@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 #include <unordered_map>
 
+#include "engine/key_frame_builder.hpp"
 #include "mapping/poisson_mapper.hpp"
 #include "mapping/spring_mapper.hpp"
 #include "mesh/mesh_builder.hpp"
@@ -133,28 +134,6 @@ PoissonOptions placementOf(const EngineConfig& c, double texelScale) {
   return po;
 }
 
-// The texture a swatch must be synthesized to for this map: as far as the region's coordinates
-// reach (with Repeat, their extent, since the texture tiles; otherwise [0, the largest]), from
-// 128 px (two patches) to `cap` a side.
-cv::Size coverSize(const UvMap& map, bool repeat, int cap) {
-  cv::Vec2f lo(1e9f, 1e9f), hi(-1e9f, -1e9f);
-  for (int y = 0; y < map.uv.rows; ++y) {
-    const cv::Vec2f* uv = map.uv[y];
-    const uint8_t* in = map.coverage[y];
-    for (int x = 0; x < map.uv.cols; ++x) {
-      if (!in[x]) continue;
-      for (int k = 0; k < 2; ++k)
-        lo[k] = std::min(lo[k], uv[x][k]), hi[k] = std::max(hi[k], uv[x][k]);
-    }
-  }
-  int side[2] = {128, 128};
-  for (int k = 0; k < 2 && lo[k] <= hi[k]; ++k) {
-    const double reach = repeat ? hi[k] - lo[k] : std::max(hi[k], hi[k] - lo[k]);
-    side[k] = static_cast<int>(std::clamp(std::ceil(reach) + 2.0, 128.0, double(cap)));
-  }
-  return cv::Size(side[0], side[1]);
-}
-
 }  // namespace
 
 EngineImpl::EngineImpl(const EngineConfig& config)
@@ -240,6 +219,8 @@ Status EngineImpl::update(const EngineConfig& config) {
     if (state_ == EngineState::Tracking) needInit_ = true;
   }
   if ((reinitNeeded || relearn) && state_ != EngineState::WaitingForKeyFrame) needInit_ = true;
+  // A key frame being built aside used the old settings: it starts again at the next frame.
+  if (keyJob_) needInit_ = true;
   return Status::success();
 }
 
@@ -288,10 +269,17 @@ FrameStats EngineImpl::process(FrameView& frame) {
 
 void EngineImpl::runFrame(FrameView& frame, FrameStats& stats) {
   const cv::Size size(frame.width, frame.height);
-  if (state_ != EngineState::WaitingForKeyFrame && (size != size_ || frame.format != format_))
+  if ((state_ != EngineState::WaitingForKeyFrame || keyJob_) &&
+      (size != size_ || frame.format != format_))
     needInit_ = true;  // caps change: the key frame no longer matches
   size_ = size;
   format_ = frame.format;
+  for (size_t i = retired_.size(); i-- > 0;)
+    if (retired_[i]->done()) retired_.erase(retired_.begin() + static_cast<std::ptrdiff_t>(i));
+  if (keyJob_ && !needInit_) {
+    awaitKeyFrame(frame, stats);
+    return;
+  }
 
   if (resyncPending_ && !needInit_) {
     resyncPending_ = false;
@@ -301,12 +289,12 @@ void EngineImpl::runFrame(FrameView& frame, FrameStats& stats) {
   if (needInit_) {
     needInit_ = false;
     resyncPending_ = false;
-    initialise(frame, stats);
+    startKeyFrame(frame, stats);
     return;
   }
   switch (state_) {
     case EngineState::WaitingForKeyFrame:
-      if (stats.frameIndex >= config_.keyFrame) initialise(frame, stats);
+      if (stats.frameIndex >= config_.keyFrame) startKeyFrame(frame, stats);
       break;
     case EngineState::Tracking:
       track(frame, stats);
@@ -320,138 +308,97 @@ void EngineImpl::runFrame(FrameView& frame, FrameStats& stats) {
   }
 }
 
-Status EngineImpl::selectRegion(const FrameView& frame, cv::Mat1b& region, std::string* warning,
-                                bool* isError) const {
-  *isError = false;
-  const cv::Size size(frame.width, frame.height);
-  switch (config_.regionSource) {
-    case RegionSource::Mask:
-      if (rawMask_.size() != size && !config_.scaleMismatchedMask) *isError = true;
-      return RegionMask::prepare(rawMask_, size, config_.scaleMismatchedMask, region, warning);
-    case RegionSource::Rect:
-      return RectRegion::select(FrameLuma::toBgr(frame), config_.regionRect, region, warning);
-    case RegionSource::Color:
-      return ColorRegion::select(FrameLuma::toBgr(frame), config_.regionColor,
-                                 config_.regionTolerance, region, warning);
-    case RegionSource::None:
-      break;
+bool EngineImpl::registerLk(const cv::Mat1b& luma, std::vector<cv::Point2f>& positions,
+                            FrameStats& stats) {
+  if (!registrar_.ready()) return false;
+  const Clock::time_point start = Clock::now();
+  positions = mesh_.positions;
+  RegistrationResult r;
+  bool found = registerDense(luma, positions, stats, r) && plausible(positions);
+  cv::Matx33d h;
+  if (!found && keyMatcher_.match(luma, h)) {
+    cv::perspectiveTransform(mesh_.positions, positions, h);
+    found = registerDense(luma, positions, stats, r) && plausible(positions);
   }
-  *isError = true;
-  return Status::error("no region: set one of region-mask, region-rect or region-color");
+  // LK goes on from this frame: the registrar's state is of no further use.
+  registrar_ = DenseRegistrar();
+  keyMatcher_ = KeyMatcher();
+  stats.us.recover = since(start);
+  return found;
+}
+
+void EngineImpl::catchUpLk(FrameView& frame, FrameStats& stats) {
+  // The nodes moved over all the frames that passed: so may they in this one step.
+  DetectorOptions wide = detectorOptions(config_);
+  wide.maxMotion *= std::max(1, stats.passedThrough);
+  stabilizer_.setOptions(wide);
+  std::vector<cv::Point2f> registered;
+  const cv::Mat1b luma = FrameLuma::luma(frame, lumaScratch_);
+  const bool found = registerLk(luma, registered, stats);
+  // LK from the key frame's pyramid (the tracker's previous frame) straight to this frame,
+  // starting where the registration put the nodes: LK's precision, the registration's reach.
+  lkGuess_ = found ? &registered : nullptr;
+  state_ = EngineState::Tracking;
+  track(frame, stats);
+  lkGuess_ = nullptr;
+  if (state_ != EngineState::Tracking && found) {
+    // LK lost them (the surface changed too much since the key frame): the registered
+    // positions, refined by the key anchor, with LK seeded there.
+    state_ = EngineState::Tracking;
+    stats.event = FrameEvent::None;
+    stats.message.clear();
+    if (config_.stabilize && config_.anchorToKey) anchorNodes(luma, registered);
+    positions_.swap(registered);
+    tracker_.reset();
+    tracker_.pushFrame(luma);
+    tracker_.restrictTo(positions_, mesh_.triangles);
+    if (config_.stabilize) PatchSampler::sampleAll(frame, positions_, patches_);
+    stats.nodes = static_cast<int>(positions_.size());
+    finishFrame(frame, stats);
+  }
+  stabilizer_.setOptions(detectorOptions(config_));
+}
+
+KeyFrameInputs EngineImpl::keyFrameInputs(const FrameView& frame, const cv::Mat1b* region) const {
+  KeyFrameInputs in;
+  const EngineConfig& c = config_;
+  in.config = c;
+  in.rawMask = rawMask_;
+  if (region) in.region = *region;
+  in.swatch = swatch_;
+  in.synthesized = synthesized_;
+  in.haveTexture = !texture_.empty();
+  in.mesh = MeshOptions{c.meshSpacing, c.cannyLow, c.cannyHigh};
+  PoissonOptions& po = in.poisson;
+  po = placementOf(c, texelScale());
+  po.k1 = c.k1;
+  po.k2 = c.k2;
+  po.boundary = c.poissonBoundary;
+  po.tolerance = c.solverTolerance;
+  po.maxIterations = c.solverMaxIterations;
+  in.spring = springOptions(c);
+  in.frameSpring = frameSpringOptions(c);
+  in.tracker = trackerOptions(c);
+  in.anchor = anchorOptions(c);
+  in.visibility = visibilityOptions(c);
+  in.occluder.cell = frame.height >= 600 ? 4 : 2;  // the cut's cost follows its cells
+  // With visibility, nodes appended later take key positions extrapolated beyond the region:
+  // the key map reaches that far, continuing the coordinates smoothly.
+  in.margin = c.visibility ? 4 * c.meshSpacing : 4;
+  in.uvTransform = uvTransform_;
+  in.processingSize = kProcessingSize;
+  in.catchUp = async();
+  in.minVisible = kMinVisible;
+  return in;
 }
 
 void EngineImpl::initialise(FrameView& frame, FrameStats& stats, const cv::Mat1b* override) {
   const Clock::time_point start = Clock::now();
-  cv::Mat1b region;
-  if (override) {
-    region = *override;
-  } else {
-    bool isError = false;
-    Status st = selectRegion(frame, region, &stats.warning, &isError);
-    if (!st) {
-      state_ = EngineState::Idle;
-      stats.event = isError ? FrameEvent::Error : FrameEvent::EmptyRegion;
-      stats.message = st.message();
-      return;
-    }
-  }
-  const cv::Mat1b luma = FrameLuma::luma(frame, lumaScratch_);
-
-  Mesh mesh;
-  Status st = MeshBuilder({config_.meshSpacing, config_.cannyLow, config_.cannyHigh})
-                  .build(luma, region, mesh);
-  UvMap map;
-  if (st) {
-    PoissonOptions po;
-    po.k1 = config_.k1;
-    po.k2 = config_.k2;
-    po.boundary = config_.poissonBoundary;
-    po.tolerance = config_.solverTolerance;
-    po.maxIterations = config_.solverMaxIterations;
-    po.scale = config_.textureScale;
-    po.angleDeg = config_.textureAngle;
-    po.offsetX = config_.textureOffsetX;
-    po.offsetY = config_.textureOffsetY;
-    po.texelScale = texelScale();
-    // With visibility, nodes appended later take key positions extrapolated beyond the region:
-    // the key map reaches that far, continuing the coordinates smoothly.
-    const int margin = config_.visibility ? 4 * config_.meshSpacing : 4;
-    const Clock::time_point mapStart = Clock::now();
-    if (config_.mapping == MappingKind::Spring) {
-      spring_ = std::make_unique<SpringMapper>(springOptions(config_), po);
-      st = spring_->compute(luma, region, mesh, map, nullptr, margin);
-    } else {
-      spring_.reset();
-      st = PoissonMapper(po).compute(luma, region, mesh, map, nullptr, margin);
-    }
-    stats.us.mapping = since(mapStart);
-    // Anti-aliased outline: the region's staircase feathered across its edge, as the cut's is.
-    if (st) st = Feather().apply(map.coverage, map.coverage);
-    if (st && !swatch_.empty()) {
-      const Clock::time_point t = Clock::now();
-      st = synthesizeTexture(config_, map);
-      stats.us.synthesis = since(t);
-      if (!st) {
-        state_ = EngineState::Idle;
-        stats.event = FrameEvent::Error;
-        stats.message = st.message();
-        return;
-      }
-    }
-  }
-  if (!st) {
-    state_ = EngineState::Idle;
-    stats.event = FrameEvent::EmptyRegion;
-    stats.message = st.message();
-    return;
-  }
-  if (uvTransform_ != cv::Matx23d(1, 0, 0, 0, 1, 0)) {
-    cv::transform(map.uv, map.uv, uvTransform_);
-    cv::transform(mesh.uvs, mesh.uvs, uvTransform_);
-  }
-  mesh_ = std::move(mesh);
-  keyMap_ = std::move(map);
-  ++epoch_;
-  frameSpring_ = SpringFrameSolver();
-  if (spring_ && config_.springPerFrame) {
-    const Status fs = frameSpring_.setKey(spring_->lattice(), spring_->normals().light(), luma,
-                                          region, mesh_, frameSpringOptions(config_));
-    if (!fs)
-      stats.warning += (stats.warning.empty() ? "" : "; ") +
-                       std::string("spring per frame off for this key frame: ") + fs.message();
-  }
-  sharedKeyMap_.reset();
-  ++generation_;
-  lastCut_ = false;
-  positions_ = mesh_.positions;
-  stable_.assign(positions_.size(), 1);
-  flags_.assign(positions_.size(), kStable);
-  const bool lk = config_.tracker == TrackerKind::Lk;
-  if (lk) anchor_.setKey(luma, region, mesh_.positions, mesh_.onBoundary, mesh_.triangles);
-  meshChanged();
-  stabilizer_.setStiffness(config_.stiffness);
-  if (config_.visibility) {
-    const Status learnt = visibility_.learn(frame, region);
-    if (!learnt)
-      stats.warning += (stats.warning.empty() ? "" : "; ") +
-                       std::string("visibility off for this key frame: ") + learnt.message();
-  }
-  OccluderOptions occluderOptions;
-  occluderOptions.cell = frame.height >= 600 ? 4 : 2;  // the cut's cost follows its cells
-  occluder_.setOptions(occluderOptions);
-  if (const Status learnt = occluder_.learn(frame, region); !learnt)
-    stats.warning += (stats.warning.empty() ? "" : "; ") + learnt.message();
-  lastBox_ = cv::boundingRect(region);
-  keyHistogram_ = chromaHistogram(frame, region);
-  if (lk) {
-    PatchSampler::sampleAll(frame, positions_, patches_);
-    tracker_.reset();
-    tracker_.pushFrame(luma);
-    trackable_ = tracker_.trackable(positions_);
-    tracker_.restrictTo(positions_, mesh_.triangles);
-  } else {
-    setDenseKey(luma, region);
-  }
+  const KeyFrameInputs in = keyFrameInputs(frame, override);
+  KeyFrame key(in);
+  KeyFrameBuilder::build(in, frame, key);
+  const bool rekey = state_ == EngineState::Lost;
+  if (!adoptKeyFrame(key, stats)) return;
   stats.us.init = since(start);
 
   drawNormals_ = true;
@@ -460,22 +407,146 @@ void EngineImpl::initialise(FrameView& frame, FrameStats& stats, const cv::Mat1b
   lastTracked_ = true;
   stats.nodes = static_cast<int>(positions_.size());
   stats.trackedNodes = stats.nodes;
-  stats.event = state_ == EngineState::Lost ? FrameEvent::Rekeyed : FrameEvent::Initialised;
+  stats.event = rekey ? FrameEvent::Rekeyed : FrameEvent::Initialised;
   state_ = EngineState::Tracking;
 }
 
+bool EngineImpl::adoptKeyFrame(KeyFrame& key, FrameStats& stats) {
+  if (!key.warning.empty()) stats.warning += (stats.warning.empty() ? "" : "; ") + key.warning;
+  stats.us.mapping = key.us.mapping;
+  stats.us.synthesis = key.us.synthesis;
+  if (!key.status) {
+    state_ = EngineState::Idle;
+    stats.event = key.failure == FrameEvent::None ? FrameEvent::Error : key.failure;
+    stats.message = key.status.message();
+    return false;
+  }
+  if (key.newTexture) {
+    texture_ = std::move(key.texture);
+    synthesized_ = key.synthesized;
+  }
+  mesh_ = std::move(key.mesh);
+  keyMap_ = std::move(key.map);
+  ++epoch_;
+  spring_ = std::move(key.spring);
+  frameSpring_ = std::move(key.frameSpring);
+  sharedKeyMap_.reset();
+  ++generation_;
+  lastCut_ = false;
+  positions_ = mesh_.positions;
+  stable_.assign(positions_.size(), 1);
+  flags_.assign(positions_.size(), kStable);
+  const bool lk = config_.tracker == TrackerKind::Lk;
+  if (lk) anchor_ = std::move(key.anchor);
+  meshChanged();
+  stabilizer_.setStiffness(config_.stiffness);
+  visibility_ = std::move(key.visibility);
+  occluder_ = std::move(key.occluder);
+  lastBox_ = key.box;
+  keyHistogram_ = key.histogram;
+  if (lk) {
+    patches_ = std::move(key.patches);
+    tracker_ = std::move(key.tracker);
+    trackable_ = std::move(key.trackable);
+  }
+  // Dense, or LK's catch-up (not ready() otherwise).
+  registrar_ = std::move(key.registrar);
+  keyMatcher_ = std::move(key.keyMatcher);
+  velocity_.assign(positions_.size(), cv::Point2f(0.f, 0.f));
+  return true;
+}
+
+bool EngineImpl::async() const {
+  // Offline hooks (track-only propagation) and the one frame of delay stay synchronous.
+  return config_.keyFrameMode == KeyFrameMode::Async && !trackOnly_ && !delayed(config_);
+}
+
+void EngineImpl::startKeyFrame(FrameView& frame, FrameStats& stats, const cv::Mat1b* region) {
+  if (keyJob_) {
+    // A newer key frame replaces it: it stops at its next stage, and is reaped when done.
+    keyJob_->cancel();
+    retired_.push_back(std::move(keyJob_));
+  }
+  if (!async()) {
+    initialise(frame, stats, region);
+    return;
+  }
+  try {
+    keyJob_ = std::make_unique<KeyFrameJob>(frame, keyFrameInputs(frame, region), stats.frameIndex);
+  } catch (const std::system_error&) {
+    keyJob_.reset();  // no thread to be had: the key frame is made here instead
+    initialise(frame, stats, region);
+    return;
+  }
+  // Lost stays Lost (the job's key frame is then a re-key); a reinit's old key frame is dropped.
+  if (state_ != EngineState::Lost) state_ = EngineState::WaitingForKeyFrame;
+  stats.event = FrameEvent::KeyFrameStarted;
+  stats.initialising = true;
+}
+
+void EngineImpl::awaitKeyFrame(FrameView& frame, FrameStats& stats) {
+  if (!keyJob_->done()) {
+    keyJob_->offer(frame, stats.frameIndex);
+    stats.initialising = true;
+    return;
+  }
+  const Clock::time_point start = Clock::now();
+  const std::unique_ptr<KeyFrameJob> job = std::move(keyJob_);
+  KeyFrame& key = job->result();
+  const bool rekey = state_ == EngineState::Lost;
+  stats.passedThrough = static_cast<int>(stats.frameIndex - job->frameIndex());
+  stats.us.initAside = key.us.init;
+  resyncPending_ = false;  // the catch-up registers to the key frame whatever came between
+  if (!adoptKeyFrame(key, stats)) return;
+  stats.us.init = since(start);
+  if (key.caughtUp)
+    trackFromCaughtUp(frame, stats, key);
+  else
+    catchUp(frame, stats, rekey);
+  if (state_ == EngineState::Tracking)
+    stats.event = rekey ? FrameEvent::Rekeyed : FrameEvent::Initialised;
+}
+
+void EngineImpl::passFrame(const FrameView& frame) {
+  if (keyJob_ && frame.valid()) keyJob_->offer(frame, frameIndex_);
+  ++frameIndex_;
+}
+
+void EngineImpl::trackFromCaughtUp(FrameView& frame, FrameStats& stats, KeyFrame& key) {
+  positions_ = std::move(key.caughtUpPositions);
+  if (config_.tracker == TrackerKind::Lk) {
+    // LK needs the registrar no longer; its tracker holds the caught-up frame's pyramid.
+    registrar_ = DenseRegistrar();
+    keyMatcher_ = KeyMatcher();
+  }
+  // The nodes moved over the frames since the caught-up one: so may they in this one step.
+  DetectorOptions wide = detectorOptions(config_);
+  wide.maxMotion *=
+      static_cast<double>(std::max<uint64_t>(1, stats.frameIndex - key.caughtUpFrame));
+  stabilizer_.setOptions(wide);
+  state_ = EngineState::Tracking;
+  track(frame, stats);
+  stabilizer_.setOptions(detectorOptions(config_));
+}
+
+void EngineImpl::catchUp(FrameView& frame, FrameStats& stats, bool rekey) {
+  if (config_.tracker == TrackerKind::Dense) {
+    // The newest frame is registered to the key frame as after a jump: from the key positions,
+    // then from where the key frame's features put the surface.
+    state_ = EngineState::Lost;
+    lostAt_ = stats.frameIndex;
+    if (!tryRecover(frame, stats)) {
+      stats.event = FrameEvent::TrackingLost;
+      stats.message = "the newest frame does not register to the key frame";
+    }
+    return;
+  }
+  catchUpLk(frame, stats);
+}
+
 Status EngineImpl::synthesizeTexture(const EngineConfig& config, const UvMap& map) {
-  const bool repeat = config.textureWrap == TextureWrap::Repeat;
-  const SwatchKey key{coverSize(map, repeat, config.swatchMaxSize), config.swatchSeed, repeat};
-  if (key == synthesized_ && !texture_.empty()) return Status::success();  // it would be the same
-  SwatchOptions options;
-  options.seed = config.swatchSeed;
-  options.tileable = repeat;
-  cv::Mat3b texture;
-  Status st = SwatchSynthesizer(options).synthesize(swatch_, key.size, texture);
-  if (st) st = texture_.fromBgr(texture);
-  synthesized_ = st ? key : SwatchKey{};
-  return st;
+  return KeyFrameBuilder::synthesize(swatch_, config, map, !texture_.empty(), synthesized_,
+                                     texture_);
 }
 
 void EngineImpl::track(FrameView& frame, FrameStats& stats) {
@@ -494,7 +565,7 @@ bool EngineImpl::trackLk(const cv::Mat1b& luma, FrameView& frame, FrameStats& st
 
   t = Clock::now();
   TrackResult result;
-  tracker_.track(positions_, result, &drawnTriangles());
+  tracker_.track(positions_, result, &drawnTriangles(), lkGuess_);
   stats.us.track = since(t);
   stats.nodes = static_cast<int>(positions_.size());
   stats.trackedNodes = result.goodCount;
@@ -593,18 +664,6 @@ bool EngineImpl::registerDense(const cv::Mat1b& luma, std::vector<cv::Point2f>& 
   stats.us.track += since(t);
   return r.solved && r.visibleFraction >= kMinVisible &&
          r.inlierFraction >= config_.minTrackedFraction;
-}
-
-void EngineImpl::setDenseKey(const cv::Mat1b& luma, const cv::Mat1b& region) {
-  RegistrationOptions o;
-  o.highPassSigma = config_.trackHighPass;
-  const cv::Rect box = cv::boundingRect(region);
-  while (std::max(box.width, box.height) > (kProcessingSize << o.finestLevel) && o.finestLevel < 2)
-    ++o.finestLevel;
-  registrar_.setOptions(o);
-  registrar_.setKey(luma, region, mesh_.positions, mesh_.triangles);
-  keyMatcher_.setKey(luma, region);
-  velocity_.assign(positions_.size(), cv::Point2f(0.f, 0.f));
 }
 
 bool EngineImpl::plausible(const std::vector<cv::Point2f>& positions) const {
@@ -987,19 +1046,6 @@ void EngineImpl::enterLost(FrameStats& stats, const char* why) {
   occluder_.clear();
 }
 
-cv::Mat EngineImpl::chromaHistogram(const FrameView& frame, const cv::Mat1b& region) const {
-  cv::Mat3b ycrcb;
-  cv::cvtColor(FrameLuma::toBgr(frame), ycrcb, cv::COLOR_BGR2YCrCb);
-  const int channels[] = {1, 2};
-  const int bins[] = {32, 32};
-  const float range[] = {0, 256};
-  const float* ranges[] = {range, range};
-  cv::Mat hist;
-  cv::calcHist(&ycrcb, 1, channels, region, hist, 2, bins, ranges);
-  cv::normalize(hist, hist, 1.0, 0.0, cv::NORM_L1);
-  return hist;
-}
-
 bool EngineImpl::tryRecover(FrameView& frame, FrameStats& stats) {
   const Clock::time_point start = Clock::now();
   const cv::Mat1b luma = FrameLuma::luma(frame, lumaScratch_);
@@ -1052,11 +1098,11 @@ void EngineImpl::tryReacquire(FrameView& frame, FrameStats& stats) {
   if (!st) return;
   // Accept only a region that looks like the one we lost, so that GrabCut on empty background
   // does not retexture the wrong thing.
-  const cv::Mat hist = chromaHistogram(frame, region);
+  const cv::Mat hist = KeyFrameBuilder::chromaHistogram(frame, region);
   if (!keyHistogram_.empty() &&
       cv::compareHist(hist, keyHistogram_, cv::HISTCMP_BHATTACHARYYA) > 0.5)
     return;
-  initialise(frame, stats, &region);
+  startKeyFrame(frame, stats, &region);
 }
 
 }  // namespace retexture

@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "engine/frame_hold.hpp"
+#include "engine/key_frame.hpp"
+#include "engine/key_frame_job.hpp"
 #include "engine/mesh_frame.hpp"
 #include "mapping/spring_frame_solver.hpp"
 #include "mapping/spring_mapper.hpp"
@@ -38,7 +40,8 @@ class EngineImpl {
   // The stream jumped (seek, flush, discontinuity). The dense tracker registers the next frame
   // to the key frame, which keeps the texture's place; LK re-keys.
   void resync() {
-    if (state_ == EngineState::WaitingForKeyFrame) return;
+    // An aside key frame's catch-up registers the next frame to it anyway.
+    if (state_ == EngineState::WaitingForKeyFrame || keyJob_) return;
     if (config_.tracker == TrackerKind::Dense && state_ != EngineState::Idle)
       resyncPending_ = true;
     else
@@ -50,6 +53,10 @@ class EngineImpl {
   static bool delayed(const EngineConfig& c) {
     return c.mapping == MappingKind::Spring && c.springPerFrame && c.temporalSmoothing > 0.0;
   }
+  // An aside key frame (key-frame-mode=async) is still being built: process() would pass the
+  // frame through untouched. A client that skips such frames calls passFrame() for each instead.
+  bool initialising() const { return keyJob_ && !keyJob_->done(); }
+  void passFrame(const FrameView& frame);
 
   const EngineConfig& config() const { return config_; }
   const Status& error() const { return error_; }
@@ -78,6 +85,22 @@ class EngineImpl {
   void runFrame(FrameView& frame, FrameStats& stats);
   // Key frame: region -> mesh -> Poisson -> composite. `region` overrides the config's source.
   void initialise(FrameView& frame, FrameStats& stats, const cv::Mat1b* region = nullptr);
+  // The key frame now (initialise) or aside (key-frame-mode=async: a KeyFrameJob).
+  void startKeyFrame(FrameView& frame, FrameStats& stats, const cv::Mat1b* region = nullptr);
+  bool async() const;
+  // While a job runs: the frame passes through; once it is done, its key frame is adopted and
+  // the frame is registered to it (catchUp).
+  void awaitKeyFrame(FrameView& frame, FrameStats& stats);
+  void catchUp(FrameView& frame, FrameStats& stats, bool rekey);
+  // The job registered a frame that passed: track on from it (an ordinary frame's cost).
+  void trackFromCaughtUp(FrameView& frame, FrameStats& stats, KeyFrame& key);
+  void catchUpLk(FrameView& frame, FrameStats& stats);
+  // The frame registered to the key frame by the dense registrar (LK's catch-up); false: not.
+  bool registerLk(const cv::Mat1b& luma, std::vector<cv::Point2f>& positions, FrameStats& stats);
+  // Copies of what the key frame is built from (safe on another thread).
+  KeyFrameInputs keyFrameInputs(const FrameView& frame, const cv::Mat1b* region) const;
+  // Moves a built key frame's state into the stages; false (Idle, stats say why) if it failed.
+  bool adoptKeyFrame(KeyFrame& key, FrameStats& stats);
   void track(FrameView& frame, FrameStats& stats);
   // The texture from the swatch for this map and config, unless the last one is it already.
   Status synthesizeTexture(const EngineConfig& config, const UvMap& map);
@@ -93,14 +116,10 @@ class EngineImpl {
   bool plausible(const std::vector<cv::Point2f>& positions) const;
   // After the positions: loss by collapse, visibility, warp and composite.
   void finishFrame(FrameView& frame, FrameStats& stats);
-  // The key frame's tracker state for the dense tracker.
-  void setDenseKey(const cv::Mat1b& luma, const cv::Mat1b& region);
   void tryReacquire(FrameView& frame, FrameStats& stats);
   // Dense tracker while Lost: the key frame's surface found again, texture where it was. False:
   // not found for rekeyAfter frames, so a new key frame may be taken.
   bool tryRecover(FrameView& frame, FrameStats& stats);
-  Status selectRegion(const FrameView& frame, cv::Mat1b& region, std::string* warning,
-                      bool* isError) const;
   void anchorNodes(const cv::Mat1b& luma, std::vector<cv::Point2f>& positions);
   // Visibility shift: cut the outline, edit the mesh where it moved. False: not run this frame.
   bool updateVisibility(const FrameView& frame, FrameStats& stats);
@@ -127,20 +146,11 @@ class EngineImpl {
   // The held frame composited with its smoothed state, into `out`.
   void outputHeld(FrameView& out, FrameStats& stats, bool haveNext);
   void enterLost(FrameStats& stats, const char* why);
-  cv::Mat chromaHistogram(const FrameView& frame, const cv::Mat1b& region) const;
 
   EngineConfig config_;
   Status error_;
   Texture texture_;
   // A swatch to synthesize texture_ from, and what the current texture_ was made for.
-  struct SwatchKey {
-    cv::Size size;
-    uint64_t seed = 0;
-    bool tileable = false;
-    bool operator==(const SwatchKey& o) const {
-      return size == o.size && seed == o.seed && tileable == o.tileable;
-    }
-  };
   cv::Mat3b swatch_;
   SwatchKey synthesized_;
   std::string pendingWarning_;  // from loading (a downscaled texture), posted with the next frame
@@ -204,9 +214,14 @@ class EngineImpl {
   cv::Matx23d uvTransform_{1, 0, 0, 0, 1, 0};
   bool lastCut_ = false;  // the last frame's coverage is the visibility cut's
   bool lastTracked_ = false;
+  const std::vector<cv::Point2f>* lkGuess_ = nullptr;  // LK's start in this frame (catch-up)
   uint32_t generation_ = 0;
   std::shared_ptr<const MeshTopology> sharedTopology_;  // reset when the mesh changes
   std::shared_ptr<const UvMap> sharedKeyMap_;           // reset when the key map changes
+  // key-frame-mode=async: the key frame being built, and cancelled ones still finishing a stage
+  // (reaped when done; the destructors join). Last members: destroyed first.
+  std::vector<std::unique_ptr<KeyFrameJob>> retired_;
+  std::unique_ptr<KeyFrameJob> keyJob_;
 };
 
 }  // namespace retexture

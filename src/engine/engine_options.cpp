@@ -57,6 +57,16 @@ std::vector<EngineOption> regionAndLookRows() {
             G::Region, &C::regionTolerance, 0, 255),
       field("key-frame", "Key frame", "Index of the key frame; earlier frames pass through",
             G::Region, &C::keyFrame, 0, 9007199254740992.0),
+      choice(
+          "key-frame-mode", "Key frame mode",
+          "Where the key frame is initialised: async keeps a live camera flowing (frames "
+          "pass through untouched until it is ready, then tracking starts from the newest "
+          "frame); sync textures the key frame itself, deterministically, as offline replay "
+          "needs; auto is async when the pipeline is live (the element), else sync",
+          G::Region, &C::keyFrameMode,
+          {{"auto", "Async in a live pipeline, else sync"},
+           {"sync", "On the streaming thread: the key frame's own output is textured"},
+           {"async", "On a thread of its own: frames pass through until the key frame is ready"}}),
       field("shading-weight", "Shading weight",
             "1 shows the texture's own colours, 0 transfers the surface's shading fully", G::Look,
             &C::shadingWeight, 0.0, 1.0, true),

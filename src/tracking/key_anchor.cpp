@@ -47,13 +47,13 @@ bool KeyAnchor::solve(int n, Eigen::VectorXd& cx, Eigen::VectorXd& cy) {
   // Every entry lies on the mesh's edges or diagonal, so the pattern (and its ordering) only
   // changes with the mesh.
   if (!patternReady_) {
-    solver_.analyzePattern(A);
+    solver_->analyzePattern(A);
     patternReady_ = true;
   }
-  solver_.factorize(A);
-  if (solver_.info() != Eigen::Success) return false;
-  cx = solver_.solve(bx);
-  cy = solver_.solve(by);
+  solver_->factorize(A);
+  if (solver_->info() != Eigen::Success) return false;
+  cx = solver_->solve(bx);
+  cy = solver_->solve(by);
   return true;
 }
 

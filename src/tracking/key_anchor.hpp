@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Sparse>
+#include <memory>
 #include <opencv2/core.hpp>
 #include <utility>
 #include <vector>
@@ -77,7 +78,10 @@ class KeyAnchor {
   std::vector<cv::Point2f> scaled_, probes_, found_;
   std::vector<Observation> observations_;
   std::vector<Eigen::Triplet<double>> triplets_;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver_;
+  // Held by pointer: Eigen's solvers cannot move, and a key frame's state is built aside and
+  // moved into the engine.
+  std::unique_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>> solver_ =
+      std::make_unique<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>>();
   std::vector<uint8_t> status_;
   std::vector<float> error_;
 };

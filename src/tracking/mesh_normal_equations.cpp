@@ -107,13 +107,13 @@ double MeshNormalEquations::meanDiagonal(int k) const {
 
 bool MeshNormalEquations::solve(Eigen::VectorXd& d) {
   if (!analysed_) {
-    solver_.analyzePattern(h_);
+    solver_->analyzePattern(h_);
     analysed_ = true;
   }
-  solver_.factorize(h_);
-  if (solver_.info() != Eigen::Success) return false;
-  d = solver_.solve(g_);
-  return solver_.info() == Eigen::Success;
+  solver_->factorize(h_);
+  if (solver_->info() != Eigen::Success) return false;
+  d = solver_->solve(g_);
+  return solver_->info() == Eigen::Success;
 }
 
 }  // namespace retexture

@@ -5,6 +5,7 @@
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
 #include <array>
+#include <memory>
 #include <opencv2/core.hpp>
 #include <vector>
 
@@ -53,7 +54,10 @@ class MeshNormalEquations {
   std::vector<std::pair<int, int>> edges_;
   std::vector<std::array<BlockSlots, 4>> edgeSlots_;  // blocks (i, i), (j, j), (i, j), (j, i)
   std::vector<BlockSlots> diagonalSlots_;             // block (i, i)
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver_;
+  // Held by pointer: Eigen's solvers cannot move, and a key frame's state is built aside and
+  // moved into the engine.
+  std::unique_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>> solver_ =
+      std::make_unique<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>>();
   bool analysed_ = false;
 };
 

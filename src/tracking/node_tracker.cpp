@@ -152,9 +152,10 @@ std::vector<uint8_t> NodeTracker::trackable(const std::vector<cv::Point2f>& poin
 }
 
 void NodeTracker::track(const std::vector<cv::Point2f>& previous, TrackResult& result,
-                        const std::vector<cv::Vec3i>* triangles) {
+                        const std::vector<cv::Vec3i>* triangles,
+                        const std::vector<cv::Point2f>* guess) {
   const size_t n = previous.size();
-  result.positions = previous;  // also the initial guess
+  result.positions = guess && guess->size() == n ? *guess : previous;  // the initial guess
   result.good.assign(n, 0);
   result.fbError.assign(n, 1e9f);
   result.goodCount = 0;

@@ -35,8 +35,10 @@ class NodeTracker {
   // Tracks points from the previous frame to the current one. With triangles (a mesh over the
   // points), the current frame is then restricted to the mesh where LK put it (restrictTo), for
   // the backward check and for the next frame.
+  // guess: where LK starts in the current frame (default: previous), e.g. a registration's.
   void track(const std::vector<cv::Point2f>& previous, TrackResult& result,
-             const std::vector<cv::Vec3i>* triangles = nullptr);
+             const std::vector<cv::Vec3i>* triangles = nullptr,
+             const std::vector<cv::Point2f>* guess = nullptr);
 
   // The region in the current frame is this mesh: LK templates taken from this frame see nothing
   // outside it. OpenCV's LK weighs every pixel by the template's gradient, which is zeroed there,

@@ -452,6 +452,8 @@ void BandGraph::State::label() {
 
 BandGraph::BandGraph() : state_(std::make_unique<State>()) {}
 BandGraph::~BandGraph() = default;
+BandGraph::BandGraph(BandGraph&&) noexcept = default;
+BandGraph& BandGraph::operator=(BandGraph&&) noexcept = default;
 
 void BandGraph::clear() {
   state_ = std::make_unique<State>();

@@ -42,6 +42,9 @@ class BandGraph {
   ~BandGraph();
   BandGraph(const BandGraph&) = delete;
   BandGraph& operator=(const BandGraph&) = delete;
+  // Movable: a key frame's visibility stage is built aside and moved into the engine.
+  BandGraph(BandGraph&&) noexcept;
+  BandGraph& operator=(BandGraph&&) noexcept;
 
   // trimap: labels and T_U cell list at any scale. colour: 3-channel 8-bit, colour(0, 0) is frame
   // pixel colourOrigin; a cell's colour is the mean of its scale x scale pixels (clipped to the

@@ -69,6 +69,8 @@ OccluderMask::OccluderMask(const OccluderOptions& options)
     : options_(options), graph_(std::make_unique<Graph>()), feather_(options.feather) {}
 
 OccluderMask::~OccluderMask() = default;
+OccluderMask::OccluderMask(OccluderMask&&) noexcept = default;
+OccluderMask& OccluderMask::operator=(OccluderMask&&) noexcept = default;
 
 void OccluderMask::tabulate(const Histogram& h, std::vector<float>& costs) const {
   // A [1 2 1] blur along each axis: a colour next to a seen one is nearly as likely.

@@ -64,6 +64,9 @@ class OccluderMask {
   ~OccluderMask();
   OccluderMask(const OccluderMask&) = delete;
   OccluderMask& operator=(const OccluderMask&) = delete;
+  // Movable: a key frame's mask is learnt aside and moved into the engine.
+  OccluderMask(OccluderMask&&) noexcept;
+  OccluderMask& operator=(OccluderMask&&) noexcept;
 
   void setOptions(const OccluderOptions& options) { options_ = options; }
   // At the key frame: the surface's colours from the region (8-bit, non-zero = region).

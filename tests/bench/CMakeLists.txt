@@ -5,7 +5,7 @@ add_library(retexture_bench_support STATIC engine_method.cpp flow_method.cpp loo
                                            result_table.cpp drift_plot.cpp
                                            contact_sheet.cpp real_clip_list.cpp mask_score.cpp
                                            engine_options.cpp stage_timing.cpp real_result.cpp
-                                           real_table.cpp real_bench.cpp
+                                           real_table.cpp real_bench.cpp key_frame_stall.cpp
                                            look_meter.cpp shape_bench.cpp clip_scene_run.cpp)
 target_include_directories(retexture_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(retexture_bench_support PUBLIC retexture_metrics retexture ${OpenCV_LIBS})

@@ -19,6 +19,7 @@
 #include "engine_method.hpp"
 #include "flow_method.hpp"
 #include "keep_freed_memory.hpp"
+#include "key_frame_stall.hpp"
 #include "look_meter.hpp"
 #include "loop_check.hpp"
 #include "metrics/clip_runner.hpp"
@@ -84,6 +85,9 @@ void usage() {
       "--real: loop closure, events, IoU against the committed reference masks and 720p stage\n"
       "  timings per clip (frames from tests/real/extract_clip.sh); writes real.csv,\n"
       "  real_frames.csv and sheet_<clip>.png into --out (default bench-out/real).\n"
+      "--key-frame-stall (with --real): only the streaming thread's worst frame at 720p with the\n"
+      "  key frame made in line (key-frame-mode=sync) and aside (async, frames paced at 30 fps),\n"
+      "  the frames passed through untouched meanwhile, and the outputs' difference after it.\n"
       "--engine-opt keys: %s\n",
       EngineOptions::keys().c_str());
 }
@@ -99,6 +103,8 @@ bool parseReal(const std::string& a, int& i, int argc, char** argv, Options& o, 
     r.cache = argv[++i];
   } else if (a == "--no-timing") {
     r.timing = false;
+  } else if (a == "--key-frame-stall") {
+    r.keyFrameStall = true;
   } else if (a == "--clips" && more) {
     std::stringstream list(argv[++i]);
     std::string name;
@@ -350,6 +356,7 @@ int main(int argc, char** argv) {
   if (o.real) {
     if (o.outGiven) o.realOptions.out = o.out;
     o.realOptions.frames = o.framesGiven ? o.frames : 0;
+    if (o.realOptions.keyFrameStall) return KeyFrameStall::run(o.realOptions, std::cout);
     return RealBench::run(o.realOptions);
   }
   if (!o.shapePicture.empty()) {

@@ -22,13 +22,16 @@ class RealBench {
     std::string out = "bench-out/real";
     std::vector<std::string> clips;  // empty: all
     EngineOptions engine;
-    int frames = 0;      // 0: every extracted frame
-    bool timing = true;  // the 1280x720 timing pass
+    int frames = 0;              // 0: every extracted frame
+    bool timing = true;          // the 1280x720 timing pass
+    bool keyFrameStall = false;  // only the key frame's stall, sync against async (KeyFrameStall)
   };
   // Prints the markdown table, writes CSV and contact sheets into out; 0 when every clip ran.
   static int run(const Options& o);
   // The engine's own coverage from its coarse- and fine-code outputs (alpha >= 0.5).
   static cv::Mat1b textured(const std::vector<cv::Mat3b>& outputs);
+  // The timing pass's texture (checker.png in dir); empty if it cannot be written.
+  static std::string checkerTexture(const std::string& dir);
 
  private:
   static RealResult runClip(const Options& o, const RealClip& clip, const std::string& texture);
@@ -37,7 +40,6 @@ class RealBench {
                     RealResult& r);
   static void time(const std::vector<cv::Mat3b>& frames, const cv::Mat1b& key, const Options& o,
                    const std::string& texture, RealResult& r);
-  static std::string checkerTexture(const std::string& dir);
 };
 
 }  // namespace retexture::bench

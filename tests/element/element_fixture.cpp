@@ -56,6 +56,9 @@ GstElement* ElementFixture::makeElement(const Props& props) {
 GstHarness* ElementFixture::harness(GstElement* element, const GstVideoInfo& info) {
   GstHarness* h = gst_harness_new_with_element(element, "sink", "src");
   gst_harness_set_src_caps_str(h, capsString(info).c_str());
+  // Like a file pipeline: key-frame-mode=auto is then sync, and the key frame is textured. The
+  // harness answers latency queries as live by default; the async tests ask for that.
+  gst_harness_set_live(h, FALSE);
   return h;
 }
 

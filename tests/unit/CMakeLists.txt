@@ -13,3 +13,5 @@ endforeach()
 target_link_libraries(test_swatch PRIVATE retexture_swatch_kinds)
 # retexture-clip's classes (samples/retexture_clip) and the GStreamer pipelines they build.
 target_link_libraries(test_clip_tool PRIVATE retexture_clip_parts)
+# The async key frame's catch-up is checked on a rendered clip.
+target_link_libraries(test_key_frame_async PRIVATE retexture_metrics)
