@@ -179,16 +179,21 @@ std::vector<uint8_t> NodeTracker::trackable(const std::vector<cv::Point2f>& poin
 }
 
 void NodeTracker::track(const std::vector<cv::Point2f>& previous, TrackResult& result,
-                        const std::vector<cv::Vec3i>* triangles) {
+                        const std::vector<cv::Vec3i>* triangles,
+                        const std::vector<cv::Point2f>* guess) {
   const size_t n = previous.size();
-  result.positions = previous;  // also the initial guess
+  const bool guessed = guess && guess->size() == n;
+  result.positions = guessed ? *guess : previous;  // the initial guess
   result.good.assign(n, 0);
   result.fbError.assign(n, 1e9f);
   result.goodCount = 0;
   if (!canTrack() || n == 0) return;
 
   toBase(previous, scaled_);
-  found_ = scaled_;
+  if (guessed)
+    toBase(*guess, found_);
+  else
+    found_ = scaled_;
   const cv::Size window(options_.window, options_.window);
   const cv::TermCriteria criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 20, 0.03);
   cv::calcOpticalFlowPyrLK(previous_, current_, scaled_, found_, statusForward_, errors_, window,

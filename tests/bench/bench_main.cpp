@@ -20,6 +20,7 @@
 #include "engine_method.hpp"
 #include "flow_method.hpp"
 #include "keep_freed_memory.hpp"
+#include "key_frame_stall.hpp"
 #include "look_meter.hpp"
 #include "loop_check.hpp"
 #include "metrics/clip_runner.hpp"
@@ -56,7 +57,7 @@ struct Options {
   bool real = false;                      // --real: the clips of tests/real/clips.txt
   bool speedBench = false;                // --speed: the real-time table (issue 16)
   bool scenesGiven = false;
-  bool cores = false;                     // --cores: with --real, 1 vs 2 threads per stage
+  bool cores = false;  // --cores: with --real, 1 vs 2 threads per stage
   bool outGiven = false, framesGiven = false;
   RealBench::Options realOptions;
 };
@@ -96,7 +97,11 @@ void usage() {
       "  1920x1080 (a real clip keeps its aspect), 1 and 2 threads, and heap allocations per\n"
       "  frame after the key frame; writes speed.csv and speed.md (default bench-out/speed).\n"
       "  Frames: every extracted one of a real clip, 30 per rendered scene (--frames caps both).\n"
-      "--cores: with --real, instead each stage's mean at 720p and 1080p under 1 and 2 OpenCV threads.\n"
+      "--cores: with --real, instead each stage's mean at 720p and 1080p under 1 and 2 OpenCV "
+      "threads.\n"
+      "--key-frame-stall (with --real): only the streaming thread's worst frame at 720p with the\n"
+      "  key frame made in line (key-frame-mode=sync) and aside (async, frames paced at 30 fps),\n"
+      "  the frames passed through untouched meanwhile, and the outputs' difference after it.\n"
       "--engine-opt keys: %s\n",
       EngineOptions::keys().c_str());
 }
@@ -114,6 +119,8 @@ bool parseReal(const std::string& a, int& i, int argc, char** argv, Options& o, 
     o.cores = true;
   } else if (a == "--no-timing") {
     r.timing = false;
+  } else if (a == "--key-frame-stall") {
+    r.keyFrameStall = true;
   } else if (a == "--clips" && more) {
     std::stringstream list(argv[++i]);
     std::string name;
@@ -383,6 +390,7 @@ int main(int argc, char** argv) {
   if (o.real) {
     if (o.outGiven) o.realOptions.out = o.out;
     o.realOptions.frames = o.framesGiven ? o.frames : 0;
+    if (o.realOptions.keyFrameStall) return KeyFrameStall::run(o.realOptions, std::cout);
     return o.cores ? CoreBench::run(o.realOptions) : RealBench::run(o.realOptions);
   }
   if (!o.shapePicture.empty()) {

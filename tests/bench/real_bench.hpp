@@ -22,8 +22,9 @@ class RealBench {
     std::string out = "bench-out/real";
     std::vector<std::string> clips;  // empty: all
     EngineOptions engine;
-    int frames = 0;      // 0: every extracted frame
-    bool timing = true;  // the 1280x720 timing pass
+    int frames = 0;              // 0: every extracted frame
+    bool timing = true;          // the 1280x720 timing pass
+    bool keyFrameStall = false;  // only the key frame's stall, sync against async (KeyFrameStall)
   };
   // Prints the markdown table, writes CSV and contact sheets into out; 0 when every clip ran.
   static int run(const Options& o);
@@ -32,7 +33,7 @@ class RealBench {
   static cv::Size scaledSize(cv::Size clip, cv::Size target);
   // The engine's own coverage from its coarse- and fine-code outputs (alpha >= 0.5).
   static cv::Mat1b textured(const std::vector<cv::Mat3b>& outputs);
-  // Writes the clips' checker texture into dir; its path, or empty on failure.
+  // The timing pass's texture (checker.png in dir); empty if it cannot be written.
   static std::string checkerTexture(const std::string& dir);
 
  private:
