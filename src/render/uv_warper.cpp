@@ -7,6 +7,7 @@
 #include <cstring>
 #include <opencv2/core/hal/intrin.hpp>
 
+#include "mesh/triangle_raster.hpp"
 #include "render/frame_buffer.hpp"
 #include "render/parallel_rows.hpp"
 
@@ -42,36 +43,6 @@ Affine affineBetween(const cv::Point2f* p, const cv::Point2f* q) {
           static_cast<float>(d),
           static_cast<float>(e),
           static_cast<float>(q[0].y - d * p[0].x - e * p[0].y)};
-}
-
-// Writes `value` into every pixel of `idx` whose square touches triangle p (box coordinates,
-// pixel centres at integers): like fillConvexPoly, edge pixels are covered, so pixels whose
-// centre lies just outside the mesh still get a triangle. Rows [rowBegin, rowEnd) only, so that
-// bands of rows can be filled in parallel.
-void fillTriangle(cv::Mat1i& idx, const Triangle& tri, int value, int rowBegin, int rowEnd) {
-  const cv::Point2f* p = tri.p;
-  const float ymin = tri.ymin, ymax = tri.ymax;
-  const int r0 = std::max(rowBegin, static_cast<int>(std::ceil(ymin - 0.5f)));
-  const int r1 = std::min(rowEnd - 1, static_cast<int>(std::floor(ymax + 0.5f)));
-  for (int r = r0; r <= r1; ++r) {
-    // x extent of the triangle over the row's band [r - 0.5, r + 0.5].
-    const float ya = std::max(r - 0.5f, ymin), yb = std::min(r + 0.5f, ymax);
-    float xmin = kFarCoord, xmax = -kFarCoord;
-    for (int i = 0; i < 3; ++i) {
-      const cv::Point2f& s = p[i];
-      const cv::Point2f& t = p[(i + 1) % 3];
-      if (s.y >= ya && s.y <= yb) xmin = std::min(xmin, s.x), xmax = std::max(xmax, s.x);
-      if (s.y == t.y) continue;
-      for (const float y : {ya, yb}) {
-        if ((y - s.y) * (y - t.y) > 0.f) continue;  // the edge does not reach this y
-        const float x = s.x + (t.x - s.x) * (y - s.y) / (t.y - s.y);
-        xmin = std::min(xmin, x), xmax = std::max(xmax, x);
-      }
-    }
-    const int c0 = std::max(0, static_cast<int>(std::ceil(xmin - 0.5f)));
-    const int c1 = std::min(idx.cols - 1, static_cast<int>(std::floor(xmax + 0.5f)));
-    if (c0 <= c1) std::fill(idx[r] + c0, idx[r] + c1 + 1, value);
-  }
 }
 
 // Output box: bounding box of the finite current positions, grown 1 px, clipped to the frame.
@@ -294,7 +265,7 @@ void UvWarper::warp(const UvMap& keyMapIn, const std::vector<cv::Point2f>& keyPo
       triIndex_.rowRange(b0, b1).setTo(0);
       for (size_t t = 0; t < tris.size(); ++t)
         if (tris[t].ymax + 0.5f >= b0 && tris[t].ymin - 0.5f <= b1 - 1)
-          fillTriangle(triIndex_, tris[t], static_cast<int>(t + 1), b0, b1);
+          TriangleRaster::fill(triIndex_, tris[t].p, static_cast<int>(t + 1), b0, b1);
       for (int r = b0; r < b1; ++r) {
         const int* idx = triIndex_[r];
         int first = 0;

@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
+#include "mesh/triangle_raster.hpp"
 #include "tracking/band_pass.hpp"
 
 namespace retexture {
@@ -125,15 +126,12 @@ void NodeTracker::restrictBase(const std::vector<cv::Point2f>& positions,
   const cv::Rect box = cv::Rect(x0, y0, x1 - x0, y1 - y0) & frame;
   region_.create(box.size());
   region_.setTo(0);
-  cv::Point corners[3];
+  cv::Point2f corners[3];
   const cv::Point2f origin(box.tl());
   for (const cv::Vec3i& t : triangles) {
-    // 1/16 px fixed point, as the texture's warp rasterises the same triangles.
-    for (int k = 0; k < 3; ++k) {
-      const cv::Point2f p = positions[t[k]] - origin;
-      corners[k] = cv::Point(cvRound(p.x * 16.f), cvRound(p.y * 16.f));
-    }
-    cv::fillConvexPoly(region_, corners, 3, cv::Scalar(255), cv::LINE_8, 4);
+    // The pixels the texture's warp draws for the same triangles.
+    for (int k = 0; k < 3; ++k) corners[k] = positions[t[k]] - origin;
+    TriangleRaster::fill(region_, corners, uchar(255));
   }
   for (int level = 0; level < levels; ++level) {
     cv::Mat deriv = current_[2 * level + 1];

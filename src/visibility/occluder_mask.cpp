@@ -11,6 +11,7 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "mesh/triangle_raster.hpp"
 #include "visibility/frame_colour.hpp"
 
 namespace retexture {
@@ -206,8 +207,7 @@ bool OccluderMask::buildGrid(const FrameView& frame, const std::vector<cv::Point
   cellBox_ = cv::Rect(gridBox_.x + a.x * c, gridBox_.y + a.y * c, a.width * c, a.height * c);
   inside_ = viewOf(buffers_[0], a.size());
   inside_.setTo(0);
-  constexpr int kShift = 2;
-  const float s = static_cast<float>(1 << kShift) / static_cast<float>(c);
+  const float s = 1.0f / static_cast<float>(c);
   const cv::Point2f origin(static_cast<float>(cellBox_.x), static_cast<float>(cellBox_.y));
   const cv::Rect2f reachBox(origin, cv::Size2f(cellBox_.size()));
   for (const cv::Vec3i& t : triangles) {
@@ -218,14 +218,11 @@ bool OccluderMask::buildGrid(const FrameView& frame, const std::vector<cv::Point
     const float ly = std::min({p0.y, p1.y, p2.y}), hy = std::max({p0.y, p1.y, p2.y});
     if (hx < reachBox.x || hy < reachBox.y || lx > reachBox.br().x || ly > reachBox.br().y)
       continue;
-    cv::Point q[3];
+    cv::Point2f q[3];
     const cv::Point2f* p[3] = {&p0, &p1, &p2};
     // Cell (i, j)'s centre is the frame's origin + (i + 1/2) c: cell coordinates shift by 1/2.
-    for (int k = 0; k < 3; ++k) {
-      const cv::Point2f u = (*p[k] - origin) * s - cv::Point2f(0.5f, 0.5f) * (1 << kShift);
-      q[k] = cv::Point(cvRound(u.x), cvRound(u.y));
-    }
-    cv::fillConvexPoly(inside_, q, 3, 255, cv::LINE_8, kShift);
+    for (int k = 0; k < 3; ++k) q[k] = (*p[k] - origin) * s - cv::Point2f(0.5f, 0.5f);
+    TriangleRaster::fill(inside_, q, uchar(255));
   }
   active_ = viewOf(buffers_[3], a.size());
   cv::bitwise_and(near(a), inside_, active_);

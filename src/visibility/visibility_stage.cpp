@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <opencv2/imgproc.hpp>
 
+#include "mesh/triangle_raster.hpp"
 #include "visibility/frame_colour.hpp"
 
 namespace retexture {
@@ -120,15 +121,10 @@ void VisibilityStage::rasterizeMesh(const std::vector<cv::Vec3i>& triangles,
   const cv::Rect& box = trimap_.box;
   meshMask_.create(box.size());
   meshMask_.setTo(0);
-  constexpr int kShift = 4;  // sub-pixel vertices for fillConvexPoly
-  const float s = static_cast<float>(1 << kShift);
   for (const cv::Vec3i& t : triangles) {
-    cv::Point p[3];
-    for (int k = 0; k < 3; ++k) {
-      const cv::Point2f q = positions[t[k]] - cv::Point2f(box.tl());
-      p[k] = cv::Point(cvRound(q.x * s), cvRound(q.y * s));
-    }
-    cv::fillConvexPoly(meshMask_, p, 3, 255, cv::LINE_8, kShift);
+    cv::Point2f p[3];
+    for (int k = 0; k < 3; ++k) p[k] = positions[t[k]] - cv::Point2f(box.tl());
+    TriangleRaster::fill(meshMask_, p, uchar(255));
   }
 }
 
