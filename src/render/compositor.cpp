@@ -517,6 +517,30 @@ void chromaStrip(const Pass& p, cv::Mat2f& chromaUv, cv::Mat1b& chromaCoverage,
   }
 }
 
+// The strips of chroma rows [0, ch) (and their luma rows), spread over the threads, each chunk
+// of strips with its own sampler scratch.
+void compositeStrips(const Pass& p, int ch, cv::Mat& sampled, cv::Mat2f& chromaUv,
+                     cv::Mat1b& chromaCoverage, cv::Mat3b& chromaSampled,
+                     std::vector<MipSampler::Scratch>& scratch) {
+  const bool trilinear = p.options.filter == TextureFilter::Trilinear;
+  const int stripRows = kStripRows / p.cl.sy, strips = (ch + stripRows - 1) / stripRows;
+  const int chunks = ParallelRows::chunks(strips, p.roi.area());
+  if (scratch.size() < static_cast<size_t>(chunks)) scratch.resize(chunks);
+  ParallelRows::forEach(strips, chunks, [&](int strip, int chunk) {
+    const int c0 = strip * stripRows, c1 = std::min(ch, c0 + stripRows);
+    const int r0 = std::max((p.cy0 + c0) * p.cl.sy - p.roi.y, 0);
+    const int r1 = std::min((p.cy0 + c1) * p.cl.sy - p.roi.y, p.roi.height);
+    try {
+      MipSampler::sampleRows(*p.levels, p.uv, p.coverage, r0, r1, p.options.wrap, trilinear,
+                             sampled, &scratch[chunk]);
+      lumaStrip(p, sampled, r0, r1);
+      if (p.yuv) chromaStrip(p, chromaUv, chromaCoverage, chromaSampled, c0, c1, scratch[chunk]);
+    } catch (const cv::Exception&) {
+      // Leaves this strip as it was: the frame path must not throw.
+    }
+  });
+}
+
 }  // namespace
 
 void Compositor::composite(const UvMap& map, Texture& texture, TextureWrap wrap,
@@ -578,24 +602,7 @@ void Compositor::composite(const UvMap& map, Texture& texture, const CompositeOp
       FrameBuffer::reuseAs(chromaCoverage_, {p.cw, ch}, chromaSize, CV_8UC1);
       FrameBuffer::reuseAs(chromaSampled_, {p.cw, ch}, chromaSize, CV_8UC3);
     }
-    const bool trilinear = options.filter == TextureFilter::Trilinear;
-    const int stripRows = kStripRows / p.cl.sy, strips = (ch + stripRows - 1) / stripRows;
-    const int chunks = ParallelRows::chunks(strips, roi.area());
-    if (scratch_.size() < static_cast<size_t>(chunks)) scratch_.resize(chunks);
-    ParallelRows::forEach(strips, chunks, [&](int strip, int chunk) {
-      const int c0 = strip * stripRows, c1 = std::min(ch, c0 + stripRows);
-      const int r0 = std::max((p.cy0 + c0) * p.cl.sy - roi.y, 0);
-      const int r1 = std::min((p.cy0 + c1) * p.cl.sy - roi.y, roi.height);
-      try {
-        MipSampler::sampleRows(*p.levels, p.uv, p.coverage, r0, r1, options.wrap, trilinear,
-                               sampled_, &scratch_[chunk]);
-        lumaStrip(p, sampled_, r0, r1);
-        if (p.yuv)
-          chromaStrip(p, chromaUv_, chromaCoverage_, chromaSampled_, c0, c1, scratch_[chunk]);
-      } catch (const cv::Exception&) {
-        // Leaves this strip as it was: the frame path must not throw.
-      }
-    });
+    compositeStrips(p, ch, sampled_, chromaUv_, chromaCoverage_, chromaSampled_, scratch_);
   } catch (const cv::Exception&) {
     // The frame path must not throw; a failed composite leaves the frame (partly) unchanged.
   }

@@ -235,6 +235,38 @@ void warpRow(const KeySampler sampler, const std::vector<Affine>& affines, const
 
 }  // namespace
 
+void UvWarper::collectTriangles(const std::vector<cv::Point2f>& keyPositions,
+                                const std::vector<cv::Point2f>& currentPositions,
+                                const std::vector<cv::Vec3i>& triangles, cv::Point keyTl,
+                                cv::Point boxTl) {
+  // The usable current triangles, with their affine maps folded with the key map's origin
+  // so that they give key-map coordinates directly.
+  const int n = static_cast<int>(std::min(keyPositions.size(), currentPositions.size()));
+  const cv::Point2f keyOrigin(static_cast<float>(keyTl.x), static_cast<float>(keyTl.y));
+  const cv::Point2f boxOrigin(static_cast<float>(boxTl.x), static_cast<float>(boxTl.y));
+  affines_.clear();
+  tris_.clear();
+  for (const cv::Vec3i& t : triangles) {
+    if (t[0] < 0 || t[1] < 0 || t[2] < 0 || t[0] >= n || t[1] >= n || t[2] >= n) continue;
+    cv::Point2f cur[3], key[3];
+    Triangle tri;
+    bool ok = true;
+    for (int i = 0; i < 3; ++i) {
+      cur[i] = currentPositions[t[i]], key[i] = keyPositions[t[i]] - keyOrigin;
+      ok = ok && finite(cur[i]) && finite(key[i]);
+      tri.p[i].x = std::min(std::max(cur[i].x - boxOrigin.x, -kFarCoord), kFarCoord);
+      tri.p[i].y = std::min(std::max(cur[i].y - boxOrigin.y, -kFarCoord), kFarCoord);
+    }
+    const double area = 0.5 * ((cur[1].x - cur[0].x) * static_cast<double>(cur[2].y - cur[0].y) -
+                               (cur[1].y - cur[0].y) * static_cast<double>(cur[2].x - cur[0].x));
+    if (!ok || !(area > kMinArea)) continue;
+    tri.ymin = std::min({tri.p[0].y, tri.p[1].y, tri.p[2].y});
+    tri.ymax = std::max({tri.p[0].y, tri.p[1].y, tri.p[2].y});
+    affines_.push_back(affineBetween(cur, key));
+    tris_.push_back(tri);
+  }
+}
+
 void UvWarper::warp(const UvMap& keyMapIn, const std::vector<cv::Point2f>& keyPositions,
                     const std::vector<cv::Point2f>& currentPositions,
                     const std::vector<cv::Vec3i>& triangles, cv::Size frameSize, UvMap& out,
@@ -249,34 +281,9 @@ void UvWarper::warp(const UvMap& keyMapIn, const std::vector<cv::Point2f>& keyPo
     return;
 
   try {
-    // The usable current triangles, with their affine maps folded with the key map's origin
-    // so that they give key-map coordinates directly.
-    const int n = static_cast<int>(std::min(keyPositions.size(), currentPositions.size()));
-    const cv::Point2f keyOrigin(static_cast<float>(keyMap.box.x), static_cast<float>(keyMap.box.y));
-    const cv::Point2f boxOrigin(static_cast<float>(box.x), static_cast<float>(box.y));
-    std::vector<Affine>& affines = affines_;
-    std::vector<Triangle>& tris = tris_;
-    affines.clear();
-    tris.clear();
-    for (const cv::Vec3i& t : triangles) {
-      if (t[0] < 0 || t[1] < 0 || t[2] < 0 || t[0] >= n || t[1] >= n || t[2] >= n) continue;
-      cv::Point2f cur[3], key[3];
-      Triangle tri;
-      bool ok = true;
-      for (int i = 0; i < 3; ++i) {
-        cur[i] = currentPositions[t[i]], key[i] = keyPositions[t[i]] - keyOrigin;
-        ok = ok && finite(cur[i]) && finite(key[i]);
-        tri.p[i].x = std::min(std::max(cur[i].x - boxOrigin.x, -kFarCoord), kFarCoord);
-        tri.p[i].y = std::min(std::max(cur[i].y - boxOrigin.y, -kFarCoord), kFarCoord);
-      }
-      const double area = 0.5 * ((cur[1].x - cur[0].x) * static_cast<double>(cur[2].y - cur[0].y) -
-                                 (cur[1].y - cur[0].y) * static_cast<double>(cur[2].x - cur[0].x));
-      if (!ok || !(area > kMinArea)) continue;
-      tri.ymin = std::min({tri.p[0].y, tri.p[1].y, tri.p[2].y});
-      tri.ymax = std::max({tri.p[0].y, tri.p[1].y, tri.p[2].y});
-      affines.push_back(affineBetween(cur, key));
-      tris.push_back(tri);
-    }
+    collectTriangles(keyPositions, currentPositions, triangles, keyMap.box.tl(), box.tl());
+    const std::vector<Affine>& affines = affines_;
+    const std::vector<Triangle>& tris = tris_;
     if (affines.empty()) return;
 
     // Bands of rows, each rasterized (index + 1 per pixel, later triangles win ties) and then

@@ -32,6 +32,11 @@ class UvWarper {
             cv::Rect extend = cv::Rect());
 
  private:
+  // Fills affines_ and tris_ (box coordinates) from the triangles that can be drawn.
+  void collectTriangles(const std::vector<cv::Point2f>& keyPositions,
+                        const std::vector<cv::Point2f>& currentPositions,
+                        const std::vector<cv::Vec3i>& triangles, cv::Point keyTl, cv::Point boxTl);
+
   cv::Mat1i triIndex_;  // scratch: triangle index + 1 per box pixel, 0 = none
   // Scratch kept across frames, so that a warp allocates nothing once they have grown.
   std::vector<Affine> affines_;
