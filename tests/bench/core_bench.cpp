@@ -95,26 +95,14 @@ void printRows(const std::string& clip, cv::Size size, const Samples (&t)[2]) {
 
 int CoreBench::run(const RealBench::Options& o) {
   std::vector<RealClip> clips;
-  std::string error;
-  if (!RealClipList::read(o.list, clips, error)) {
-    std::fprintf(stderr, "%s\n", error.c_str());
-    return 1;
-  }
-  std::error_code ec;
-  std::filesystem::create_directories(o.out, ec);
-  const std::string texture = RealBench::checkerTexture(o.out);
-  if (texture.empty()) {
-    std::fprintf(stderr, "cannot write into %s\n", o.out.c_str());
-    return 1;
-  }
+  std::string texture;
+  if (!RealBench::prepare(o, clips, texture)) return 1;
   std::printf(
       "| clip | size | stage | frames | 1 thread ms: mean / median / min | 2 threads ms: "
       "mean / median / min | 1 / 2, mean | 1 / 2, min |\n");
   std::printf("| --- | --- | --- | ---: | ---: | ---: | ---: | ---: |\n");
   int failures = 0, ran = 0;
   for (const RealClip& clip : clips) {
-    if (!o.clips.empty() && std::find(o.clips.begin(), o.clips.end(), clip.name) == o.clips.end())
-      continue;
     std::vector<std::string> files = RealClipList::framePaths(o.cache + "/" + clip.name);
     if (o.frames > 0 && static_cast<int>(files.size()) > o.frames) files.resize(o.frames);
     std::vector<cv::Mat3b> frames;

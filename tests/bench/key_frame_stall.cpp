@@ -100,18 +100,10 @@ void runAsync(const EngineConfig& c, const std::vector<cv::Mat3b>& frames, KeyFr
 
 int KeyFrameStall::run(const RealBench::Options& o, std::ostream& out) {
   std::vector<RealClip> clips;
-  std::string error;
-  if (!RealClipList::read(o.list, clips, error)) {
-    std::fprintf(stderr, "%s\n", error.c_str());
-    return 1;
-  }
-  std::error_code ec;
-  std::filesystem::create_directories(o.out, ec);
-  const std::string texture = RealBench::checkerTexture(o.out);
+  std::string texture;
+  if (!RealBench::prepare(o, clips, texture)) return 1;
   std::vector<Row> rows;
   for (const RealClip& c : clips) {
-    if (!o.clips.empty() && std::find(o.clips.begin(), o.clips.end(), c.name) == o.clips.end())
-      continue;
     std::fprintf(stderr, "%s ...\n", c.name.c_str());
     rows.push_back(runClip(o, c, texture));
   }

@@ -33,23 +33,32 @@ std::string scoreLabel(int frame, const MaskScore& s) {
 }
 }  // namespace
 
-int RealBench::run(const Options& o) {
-  std::vector<RealClip> clips;
+bool RealBench::prepare(const Options& o, std::vector<RealClip>& clips, std::string& texture) {
+  std::vector<RealClip> all;
   std::string error;
-  if (!RealClipList::read(o.list, clips, error)) {
+  if (!RealClipList::read(o.list, all, error)) {
     std::fprintf(stderr, "%s\n", error.c_str());
-    return 1;
+    return false;
   }
+  clips.clear();
+  for (RealClip& c : all)
+    if (wanted(o, c.name)) clips.push_back(std::move(c));
   std::error_code ec;
   fs::create_directories(o.out, ec);
-  const std::string texture = checkerTexture(o.out);
+  texture = checkerTexture(o.out);
   if (texture.empty()) {
     std::fprintf(stderr, "cannot write into %s\n", o.out.c_str());
-    return 1;
+    return false;
   }
+  return true;
+}
+
+int RealBench::run(const Options& o) {
+  std::vector<RealClip> clips;
+  std::string texture;
+  if (!prepare(o, clips, texture)) return 1;
   std::vector<RealResult> rows;
   for (const RealClip& c : clips) {
-    if (!wanted(o, c.name)) continue;
     std::fprintf(stderr, "%s (%s) ...\n", c.name.c_str(), o.engine.label().c_str());
     rows.push_back(runClip(o, c, texture));
     if (!rows.back().error.empty()) std::fprintf(stderr, "  %s\n", rows.back().error.c_str());

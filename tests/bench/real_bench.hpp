@@ -35,6 +35,9 @@ class RealBench {
   static cv::Mat1b textured(const std::vector<cv::Mat3b>& outputs);
   // The timing pass's texture (checker.png in dir); empty if it cannot be written.
   static std::string checkerTexture(const std::string& dir);
+  // The passes' common start: the list's clips that o.clips selects, o.out created and the
+  // checker written there. False (said on stderr) if the list or the directory fails.
+  static bool prepare(const Options& o, std::vector<RealClip>& clips, std::string& texture);
 
  private:
   static RealResult runClip(const Options& o, const RealClip& clip, const std::string& texture);
