@@ -202,6 +202,7 @@ void KeyFrameBuilder::learn(const KeyFrameInputs& in, const FrameView& frame, co
     PatchSampler::sampleAll(frame, out.mesh.positions, out.patches);
     out.tracker.reset();
     out.tracker.pushFrame(luma);
+    out.tracker.reserve();
     out.trackable = out.tracker.trackable(out.mesh.positions);
     out.tracker.restrictTo(out.mesh.positions, out.mesh.triangles);
   }

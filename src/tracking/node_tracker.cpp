@@ -8,6 +8,7 @@
 #include <opencv2/video/tracking.hpp>
 
 #include "mesh/triangle_raster.hpp"
+#include "render/grow_view.hpp"
 #include "tracking/band_pass.hpp"
 
 namespace retexture {
@@ -25,9 +26,8 @@ bool blurBelow(double sigma) {
 void NodeTracker::bandPass(int level, bool below, const cv::Rect& box, cv::Mat1b& band) {
   const cv::Mat1b image = raw_[level];
   const double sigma = options_.highPassSigma;
-  band.create(image.size());
-  if (box.size() != image.size()) band.setTo(128);
   if (!below) {
+    low_ = growView(lowStore_, box.size());
     cv::GaussianBlur(image(box), low_, cv::Size(0, 0), sigma);  // reads the pixels around box
   } else {
     // Blur one level down on the box's footprint plus a margin for pyrUp's border, then bring it
@@ -37,8 +37,10 @@ void NodeTracker::bandPass(int level, bool below, const cv::Rect& box, cv::Mat1b
     const cv::Rect lower = cv::Rect(box.x / 2 - m, box.y / 2 - m, box.width / 2 + 2 * m + 1,
                                     box.height / 2 + 2 * m + 1) &
                            cv::Rect(cv::Point(), next.size());
+    lowBelow_ = growView(lowBelowStore_, lower.size());
     cv::GaussianBlur(next(lower), lowBelow_, cv::Size(0, 0), std::sqrt(sigma * sigma - 1.0) / 2);
-    cv::pyrUp(lowBelow_, low_, lowBelow_.size() * 2);
+    low_ = growView(lowStore_, lowBelow_.size() * 2);
+    cv::pyrUp(lowBelow_, low_, low_.size());
     low_ = low_(cv::Rect(box.tl() - 2 * lower.tl(), box.size()));
   }
   cv::Mat1b out = band(box);
@@ -63,16 +65,32 @@ void NodeTracker::toBase(const std::vector<cv::Point2f>& in, std::vector<cv::Poi
   for (size_t i = 0; i < in.size(); ++i) out[i] = in[i] * s;
 }
 
+cv::Mat1b NodeTracker::LevelBuffers::bandFor(cv::Size size, int window) {
+  const cv::Size whole(size.width + 2 * window, size.height + 2 * window);
+  if (padded.size() != whole) {
+    padded.create(whole);
+    padded.setTo(128);  // the pad too: LK's windows near the frame's edge read it
+    written = cv::Rect();
+  }
+  const cv::Mat1b band = padded(cv::Rect(window, window, size.width, size.height));
+  if (!written.empty()) band(written).setTo(128);  // flat again outside this frame's box
+  return band;
+}
+
 void NodeTracker::pushFrame(const cv::Mat1b& frameLuma) {
   const cv::Mat1b& luma = baseOf(frameLuma);
   std::swap(previous_, current_);
-  unrestricted_.clear();
+  current_.clear();  // headers of two frames ago: its buffers, in sets_[set_ ^ 1], are reused
+  set_ ^= 1;
+  saved_ = 0;
   const cv::Size window(options_.window, options_.window);
   const double sigma = options_.highPassSigma;
   box_ = cv::Rect(cv::Point(), luma.size());
   if (sigma <= 0.0) {
-    // The pyramid references no caller memory, so the frame buffer may be reused afterwards.
-    cv::buildOpticalFlowPyramid(luma.clone(), current_, window, options_.levels, true);
+    // Level 0 is copied into the pyramid's own buffer: the caller may reuse the frame's.
+    cv::buildOpticalFlowPyramid(luma, plain_[set_], window, options_.levels, true,
+                                cv::BORDER_REFLECT_101, cv::BORDER_CONSTANT, false);
+    current_ = plain_[set_];
     return;
   }
   // A band-pass pyramid: every level minus its own low-pass (sigma in that level's px), so each
@@ -84,7 +102,8 @@ void NodeTracker::pushFrame(const cv::Mat1b& frameLuma) {
   cv::Rect box = roi_ & frame;
   if (box.area() * 10 >= frame.area() * 9 || box.empty()) box = frame;
   box_ = box;
-  current_.clear();
+  std::vector<LevelBuffers>& store = sets_[set_];
+  store.resize(static_cast<size_t>(options_.levels) + 1);
   for (int level = 0; level <= options_.levels; ++level) {
     const cv::Mat& image = raw_[level];
     if (image.cols <= window.width || image.rows <= window.height) break;
@@ -92,11 +111,35 @@ void NodeTracker::pushFrame(const cv::Mat1b& frameLuma) {
     const cv::Rect levelBox =
         cv::Rect(box.x / f, box.y / f, (box.width + f - 1) / f + 1, (box.height + f - 1) / f + 1) &
         cv::Rect(cv::Point(), image.size());
-    bandPass(level, below, box == frame ? cv::Rect(cv::Point(), image.size()) : levelBox, band_);
-    one_.clear();  // its buffers must not be the previous level's
-    cv::buildOpticalFlowPyramid(band_, one_, window, 0, true);
+    // The band is written into the padded image LK reads, which OpenCV then takes as it is.
+    LevelBuffers& b = store[static_cast<size_t>(level)];
+    cv::Mat1b band = b.bandFor(image.size(), options_.window);
+    b.written = box == frame ? cv::Rect(cv::Point(), image.size()) : levelBox;
+    bandPass(level, below, b.written, band);
+    one_.assign({band, b.deriv});
+    cv::buildOpticalFlowPyramid(band, one_, window, 0, true, cv::BORDER_REFLECT_101,
+                                cv::BORDER_CONSTANT, true);
+    b.deriv = one_[1];
     current_.push_back(one_[0]);
     current_.push_back(one_[1]);
+  }
+}
+
+void NodeTracker::reserve() {
+  // The set the next frame fills, laid out as the current one and touched here: its pages are
+  // then not faulted in on the streaming thread (14 ms at 720p in the first tracked frame).
+  const std::vector<LevelBuffers>& from = sets_[set_];
+  std::vector<LevelBuffers>& to = sets_[set_ ^ 1];
+  to.resize(from.size());
+  for (size_t i = 0; i < from.size(); ++i) {
+    if (from[i].padded.empty()) continue;
+    to[i].bandFor(from[i].padded.size() - cv::Size(2, 2) * options_.window, options_.window);
+    if (from[i].deriv.empty()) continue;
+    cv::Size whole;
+    cv::Point offset;
+    from[i].deriv.locateROI(whole, offset);
+    cv::Mat padded(whole, from[i].deriv.type(), cv::Scalar::all(0));
+    to[i].deriv = padded(cv::Rect(offset, from[i].deriv.size()));
   }
 }
 
@@ -111,11 +154,12 @@ void NodeTracker::restrictBase(const std::vector<cv::Point2f>& positions,
                                const std::vector<cv::Vec3i>& triangles) {
   if (current_.empty() || positions.empty()) return;
   // The engine restricts again at the end of a frame whose mesh an edit already restricted to.
-  if (!unrestricted_.empty() && positions == restrictedPositions_ &&
-      triangles == restrictedTriangles_)
-    return;
+  if (saved_ > 0 && positions == restrictedPositions_ && triangles == restrictedTriangles_) return;
   restrictedPositions_ = positions;
   restrictedTriangles_ = triangles;
+  // A key frame (or a frame registered to it) has no tracked nodes yet: without this, the next
+  // frame would be band-passed whole, a 20 ms spike at 720p.
+  if (roi_.empty()) aroundNodes(positions);
   const int levels = static_cast<int>(current_.size() / 2);
   const cv::Rect frame(cv::Point(), current_[0].size());
   // Derivatives are zero already outside the band-passed box but for a 1 px rim: work on that box
@@ -124,7 +168,7 @@ void NodeTracker::restrictBase(const std::vector<cv::Point2f>& positions,
   const int x0 = std::max(0, (box_.x - m) / a * a), y0 = std::max(0, (box_.y - m) / a * a);
   const int x1 = (box_.br().x + m + a - 1) / a * a, y1 = (box_.br().y + m + a - 1) / a * a;
   const cv::Rect box = cv::Rect(x0, y0, x1 - x0, y1 - y0) & frame;
-  region_.create(box.size());
+  region_ = growView(regionStore_, box.size());
   region_.setTo(0);
   cv::Point2f corners[3];
   const cv::Point2f origin(box.tl());
@@ -140,24 +184,38 @@ void NodeTracker::restrictBase(const std::vector<cv::Point2f>& positions,
         cv::Rect(box.x / f, box.y / f, (box.width + f - 1) / f, (box.height + f - 1) / f) &
         cv::Rect(cv::Point(), deriv.size());
     if (part.empty()) continue;
-    if (level == 0)
+    if (level == 0) {
       regionLevel_ = region_(cv::Rect(cv::Point(), part.size()));
-    else
+    } else {
+      regionLevel_ = growView(regionLevelStore_, part.size());
       cv::resize(region_, regionLevel_, part.size(), 0, 0, cv::INTER_AREA);
-    outside_ = regionLevel_ == 0;
+    }
+    outside_ = growView(outsideStore_, part.size());
+    cv::compare(regionLevel_, 0, outside_, cv::CMP_EQ);
     // The pyramid owns these buffers: writing the view changes what LK reads. The first
     // restriction keeps the originals, so that a later one (a grown mesh) can start over.
     cv::Mat view = deriv(part);
-    if (unrestricted_.size() <= static_cast<size_t>(level))
-      unrestricted_.push_back(view.clone());
-    else
-      unrestricted_[level].copyTo(view);
+    if (unrestricted_.size() <= static_cast<size_t>(level)) unrestricted_.resize(level + 1);
+    cv::Mat kept = growView(unrestricted_[level], part.size(), view.type());
+    if (saved_ <= level) {
+      view.copyTo(kept);
+      saved_ = level + 1;
+    } else {
+      kept.copyTo(view);
+    }
     view.setTo(cv::Scalar::all(0), outside_);
   }
 }
 
+void NodeTracker::aroundNodes(const std::vector<cv::Point2f>& positions) {
+  // Next frame's band-pass box: where these nodes are, plus what LK may travel and its window.
+  const int margin = options_.window + 32;
+  const cv::Rect r = cv::boundingRect(positions);
+  roi_ = cv::Rect(r.x - margin, r.y - margin, r.width + 2 * margin, r.height + 2 * margin);
+}
+
 void NodeTracker::reset() {
-  unrestricted_.clear();
+  saved_ = 0;  // the buffers stay, for the frames to come
   previous_.clear();
   current_.clear();
   roi_ = cv::Rect();
@@ -206,11 +264,7 @@ void NodeTracker::track(const std::vector<cv::Point2f>& previous, TrackResult& r
   back_ = scaled_;
   cv::calcOpticalFlowPyrLK(current_, previous_, found_, back_, statusBackward_, errors_, window,
                            options_.levels, criteria, cv::OPTFLOW_USE_INITIAL_FLOW);
-  // Next frame's band-pass box: where these nodes are, plus what LK may travel and its window.
-  const int margin = options_.window + 32;
-  roi_ = cv::boundingRect(found_);
-  roi_ =
-      cv::Rect(roi_.x - margin, roi_.y - margin, roi_.width + 2 * margin, roi_.height + 2 * margin);
+  aroundNodes(found_);
   const float limit = static_cast<float>(options_.fbThreshold);
   const float f = static_cast<float>(1 << std::max(0, options_.baseLevel));
   for (size_t i = 0; i < n; ++i) {

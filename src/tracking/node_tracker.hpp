@@ -31,6 +31,10 @@ class NodeTracker {
 
   // Builds the pyramid of the new frame once; the previous frame's pyramid is kept for track().
   void pushFrame(const cv::Mat1b& luma);
+  // After a key frame's pushFrame: the buffers of the frame after it, so that its first tracked
+  // frame allocates nothing (the pyramids' buffers alternate and are reused otherwise).
+  void reserve();
+  // Forgets the frames (not the buffers).
   void reset();
   // The only option that can change without rebuilding the pyramids.
   void setFbThreshold(double px) { options_.fbThreshold = px; }
@@ -71,15 +75,32 @@ class NodeTracker {
   const cv::Mat1b& baseOf(const cv::Mat1b& luma);
   float baseScale() const { return 1.0f / static_cast<float>(1 << options_.baseLevel); }
   void toBase(const std::vector<cv::Point2f>& in, std::vector<cv::Point2f>& out) const;
+  // roi_ := the box around these base-level positions that the next frame is band-passed in.
+  void aroundNodes(const std::vector<cv::Point2f>& positions);
+
+  // One level of LK's pyramid: the band-passed image inside its pad (LK reads the pad), the
+  // derivatives, and the box written in the last frame that used them.
+  struct LevelBuffers {
+    cv::Mat1b padded;
+    cv::Mat deriv;
+    cv::Rect written;
+    cv::Mat1b bandFor(cv::Size size, int window);  // the image's view, 128 outside the box
+  };
 
   TrackerOptions options_;
   std::vector<cv::Mat1b> base_;              // pyrDown steps from the frame to baseLevel
   std::vector<cv::Point2f> scaled_, found_;  // base-level px
   std::vector<cv::Mat> raw_, one_;           // the plain pyramid; one level of LK's pyramid
-  cv::Mat1b low_, lowBelow_, band_, region_, regionLevel_, outside_;
+  // Two sets, alternating: the previous frame's pyramid lives in one, the current in the other.
+  std::vector<LevelBuffers> sets_[2];
+  std::vector<cv::Mat> plain_[2];  // the same without the band-pass (highPassSigma 0)
+  int set_ = 0;
+  cv::Mat1b low_, lowBelow_, region_, regionLevel_, outside_;  // views of the stores below
+  cv::Mat1b lowStore_, lowBelowStore_, regionStore_, regionLevelStore_, outsideStore_;
   cv::Rect roi_;  // where the last tracked nodes are, with a margin; empty = whole frame
   std::vector<cv::Mat> previous_, current_;
   std::vector<cv::Mat> unrestricted_;  // current_'s derivatives before restrictTo, in its box
+  int saved_ = 0;                      // levels of unrestricted_ that hold this frame's
   std::vector<cv::Point2f> restrictedPositions_;  // the last restrictTo's mesh
   std::vector<cv::Vec3i> restrictedTriangles_;
   cv::Rect box_;  // level 0 px: where the current pyramid is band-passed

@@ -47,7 +47,12 @@ void SpeedPass::engineFrame() {
     allocSum_ += n;
     allocMax_ = std::max(allocMax_, n);
     allocBytes_ += static_cast<double>(AllocCounter::bytes());
-    untracked_ += s.state != EngineState::Tracking || s.event != FrameEvent::None;
+    const bool tracked = s.state == EngineState::Tracking && s.event == FrameEvent::None;
+    untracked_ += !tracked;
+    if (tracked) {
+      nodeSum_ += s.nodes;
+      ++nodeFrames_;
+    }
   }
   timing_.add(s);
   const double total = s.us.total / 1000.0;
@@ -76,6 +81,7 @@ void SpeedPass::finish(SpeedRow& r) const {
   r.frames = index_;
   r.timing = timing_;
   r.untracked = untracked_;
+  r.nodesMean = nodeFrames_ ? static_cast<double>(nodeSum_) / nodeFrames_ : -1;
   r.keyMs = keyMs_;
   r.maxAllMs = index_ ? maxAllMs_ : -1;
   r.floorMs = floorFrames_ ? floorSum_ / floorFrames_ : -1;

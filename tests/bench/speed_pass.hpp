@@ -38,7 +38,8 @@ class SpeedPass {
   int index_ = 0;
   StageTiming timing_;
   double keyMs_ = -1, maxAllMs_ = 0, floorSum_ = 0, disSum_ = 0, allocBytes_ = 0;
-  int floorFrames_ = 0, untracked_ = 0;
+  int floorFrames_ = 0, untracked_ = 0, nodeFrames_ = 0;
+  int64_t nodeSum_ = 0;
   uint64_t allocSum_ = 0, allocMax_ = 0;
 };
 

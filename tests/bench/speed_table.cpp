@@ -21,23 +21,26 @@ std::string head(const SpeedRow& r) {
 }
 
 void summary(const std::vector<SpeedRow>& rows, std::ostream& out) {
-  out << "| clip | size | threads | frames (tracked) | total ms mean / p99 / max | key frame ms"
+  out << "| clip | size | threads | frames (tracked) | nodes | total ms mean / p99 / max | key "
+         "frame ms"
          " | max ms, all frames | floor ms | DIS-fast ms | total / floor | total / DIS"
          " | speedup 1 -> 2 threads | allocations / frame after key, mean / max | KiB / frame |\n";
-  out << "| --- | --- | ---: | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- "
+  out << "| --- | --- | ---: | --- | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | "
+         "--- "
          "| ---: |\n";
   for (const SpeedRow& r : rows) {
     if (!r.error.empty()) {
-      out << head(r) << "error: " << r.error << " | | | | | | | | | | |\n";
+      out << head(r) << "error: " << r.error << " | | | | | | | | | | | |\n";
       continue;
     }
     const double total = r.totalMean();
     const std::string allocs =
         r.allocCounted ? tableNumber(r.allocMean, "%.1f") + " / " + std::to_string(r.allocMax)
                        : "-";
-    out << head(r) << r.frames << " (" << r.timing.frames() << ") | " << r.timing.cell("total")
-        << " | " << tableNumber(r.keyMs, "%.1f") << " | " << tableNumber(r.maxAllMs, "%.1f")
-        << " | " << tableNumber(r.floorMs) << " | " << tableNumber(r.disMs) << " | "
+    out << head(r) << r.frames << " (" << r.timing.frames() << ") | "
+        << tableNumber(r.nodesMean, "%.0f") << " | " << r.timing.cell("total") << " | "
+        << tableNumber(r.keyMs, "%.1f") << " | " << tableNumber(r.maxAllMs, "%.1f") << " | "
+        << tableNumber(r.floorMs) << " | " << tableNumber(r.disMs) << " | "
         << tableNumber(ratio(total, r.floorMs), "%.1f") << " | "
         << tableNumber(ratio(total, r.disMs)) << " | " << tableNumber(SpeedTable::speedup(rows, r))
         << " | " << allocs << " | "
@@ -80,14 +83,14 @@ void SpeedTable::printMarkdown(const std::vector<SpeedRow>& rows, std::ostream& 
 Status SpeedTable::writeCsv(const std::vector<SpeedRow>& rows, const std::string& path) {
   std::ofstream csv(path);
   if (!csv) return Status::error("cannot write " + path);
-  csv << "clip,real,width,height,threads,frames,tracked,untracked";
+  csv << "clip,real,width,height,threads,frames,tracked,untracked,nodes_mean";
   for (const std::string& s : StageTiming::stages())
     csv << "," << s << "_mean," << s << "_p99," << s << "_max";
   csv << ",key_ms,max_all_ms,floor_ms,dis_ms,total_over_floor,total_over_dis,speedup,"
          "alloc_mean,alloc_max,alloc_bytes_mean,error\n";
   for (const SpeedRow& r : rows) {
     csv << r.source << "," << r.real << "," << r.width << "," << r.height << "," << r.threads << ","
-        << r.frames << "," << r.timing.frames() << "," << r.untracked;
+        << r.frames << "," << r.timing.frames() << "," << r.untracked << "," << r.nodesMean;
     for (const std::string& s : StageTiming::stages()) {
       const StageTiming::Summary t = r.timing.summary(s);
       csv << "," << t.mean << "," << t.p99 << "," << t.max;
