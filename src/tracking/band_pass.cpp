@@ -5,16 +5,23 @@
 #include <algorithm>
 #include <opencv2/imgproc.hpp>
 
+#include "render/grow_view.hpp"
+
 namespace retexture {
 
-void maskedHighPass(const cv::Mat1b& image, const cv::Mat1b& mask, double sigma, cv::Mat1b& out) {
+void maskedHighPass(const cv::Mat1b& image, const cv::Mat1b& mask, double sigma, cv::Mat1b& out,
+                    HighPassBuffers& buffers) {
   CV_Assert(image.size() == mask.size());
-  cv::Mat1f weight, weighted, low, norm;
+  const cv::Size size = image.size();
+  cv::Mat1f weight = growView(buffers.weight, size), weighted = growView(buffers.weighted, size);
+  cv::Mat1f low = growView(buffers.low, size), norm = growView(buffers.norm, size);
   mask.convertTo(weight, CV_32F, 1.0 / 255.0);
   image.convertTo(weighted, CV_32F);
-  weighted = weighted.mul(weight);
-  cv::GaussianBlur(weighted, low, cv::Size(0, 0), sigma);
-  cv::GaussianBlur(weight, norm, cv::Size(0, 0), sigma);
+  cv::multiply(weighted, weight, weighted);
+  // The images are views into larger buffers: the blur must not read the stale pixels beyond.
+  const int border = cv::BORDER_REFLECT_101 | cv::BORDER_ISOLATED;
+  cv::GaussianBlur(weighted, low, cv::Size(0, 0), sigma, 0.0, border);
+  cv::GaussianBlur(weight, norm, cv::Size(0, 0), sigma, 0.0, border);
   out.create(image.size());
   const float gain = static_cast<float>(kBandPassGain);
   for (int y = 0; y < image.rows; ++y) {

@@ -19,6 +19,18 @@ inline void subtractLowPass(const cv::Mat1b& image, const cv::Mat1b& low, cv::Ma
 // outline against a contrasting background then leaves no edge and no halo for LK to lock onto:
 // on a surface sliding past its own silhouette (a turning body) that edge stays still while the
 // texture moves.
-void maskedHighPass(const cv::Mat1b& image, const cv::Mat1b& mask, double sigma, cv::Mat1b& out);
+// buffers: its working images, kept by a caller that filters every few frames, so that the
+// filter neither allocates nor faults in fresh pages each time (the key anchor at 720p: 2.2-5.8
+// ms with fresh buffers).
+struct HighPassBuffers {
+  cv::Mat1f weight, weighted, low, norm;  // grow-only
+};
+void maskedHighPass(const cv::Mat1b& image, const cv::Mat1b& mask, double sigma, cv::Mat1b& out,
+                    HighPassBuffers& buffers);
+inline void maskedHighPass(const cv::Mat1b& image, const cv::Mat1b& mask, double sigma,
+                           cv::Mat1b& out) {
+  HighPassBuffers buffers;
+  maskedHighPass(image, mask, sigma, out, buffers);
+}
 
 }  // namespace retexture

@@ -73,6 +73,11 @@ void KeyAnchor::setKey(const cv::Mat1b& keyLuma, const cv::Mat1b& region,
       keyIdentity_.uv(y, x) = cv::Vec2f(static_cast<float>(x), static_cast<float>(y));
   keyIdentity_.coverage = regionSmall;
   setMesh(keyPositions, onBoundary, triangles);
+  // One pass on the key frame itself (it measures nothing to correct) sizes the buffers and
+  // analyses the solver's pattern here, aside, instead of in the first anchored frame (21 ms
+  // instead of 6 at 720p).
+  std::vector<cv::Point2f> positions = keyPositions;
+  refine(keyLuma, positions);
 }
 
 void KeyAnchor::setMesh(const std::vector<cv::Point2f>& keyPositions,
@@ -115,10 +120,11 @@ int KeyAnchor::refine(const cv::Mat1b& currentLuma, std::vector<cv::Point2f>& po
   regionMask_.create(box.size());
   regionMask_.setTo(0);
   warped_.coverage.copyTo(regionMask_(cv::Rect(o, warped_.coverage.size())));
-  maskedHighPass(current_(box), regionMask_, options_.highPassSigma, currentHighPass_);
-  predicted_ = currentHighPass_.clone();
-  cv::Mat1b keyed;
-  cv::remap(keyHighPass_, keyed, warped_.uv, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  maskedHighPass(current_(box), regionMask_, options_.highPassSigma, currentHighPass_, highPass_);
+  currentHighPass_.copyTo(predicted_);
+  cv::remap(keyHighPass_, keyed_, warped_.uv, cv::noArray(), cv::INTER_LINEAR,
+            cv::BORDER_REPLICATE);
+  const cv::Mat1b& keyed = keyed_;
   // Outside the key region the prediction is the current frame itself: no residual there.
   for (int y = 0; y < keyed.rows; ++y) {
     const uint8_t* k = keyed[y];

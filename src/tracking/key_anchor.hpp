@@ -10,6 +10,7 @@
 
 #include "mapping/uv_map.hpp"
 #include "render/uv_warper.hpp"
+#include "tracking/band_pass.hpp"
 
 namespace retexture {
 
@@ -74,7 +75,8 @@ class KeyAnchor {
   std::vector<std::vector<std::pair<int, int>>> edges_;
   UvWarper warper_;
   UvMap warped_;
-  cv::Mat1b current_, currentHighPass_, predicted_, regionMask_;
+  cv::Mat1b current_, currentHighPass_, predicted_, regionMask_, keyed_;
+  HighPassBuffers highPass_;
   std::vector<cv::Point2f> scaled_, probes_, found_;
   std::vector<Observation> observations_;
   std::vector<Eigen::Triplet<double>> triplets_;

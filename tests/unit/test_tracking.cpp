@@ -463,6 +463,20 @@ TEST(BandPass, MaskedHighPassLeavesNoOutline) {
   EXPECT_EQ(masked(5, 5), 128);
 }
 
+TEST(BandPass, ReusedBuffersGiveWhatFreshOnesGive) {
+  // Kept buffers are larger than the image and hold an earlier image's pixels around it; the
+  // result must not see them.
+  const cv::Mat1b big = texturedImage({200, 160}, 8), image = texturedImage({120, 90}, 9);
+  cv::Mat1b bigMask(big.size(), uchar(255)), mask(image.size(), uchar(0));
+  cv::ellipse(mask, {60, 45}, {50, 35}, 0, 0, 360, cv::Scalar(255), cv::FILLED);
+  HighPassBuffers buffers;
+  cv::Mat1b first, kept, fresh;
+  maskedHighPass(big, bigMask, 4.0, first, buffers);
+  maskedHighPass(image, mask, 4.0, kept, buffers);
+  maskedHighPass(image, mask, 4.0, fresh);
+  EXPECT_EQ(cv::norm(kept, fresh, cv::NORM_INF), 0.0);
+}
+
 TEST(KeyAnchor, RemovesAccumulatedDrift) {
   // The current frame is the key frame shifted by (3.3, 2.1); the tracked nodes drifted and sit
   // at the right place plus an error of up to a pixel. Anchoring must take the error out.
