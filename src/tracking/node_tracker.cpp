@@ -69,7 +69,7 @@ cv::Mat1b NodeTracker::LevelBuffers::bandFor(cv::Size size, int window) {
   const cv::Size whole(size.width + 2 * window, size.height + 2 * window);
   if (padded.size() != whole) {
     padded.create(whole);
-    padded.setTo(128);  // the pad too: LK's windows near the frame's edge read it
+    padded.setTo(128);
     written = cv::Rect();
   }
   const cv::Mat1b band = padded(cv::Rect(window, window, size.width, size.height));
@@ -116,6 +116,10 @@ void NodeTracker::pushFrame(const cv::Mat1b& frameLuma) {
     cv::Mat1b band = b.bandFor(image.size(), options_.window);
     b.written = box == frame ? cv::Rect(cv::Point(), image.size()) : levelBox;
     bandPass(level, below, b.written, band);
+    // The pad as OpenCV's own copy would have it (the band reflected), built in place: the
+    // band is a view of the padded image, so the border must not be read from it (ISOLATED).
+    const int w = options_.window;
+    cv::copyMakeBorder(band, b.padded, w, w, w, w, cv::BORDER_REFLECT_101 | cv::BORDER_ISOLATED);
     one_.assign({band, b.deriv});
     cv::buildOpticalFlowPyramid(band, one_, window, 0, true, cv::BORDER_REFLECT_101,
                                 cv::BORDER_CONSTANT, true);
@@ -157,9 +161,6 @@ void NodeTracker::restrictBase(const std::vector<cv::Point2f>& positions,
   if (saved_ > 0 && positions == restrictedPositions_ && triangles == restrictedTriangles_) return;
   restrictedPositions_ = positions;
   restrictedTriangles_ = triangles;
-  // A key frame (or a frame registered to it) has no tracked nodes yet: without this, the next
-  // frame would be band-passed whole, a 20 ms spike at 720p.
-  if (roi_.empty()) aroundNodes(positions);
   const int levels = static_cast<int>(current_.size() / 2);
   const cv::Rect frame(cv::Point(), current_[0].size());
   // Derivatives are zero already outside the band-passed box but for a 1 px rim: work on that box

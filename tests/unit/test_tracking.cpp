@@ -169,32 +169,41 @@ TEST(NodeTracker, BandPassPyramidTracksAcrossFramesInItsBox) {
 }
 
 TEST(NodeTracker, ReusesItsPyramidBuffersAndClearsWhatTheyHeld) {
-  // The pyramids live in two sets of buffers that alternate. The key frame is band-passed whole
-  // (no nodes tracked yet); when its set is reused, nothing of it may remain outside the box.
+  // The pyramids live in two sets of buffers that alternate. The key frame and the first frame
+  // after it are band-passed whole (no nodes tracked yet); when their sets are reused, nothing of
+  // them may remain outside the box.
   const cv::Mat1b a = texturedImage({400, 300}, 7);
   NodeTracker tracker({21, 3, 1.0, 4.0});
   const std::vector<cv::Point2f> corners = {{150, 120}, {250, 120}, {250, 180}, {150, 180}};
   const std::vector<cv::Vec3i> triangles = {{0, 1, 2}, {0, 2, 3}};
   tracker.pushFrame(a);
-  const uchar* keyLevel0 = tracker.currentPyramid()[0].datastart;
-  EXPECT_NE(tracker.currentPyramid()[0].at<uchar>(15, 15), 128)
-      << "the key frame is band-passed whole";
-  tracker.restrictTo(corners, triangles);  // the box of the next frames
+  tracker.restrictTo(corners, triangles);
   tracker.reserve();
+  auto flat = [](const cv::Mat& patch) {
+    double low, high;
+    cv::minMaxLoc(patch, &low, &high);
+    return low == 128 && high == 128;
+  };
+  std::vector<const uchar*> level0;
   std::vector<cv::Point2f> cur = corners;
-  for (int f = 1; f <= 2; ++f) {
-    tracker.pushFrame(shifted(a, cv::Point2f(1.f, 0.5f) * static_cast<float>(f)));
-    const cv::Mat& level0 = tracker.currentPyramid()[0];
-    EXPECT_EQ(level0.datastart == keyLevel0, f == 2) << "frame " << f;
-    EXPECT_EQ(level0.at<uchar>(15, 15), 128) << "frame " << f << ": outside the box";
-    EXPECT_EQ(level0.at<uchar>(285, 385), 128) << "frame " << f;
+  for (int f = 0; f <= 3; ++f) {
+    if (f > 0) tracker.pushFrame(shifted(a, cv::Point2f(1.f, 0.5f) * static_cast<float>(f)));
+    const cv::Mat& image = tracker.currentPyramid()[0];
+    level0.push_back(image.datastart);
+    // Frames 0 and 1 are whole; from frame 2 on only the box around the tracked nodes is.
+    EXPECT_EQ(flat(image(cv::Rect(5, 5, 20, 20))), f >= 2) << "frame " << f;
+    EXPECT_EQ(flat(image(cv::Rect(370, 270, 20, 20))), f >= 2) << "frame " << f;
+    if (f == 0) continue;
     TrackResult r;
     tracker.track(cur, r, &triangles);
     EXPECT_EQ(r.goodCount, 4) << "frame " << f;
     cur = r.positions;
   }
-  EXPECT_NEAR(cur[0].x, 152.f, 0.1);
-  EXPECT_NEAR(cur[0].y, 121.f, 0.1);
+  EXPECT_NE(level0[1], level0[0]);
+  EXPECT_EQ(level0[2], level0[0]) << "the key frame's buffers hold frame 2";
+  EXPECT_EQ(level0[3], level0[1]);
+  EXPECT_NEAR(cur[0].x, 153.f, 0.1);
+  EXPECT_NEAR(cur[0].y, 121.5f, 0.1);
 }
 
 // Frame f of a faint textured square sliding by f * step over a static, strongly textured
