@@ -73,6 +73,7 @@ struct BandGraph::State {
   std::vector<int> edgeBegin;    // by node: the edges it owns, edgeBegin[n] .. edgeBegin[n + 1]
   std::vector<Fold> folds;       // by node: foldBegin[n] .. foldBegin[n + 1]
   std::vector<int> foldBegin;
+  cv::Size extent;  // of the label cells the nodes and folds use: what a reusing trimap must hold
   std::vector<cv::Vec2i> ends;    // per edge: owner (forward) node, other node
   std::vector<uint8_t> diagonal;  // per edge
   std::vector<int> edgeCap;       // per edge: capacity in the graph, both directions
@@ -96,6 +97,11 @@ struct BandGraph::State {
   }
   bool inside(cv::Point p) const {
     return p.x >= 0 && p.y >= 0 && p.x < trimap->labels.cols && p.y < trimap->labels.rows;
+  }
+  // Whether this trimap's labels hold every cell of the graph: a smaller band box (the region
+  // shrank) would leave slack nodes outside, read past the end of the labels.
+  bool fits() const {
+    return extent.width <= trimap->labels.cols && extent.height <= trimap->labels.rows;
   }
 
   void rebuildDomain(int margin);
@@ -217,6 +223,13 @@ void BandGraph::State::rebuildDomain(int margin) {
   }
   foldBegin[n] = static_cast<int>(folds.size());
   edgeBegin[n] = static_cast<int>(ends.size());
+  extent = cv::Size();
+  auto grow = [this](cv::Point p) {
+    extent.width = std::max(extent.width, p.x + 1);
+    extent.height = std::max(extent.height, p.y + 1);
+  };
+  for (const cv::Point& p : pixel) grow(p);
+  for (const Fold& f : folds) grow(f.cell);
 }
 
 int BandGraph::State::outside() const {
@@ -486,7 +499,8 @@ Status BandGraph::solve(const Trimap& trimap, const cv::Mat3b& colour, cv::Point
       // libmaxflow's flow total only grows while the graph is reused; a periodic rebuild keeps it
       // (an int) far from overflow.
       const int moved = s.built ? s.outside() : 0;
-      const bool reuse = s.built && !forceRebuild && s.reuses < kMaxReuses && moved == 0;
+      const bool reuse =
+          s.built && !forceRebuild && s.reuses < kMaxReuses && moved == 0 && s.fits();
       s.reuses = reuse ? s.reuses + 1 : 0;
       if (!reuse) {
         // Slack only pays while the band holds (nearly) still; for a moving band, or a graph

@@ -358,6 +358,37 @@ TEST_P(BandCutReuse, MatchesARebuild) {
 
 INSTANTIATE_TEST_SUITE_P(Scales, BandCutReuse, ::testing::Values(1, 2, 4));
 
+TEST(BandCut, RebuildsWhenTheBandBoxShrinksUnderItsSlack) {
+  // The graph keeps a ring of slack nodes around the band. When the next box ends right after the
+  // band (the region shrank) while the band itself still lies in the graph, reusing the graph
+  // would read labels past the box (a heap overflow on webcam at 1108x832): it is rebuilt.
+  const Mesh mesh = meshOf(disc(kCentre, kRadius - 4.0));
+  Trimap trimap;
+  ASSERT_TRUE(trimap.build(mesh.positions, mesh.triangles, kFrame, scaled(1)));
+  BandCut cut;
+  ASSERT_TRUE(cut.setModel(model()));
+  const cv::Mat3b image = scene(kCentre, kRadius);
+  cv::Mat1b first, second;
+  BandCutReport report;
+  ASSERT_TRUE(cut.solve(trimap, image, {0, 0}, first, report));
+  Trimap smaller = trimap;
+  // The box's cells end right after the band's: the ring of slack beyond it is cut off.
+  cv::Size cells;
+  for (const cv::Point& p : trimap.unknown)
+    cells = cv::Size(std::max(cells.width, p.x + 1), std::max(cells.height, p.y + 1));
+  ASSERT_LT(cells.width, trimap.labels.cols);
+  smaller.labels = trimap.labels(cv::Rect(cv::Point(), cells)).clone();
+  smaller.box = cv::Rect(trimap.box.tl(), cells);
+  smaller.unknown.clear();
+  for (const cv::Point& p : trimap.unknown)
+    if (p.x < cells.width && p.y < cells.height) smaller.unknown.push_back(p);
+  smaller.unknownPixels = static_cast<int>(smaller.unknown.size());
+  ASSERT_EQ(smaller.unknownPixels, trimap.unknownPixels) << "the band itself must fit";
+  ASSERT_TRUE(cut.solve(smaller, image, {0, 0}, second, report));
+  EXPECT_FALSE(report.reused);
+  EXPECT_EQ(differences(second, rebuilt(smaller, image)), 0);
+}
+
 TEST(BandCut, WorksInYCrCb) {
   // The engine feeds FrameColour crops: Y'CrCb for learning and for cutting.
   auto ycrcb = [](const cv::Mat3b& bgr) {
