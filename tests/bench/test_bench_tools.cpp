@@ -41,7 +41,7 @@ BenchRow row(const std::string& method, double drift, bool measured) {
 SpeedRow speedRow(int threads, double totalMs) {
   SpeedRow r;
   r.source = "vest", r.real = true, r.width = 1280, r.height = 720, r.threads = threads;
-  r.frames = 3, r.floorMs = 2, r.disMs = 8;
+  r.frames = 3, r.floorMs = 2, r.disMs = 8, r.nodesMean = 400;
   for (int i = 0; i < 2; ++i) {
     FrameStats s;
     s.state = EngineState::Tracking;
@@ -125,9 +125,9 @@ TEST(SpeedTable, ReadsTheRatiosAndTheSpeedupOffOneRow) {
   EXPECT_DOUBLE_EQ(SpeedTable::speedup(rows, rows[1]), 2.0);
   std::ostringstream md;
   SpeedTable::printMarkdown(rows, md);
-  // total / floor 3.0, total / DIS 0.75, speedup 2.00 on the two-thread row.
-  EXPECT_NE(md.str().find("| 1280x720 | 2 | 3 (2) | 6.00 / 6.00 / 6.0 | - | - | 2.00 | 8.00 | 3.0 "
-                          "| 0.75 | 2.00 |"),
+  // 400 nodes; total / floor 3.0, total / DIS 0.75, speedup 2.00 on the two-thread row.
+  EXPECT_NE(md.str().find("| 1280x720 | 2 | 3 (2) | 400 | 6.00 / 6.00 / 6.0 | - | - | 2.00 | 8.00 "
+                          "| 3.0 | 0.75 | 2.00 |"),
             std::string::npos)
       << md.str();
   const std::string path = ::testing::TempDir() + "retexture_speed_rows.csv";
@@ -136,9 +136,11 @@ TEST(SpeedTable, ReadsTheRatiosAndTheSpeedupOffOneRow) {
   std::string header, first;
   std::getline(in, header);
   std::getline(in, first);
-  EXPECT_EQ(header.rfind("clip,real,width,height,threads,frames,tracked,untracked,pyramid_mean", 0),
-            0u);
-  EXPECT_EQ(first.rfind("vest,1,1280,720,1,3,2,0,", 0), 0u);
+  EXPECT_EQ(
+      header.rfind(
+          "clip,real,width,height,threads,frames,tracked,untracked,nodes_mean,pyramid_mean", 0),
+      0u);
+  EXPECT_EQ(first.rfind("vest,1,1280,720,1,3,2,0,400,", 0), 0u);
   in.close();
   std::remove(path.c_str());
 }
