@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <opencv2/imgproc.hpp>
 
-#include "render/grow_view.hpp"
+#include "render/frame_buffer.hpp"
 
 namespace retexture {
 
@@ -13,8 +13,10 @@ void maskedHighPass(const cv::Mat1b& image, const cv::Mat1b& mask, double sigma,
                     HighPassBuffers& buffers) {
   CV_Assert(image.size() == mask.size());
   const cv::Size size = image.size();
-  cv::Mat1f weight = growView(buffers.weight, size), weighted = growView(buffers.weighted, size);
-  cv::Mat1f low = growView(buffers.low, size), norm = growView(buffers.norm, size);
+  cv::Mat1f weight = FrameBuffer::viewOf(buffers.weight, size),
+            weighted = FrameBuffer::viewOf(buffers.weighted, size);
+  cv::Mat1f low = FrameBuffer::viewOf(buffers.low, size),
+            norm = FrameBuffer::viewOf(buffers.norm, size);
   mask.convertTo(weight, CV_32F, 1.0 / 255.0);
   image.convertTo(weighted, CV_32F);
   cv::multiply(weighted, weight, weighted);

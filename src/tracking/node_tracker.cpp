@@ -8,7 +8,7 @@
 #include <opencv2/video/tracking.hpp>
 
 #include "mesh/triangle_raster.hpp"
-#include "render/grow_view.hpp"
+#include "render/frame_buffer.hpp"
 #include "tracking/band_pass.hpp"
 
 namespace retexture {
@@ -27,7 +27,7 @@ void NodeTracker::bandPass(int level, bool below, const cv::Rect& box, cv::Mat1b
   const cv::Mat1b image = raw_[level];
   const double sigma = options_.highPassSigma;
   if (!below) {
-    low_ = growView(lowStore_, box.size());
+    low_ = FrameBuffer::viewOf(lowStore_, box.size());
     cv::GaussianBlur(image(box), low_, cv::Size(0, 0), sigma);  // reads the pixels around box
   } else {
     // Blur one level down on the box's footprint plus a margin for pyrUp's border, then bring it
@@ -37,9 +37,9 @@ void NodeTracker::bandPass(int level, bool below, const cv::Rect& box, cv::Mat1b
     const cv::Rect lower = cv::Rect(box.x / 2 - m, box.y / 2 - m, box.width / 2 + 2 * m + 1,
                                     box.height / 2 + 2 * m + 1) &
                            cv::Rect(cv::Point(), next.size());
-    lowBelow_ = growView(lowBelowStore_, lower.size());
+    lowBelow_ = FrameBuffer::viewOf(lowBelowStore_, lower.size());
     cv::GaussianBlur(next(lower), lowBelow_, cv::Size(0, 0), std::sqrt(sigma * sigma - 1.0) / 2);
-    low_ = growView(lowStore_, lowBelow_.size() * 2);
+    low_ = FrameBuffer::viewOf(lowStore_, lowBelow_.size() * 2);
     cv::pyrUp(lowBelow_, low_, low_.size());
     low_ = low_(cv::Rect(box.tl() - 2 * lower.tl(), box.size()));
   }
@@ -169,7 +169,7 @@ void NodeTracker::restrictBase(const std::vector<cv::Point2f>& positions,
   const int x0 = std::max(0, (box_.x - m) / a * a), y0 = std::max(0, (box_.y - m) / a * a);
   const int x1 = (box_.br().x + m + a - 1) / a * a, y1 = (box_.br().y + m + a - 1) / a * a;
   const cv::Rect box = cv::Rect(x0, y0, x1 - x0, y1 - y0) & frame;
-  region_ = growView(regionStore_, box.size());
+  region_ = FrameBuffer::viewOf(regionStore_, box.size());
   region_.setTo(0);
   cv::Point2f corners[3];
   const cv::Point2f origin(box.tl());
@@ -188,16 +188,16 @@ void NodeTracker::restrictBase(const std::vector<cv::Point2f>& positions,
     if (level == 0) {
       regionLevel_ = region_(cv::Rect(cv::Point(), part.size()));
     } else {
-      regionLevel_ = growView(regionLevelStore_, part.size());
+      regionLevel_ = FrameBuffer::viewOf(regionLevelStore_, part.size());
       cv::resize(region_, regionLevel_, part.size(), 0, 0, cv::INTER_AREA);
     }
-    outside_ = growView(outsideStore_, part.size());
+    outside_ = FrameBuffer::viewOf(outsideStore_, part.size());
     cv::compare(regionLevel_, 0, outside_, cv::CMP_EQ);
     // The pyramid owns these buffers: writing the view changes what LK reads. The first
     // restriction keeps the originals, so that a later one (a grown mesh) can start over.
     cv::Mat view = deriv(part);
     if (unrestricted_.size() <= static_cast<size_t>(level)) unrestricted_.resize(level + 1);
-    cv::Mat kept = growView(unrestricted_[level], part.size(), view.type());
+    cv::Mat kept = FrameBuffer::viewOf(unrestricted_[level], part.size(), view.type());
     if (saved_ <= level) {
       view.copyTo(kept);
       saved_ = level + 1;

@@ -12,7 +12,7 @@
 #include <stdexcept>
 
 #include "mesh/triangle_raster.hpp"
-#include "render/grow_view.hpp"
+#include "render/frame_buffer.hpp"
 #include "visibility/frame_colour.hpp"
 
 namespace retexture {
@@ -158,7 +158,7 @@ bool OccluderMask::buildGrid(const FrameView& frame, const std::vector<cv::Point
   if (x1 <= x0 || y1 <= y0) return false;
   gridBox_ = cv::Rect(x0, y0, x1 - x0, y1 - y0);
   const cv::Size cells(gridBox_.width / c, gridBox_.height / c);
-  share_ = growView(buffers_[1], cells);
+  share_ = FrameBuffer::viewOf(buffers_[1], cells);
   share_.setTo(0);
   const cv::Rect common = outlierBox & gridBox_;
   if (common.empty() || outliers.size() != outlierBox.size()) return false;
@@ -183,11 +183,11 @@ bool OccluderMask::buildGrid(const FrameView& frame, const std::vector<cv::Point
 
   // The cut's reach: the outlier cells dilated, within the outline.
   const int reach = (options_.reachPx + c - 1) / c;
-  cv::Mat1b seeds = growView(buffers_[4], cells);
+  cv::Mat1b seeds = FrameBuffer::viewOf(buffers_[4], cells);
   cv::threshold(share_, seeds, minShare * 255 / 4 - 1, 1, cv::THRESH_BINARY);
   // Isolated outlier cells (noise, a misfit at an edge) do not widen the reach: only those with
   // two more in their 5 x 5 neighbourhood (an occluder's edge is a chain of them).
-  cv::Mat1b near = growView(buffers_[2], cells);
+  cv::Mat1b near = FrameBuffer::viewOf(buffers_[2], cells);
   cv::boxFilter(seeds, near, -1, {5, 5}, {-1, -1}, false,
                 cv::BORDER_CONSTANT | cv::BORDER_ISOLATED);
   for (int y = 0; y < near.rows; ++y)
@@ -196,7 +196,7 @@ bool OccluderMask::buildGrid(const FrameView& frame, const std::vector<cv::Point
   const cv::Rect a = cv::boundingRect(near);
   if (a.empty()) return false;
   cellBox_ = cv::Rect(gridBox_.x + a.x * c, gridBox_.y + a.y * c, a.width * c, a.height * c);
-  inside_ = growView(buffers_[0], a.size());
+  inside_ = FrameBuffer::viewOf(buffers_[0], a.size());
   inside_.setTo(0);
   const float s = 1.0f / static_cast<float>(c);
   const cv::Point2f origin(static_cast<float>(cellBox_.x), static_cast<float>(cellBox_.y));
@@ -215,17 +215,17 @@ bool OccluderMask::buildGrid(const FrameView& frame, const std::vector<cv::Point
     for (int k = 0; k < 3; ++k) q[k] = (*p[k] - origin) * s - cv::Point2f(0.5f, 0.5f);
     TriangleRaster::fill(inside_, q, uchar(255));
   }
-  active_ = growView(buffers_[3], a.size());
+  active_ = FrameBuffer::viewOf(buffers_[3], a.size());
   cv::bitwise_and(near(a), inside_, active_);
   share_ = share_(a);
   return true;
 }
 
 Status OccluderMask::cellColours(const FrameView& frame, OccluderReport& report) {
-  colour_ = growView(colourBuffer_, cellBox_.size());
+  colour_ = FrameBuffer::viewOf(colourBuffer_, cellBox_.size());
   const Status st = FrameColour::crop(frame, cellBox_, colour_);
   if (!st) return st;
-  cellColour_ = growView(cellColourBuffer_, active_.size());
+  cellColour_ = FrameBuffer::viewOf(cellColourBuffer_, active_.size());
   cv::resize(colour_, cellColour_, active_.size(), 0, 0, cv::INTER_AREA);
   const int minShare = static_cast<int>(std::ceil(options_.outlierShare * 255.0 - 1.0));
   for (int y = 0; y < active_.rows; ++y)
@@ -265,7 +265,7 @@ void OccluderMask::learnOccluder(OccluderReport& report) {
 
 void OccluderMask::cut(OccluderReport& report) {
   const cv::Mat1b& act = active_;
-  nodeOf_ = growView(nodeBuffer_, act.size());
+  nodeOf_ = FrameBuffer::viewOf(nodeBuffer_, act.size());
   node_.clear();
   for (int y = 0; y < act.rows; ++y)
     for (int x = 0; x < act.cols; ++x) {
@@ -323,7 +323,7 @@ void OccluderMask::cut(OccluderReport& report) {
     f.add_tweights(i, capacity(d), capacity(-d));
   }
   f.maxflow();
-  labels_ = growView(buffers_[5], act.size());
+  labels_ = FrameBuffer::viewOf(buffers_[5], act.size());
   labels_.setTo(0);
   for (int i = 0; i < n; ++i)
     if (f.what_segment(i) == FlowGraph::SOURCE) {
@@ -335,7 +335,7 @@ void OccluderMask::cut(OccluderReport& report) {
 void OccluderMask::dropUnsupported() {
   // A piece of occluder colour without outliers in it (a patch of skin-coloured print) is not
   // in front of anything.
-  components_ = growView(componentBuffer_, labels_.size());
+  components_ = FrameBuffer::viewOf(componentBuffer_, labels_.size());
   const int count = cv::connectedComponents(labels_, components_, 4, CV_32S);
   if (count <= 1) return;
   std::vector<int>& support = support_;
@@ -369,7 +369,7 @@ Status OccluderMask::render(const FrameView& frame, OccluderReport& report) {
   const cv::Rect box(cellsPx.x - pad, cellsPx.y - pad, (cellsPx.width + 2 * pad + 15) / 16 * 16,
                      (cellsPx.height + 2 * pad + 15) / 16 * 16);
   box_ = box & cv::Rect(0, 0, frame.width, frame.height);
-  hard_ = growView(buffers_[6], box_.size());
+  hard_ = FrameBuffer::viewOf(buffers_[6], box_.size());
   hard_.setTo(0);
   // Bilinear up-sampling cut at 1/2: a smooth outline instead of cell steps.
   cv::Mat1b up = hard_(cellsPx - box_.tl());
@@ -378,7 +378,7 @@ Status OccluderMask::render(const FrameView& frame, OccluderReport& report) {
   if (options_.grow > 0) {
     morph(cv::MORPH_DILATE, hard_, hard_, options_.grow, cv::MORPH_ELLIPSE);
   }
-  mask_ = growView(buffers_[4], box_.size());
+  mask_ = FrameBuffer::viewOf(buffers_[4], box_.size());
   const Status st = feather_.apply(hard_, mask_);
   if (!st) return st;
   cv::threshold(mask_, hard_, 127, 255, cv::THRESH_BINARY);
