@@ -51,8 +51,11 @@ void ShadeField::estimate(const cv::Mat1b& luma, const cv::Mat1b& coverage, int 
   halfCoverage_.convertTo(den_, CV_32F, 1.0 / 255.0);
   halfLuma_.convertTo(num_, CV_32F, 1.0, -black);
   cv::multiply(num_, den_, num_);
-  cv::GaussianBlur(num_, num_, cv::Size(5, 5), kHalfSigma, kHalfSigma, cv::BORDER_REPLICATE);
-  cv::GaussianBlur(den_, den_, cv::Size(5, 5), kHalfSigma, kHalfSigma, cv::BORDER_REPLICATE);
+  // ISOLATED: the views' buffers hold stale pixels beyond them, which the blur must not read
+  // (without it the gain at the box's edges depended on what an earlier frame left there).
+  const int border = cv::BORDER_REPLICATE | cv::BORDER_ISOLATED;
+  cv::GaussianBlur(num_, num_, cv::Size(5, 5), kHalfSigma, kHalfSigma, border);
+  cv::GaussianBlur(den_, den_, cv::Size(5, 5), kHalfSigma, kHalfSigma, border);
   int hist[256] = {};
   int total = 0;
   for (int r = 0; r < half.height; ++r) {

@@ -146,6 +146,24 @@ TEST(RatioShading, EveryPixelFollowsTheFormulaOnAnOddBox) {
   EXPECT_EQ(cv::countNonZero(outside), 0);
 }
 
+// The field keeps its buffers across frames; a smaller box after a larger one is a view into
+// them. Its gain must not depend on what the larger frame left beyond the view: two fields that
+// first saw a black and a white larger frame give the same gain on the next, smaller one.
+TEST(RatioShading, GainDoesNotDependOnWhatAnEarlierFrameLeft) {
+  cv::Mat1b next(61, 87);
+  for (int y = 0; y < next.rows; ++y)
+    for (int x = 0; x < next.cols; ++x)
+      next(y, x) = cv::saturate_cast<uint8_t>(200.f * shadeAt(x, y));
+  const cv::Mat1b full(next.size(), 255);
+  ShadeField afterBlack, afterWhite;
+  afterBlack.estimate(cv::Mat1b(120, 160, uint8_t(0)), cv::Mat1b(120, 160, 255), 0);
+  afterWhite.estimate(cv::Mat1b(120, 160, 250), cv::Mat1b(120, 160, 255), 0);
+  afterBlack.estimate(next, full, 0);
+  afterWhite.estimate(next, full, 0);
+  ASSERT_TRUE(afterBlack.valid() && afterWhite.valid());
+  EXPECT_EQ(cv::norm(afterBlack.gain(), afterWhite.gain(), cv::NORM_INF), 0.0);
+}
+
 TEST(RatioShading, AFinePrintStaysOutOfTheShade) {
   // A 2 px weave of +-20 % on a flat shade: the low-pass keeps it out of the gain.
   cv::Mat1b luma(80, 80);
