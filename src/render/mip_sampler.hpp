@@ -11,14 +11,20 @@ namespace retexture {
 
 class MipSampler {
  public:
+  // Level blocks: kBlockColumns columns of a strip's rows share one level and blend fraction.
+  static constexpr int kBlockColumns = 16;
+  struct BlockLevel {
+    int level = 0;       // the lower level, or the only one where blend is 0
+    float blend = 0.f;   // towards level + 1
+    bool drawn = false;  // some pixel of the block has coverage
+  };
+
   // Buffers sampleRows() needs, kept by the caller across frames (one per thread or chunk) so
   // that sampling allocates nothing once they have grown to the strips' size.
   struct Scratch {
     cv::Mat2f fold;
-    cv::Mat1f rho2, frac;
-    cv::Mat1b lower;
-    std::vector<cv::Mat> byLevel;
-    std::vector<cv::Vec2i> spans;
+    cv::Mat upper;  // samples of the level above, where blocks blend
+    std::vector<BlockLevel> blocks;
   };
 
   // The mip level (log2 of the footprint, in level-0 texels per pixel) for the UV derivatives
@@ -29,12 +35,15 @@ class MipSampler {
 
   // Samples `levels` (a Texture pyramid; 8-bit, 3 or 4 channels) at rows [r0, r1) of `uv`
   // (level-0 texel coordinates) into the same rows of `sampled` (levels[0]'s type, uv's size).
-  // `coverage` (uv's size) marks the pixels that will be drawn; the others sample level 0 and do
-  // not count towards the levels a strip needs.
-  // Bilinear at level 0 where `trilinear` is false or no footprint of the rows exceeds 2^(1/4)
-  // texels per pixel (the result is then exactly today's bilinear sampling); otherwise bilinear
-  // in levels floor(L) and floor(L) + 1, blended by L's fraction. Derivatives are taken within
-  // the rows [r0, r1). Without `scratch`, the buffers are allocated for this call.
+  // Bilinear at level 0 where `trilinear` is false. Otherwise the rows are cut into blocks of
+  // kBlockColumns columns, and each block takes the level lambda of the largest footprint among
+  // its drawn pixels (`coverage` > 0, uv's size) at every 4th column and row of the strip (all its
+  // drawn pixels where none is on that grid); derivatives are forward differences within [r0, r1).
+  // A block reads level floor(lambda) and floor(lambda) + 1 bilinearly, blended by lambda's
+  // fraction f remapped to clamp(2 (f - 1/4), 0, 1): within a quarter level of a whole level it
+  // reads that level alone (so a block minified by at most 2^(1/4) is exactly bilinear), which
+  // halves the blocks that need two remaps. Blocks that draw nothing take a neighbour's level.
+  // Without `scratch`, the buffers are allocated for this call.
   static void sampleRows(const std::vector<cv::Mat>& levels, const cv::Mat2f& uv,
                          const cv::Mat1b& coverage, int r0, int r1, TextureWrap wrap,
                          bool trilinear, cv::Mat& sampled, Scratch* scratch = nullptr);

@@ -286,6 +286,8 @@ void lookCost(const Options& o, const LookRow& row) {
     const CostResult r = LookMeter::cost(frames720);
     const std::string name = std::string(synth::sceneName(kind)) + "-720p";
     row(name, "warp+comp ms, before (guo, bilinear)", r.beforeMs);
+    row(name, "warp+comp ms, ratio shading alone", r.ratioMs);
+    row(name, "warp+comp ms, trilinear filter alone", r.trilinearMs);
     row(name, "warp+comp ms, after (ratio, trilinear)", r.afterMs);
   }
 }

@@ -205,23 +205,26 @@ ShimmerResult LookMeter::shimmer(const std::vector<synth::ClipFrame>& frames, Te
 }
 
 CostResult LookMeter::cost(const std::vector<synth::ClipFrame>& frames) {
-  EngineConfig before, after;
-  before.shading = ShadingModel::Guo;
-  before.textureFilter = TextureFilter::Bilinear;
-  after.shading = ShadingModel::Ratio;
-  after.textureFilter = TextureFilter::Trilinear;
-  double sums[2] = {0, 0};
+  // Four engines on the same frames, alternately, so that load hits them alike.
+  std::vector<EngineConfig> configs(4);
+  for (size_t e = 0; e < configs.size(); ++e) {
+    configs[e].shading = (e & 1) ? ShadingModel::Ratio : ShadingModel::Guo;
+    configs[e].textureFilter = (e & 2) ? TextureFilter::Trilinear : TextureFilter::Bilinear;
+  }
+  double sums[4] = {0, 0, 0, 0};
   int n = 0;
   const Status st =
-      runEngines(frames, blobTexture(512), {before, after},
+      runEngines(frames, blobTexture(512), configs,
                  [&](size_t i, const std::vector<cv::Mat3b>&, const std::vector<FrameStats>& s) {
                    if (i == 0) return;
-                   for (int e = 0; e < 2; ++e)
+                   for (int e = 0; e < 4; ++e)
                      sums[e] += (s[e].us.warp + s[e].us.composite) / 1000.0;
                    ++n;
                  });
   CostResult r;
-  if (st && n) r.beforeMs = sums[0] / n, r.afterMs = sums[1] / n;
+  if (st && n)
+    r.beforeMs = sums[0] / n, r.ratioMs = sums[1] / n, r.trilinearMs = sums[2] / n,
+    r.afterMs = sums[3] / n;
   return r;
 }
 

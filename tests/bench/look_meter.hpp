@@ -32,7 +32,9 @@ struct ShimmerResult {
 };
 
 struct CostResult {
-  double beforeMs = -1, afterMs = -1;  // mean warp + composite per frame, frames 1..N-1
+  // Mean warp + composite per frame, frames 1..N-1: before (guo, bilinear), each change alone
+  // (ratio shading, trilinear filtering), and both (the defaults).
+  double beforeMs = -1, ratioMs = -1, trilinearMs = -1, afterMs = -1;
 };
 
 class LookMeter {

@@ -302,9 +302,11 @@ TEST(MipLevel, MinifiedCheckerSamplesItsLevel) {
 }
 
 // Trilinear sampling of a strip whose scale varies from 1.3 to 6 texels per pixel (several levels,
-// 16-pixel groups that share a level and groups that straddle two): every drawn pixel equals the
-// blend, at its footprint's level, of bilinear samples of the two levels around it.
-TEST(MipLevel, EveryDrawnPixelBlendsTheTwoLevelsAroundItsFootprint) {
+// blocks that read one level and blocks that blend two, undrawn columns on the footprint grid):
+// every drawn pixel equals the blend, at its 16-column block's level, of bilinear samples of the
+// two levels around it. The block's level is that of the largest footprint among its drawn pixels
+// at every 4th column and row, and the blend fraction ramps over the middle half of each level.
+TEST(MipLevel, EveryDrawnPixelBlendsTheTwoLevelsAroundItsBlocksFootprint) {
   cv::Mat3b pattern(128, 128);
   cv::RNG(3).fill(pattern, cv::RNG::UNIFORM, 0, 256);
   cv::GaussianBlur(pattern, pattern, cv::Size(3, 3), 0.8);
@@ -322,15 +324,24 @@ TEST(MipLevel, EveryDrawnPixelBlendsTheTwoLevelsAroundItsFootprint) {
   for (int x = 5; x < size.width; x += 23) coverage.col(x).setTo(0);
   cv::Mat tri(size, CV_8UC4);
   MipSampler::sampleRows(levels, uv, coverage, 0, size.height, TextureWrap::Clamp, true, tri);
+  const int block = MipSampler::kBlockColumns;
+  std::vector<float> blockLambda((size.width + block - 1) / block, 0.f);
+  for (int y = 0; y < size.height; y += 4)
+    for (int x = 0; x < size.width; x += 4) {
+      if (!coverage(y, x)) continue;
+      const int xn = x + 1 < size.width ? x + 1 : x - 1, yn = y + 1 < size.height ? y + 1 : y - 1;
+      const float lambda = MipSampler::level(uv(y, xn) - uv(y, x), uv(yn, x) - uv(y, x));
+      blockLambda[x / block] = std::max(blockLambda[x / block], lambda);
+    }
   int wrong = 0, checked = 0;
   for (int y = 0; y < size.height; ++y)
-    for (int x = 0; x + 1 < size.width; ++x) {
-      if (!coverage(y, x) || !coverage(y, x + 1)) continue;
-      const int yn = y + 1 < size.height ? y + 1 : y - 1;
-      const cv::Vec2f ddx = uv(y, x + 1) - uv(y, x), ddy = uv(yn, x) - uv(y, x);
-      const float lambda = std::max(MipSampler::level(ddx, ddy), 0.f);
+    for (int x = 0; x < size.width; ++x) {
+      if (!coverage(y, x)) continue;
+      const float lambda = blockLambda[x / block];
       const int a = std::min(static_cast<int>(lambda), static_cast<int>(levels.size()) - 2);
-      const float f = std::min(lambda - a, 1.f);
+      // The blend ramps over the middle half of a level: a quarter level around a whole level
+      // reads that level alone.
+      const float f = std::min(std::max(2.f * (std::min(lambda - a, 1.f) - 0.25f), 0.f), 1.f);
       cv::Vec4f sample[2];
       for (int k = 0; k < 2; ++k) {
         const cv::Mat& lv = levels[a + k];
@@ -348,4 +359,13 @@ TEST(MipLevel, EveryDrawnPixelBlendsTheTwoLevelsAroundItsFootprint) {
     }
   EXPECT_GT(checked, 700);
   EXPECT_EQ(wrong, 0);
+  // The strip has blocks that read one level and blocks that blend two, over three levels.
+  int pure = 0, blending = 0;
+  for (const float lambda : blockLambda) {
+    const float frac = lambda - std::floor(lambda);
+    (frac > 0.25f && frac < 0.75f ? blending : pure) += 1;
+  }
+  EXPECT_GE(pure, 2);
+  EXPECT_GE(blending, 2);
+  EXPECT_GE(std::floor(blockLambda.back()) - std::floor(blockLambda.front()), 2.f);
 }
