@@ -464,10 +464,9 @@ struct Pass {
   ChromaLayout cl;
   int crStride = 0, cx0 = 0, cy0 = 0, cw = 0;
   const RatioShade* ratio = nullptr;  // null: eq. 10-12
-  const cv::Mat1f* gain = nullptr;
 };
 
-void lumaStrip(const Pass& p, const cv::Mat& sampled, int r0, int r1) {
+void lumaStrip(const Pass& p, const cv::Mat& sampled, int r0, int r1, std::vector<float>& gain) {
   const FrameView& f = *p.frame;
   const float lumaK = p.m / 255.f, im = 1.f - p.m;
   for (int r = r0; r < r1; ++r) {
@@ -476,11 +475,12 @@ void lumaStrip(const Pass& p, const cv::Mat& sampled, int r0, int r1) {
     const uint8_t* t = sampled.ptr<uint8_t>(r);
     const uint8_t* cov = p.coverage[r];
     const int n = p.roi.width;
+    if (p.ratio) p.ratio->field.gainRow(r, gain);
     if (p.ratio && (p.yuv || p.gray))
-      blendLumaRatioRow(px, p.lumaStep, t, p.texChannels, p.lumaChannel, cov, (*p.gain)[r], n,
+      blendLumaRatioRow(px, p.lumaStep, t, p.texChannels, p.lumaChannel, cov, gain.data(), n,
                         *p.ratio);
     else if (p.ratio)
-      blendRgbRatioRow(px, p.bpp, p.rgbOrder, t, cov, (*p.gain)[r], n, *p.ratio);
+      blendRgbRatioRow(px, p.bpp, p.rgbOrder, t, cov, gain.data(), n, *p.ratio);
     else if (p.yuv || p.gray)  // Y = Yi + alpha * m * (Yt - Yi): eq. 12 blended by coverage
       blendLumaRow(px, p.lumaStep, t, p.texChannels, p.lumaChannel, cov, n, lumaK);
     else
@@ -490,7 +490,8 @@ void lumaStrip(const Pass& p, const cv::Mat& sampled, int r0, int r1) {
 
 // Chroma rows [c0, c1) at their own resolution: mean uv and mean coverage of each block.
 void chromaStrip(const Pass& p, cv::Mat2f& chromaUv, cv::Mat1b& chromaCoverage,
-                 cv::Mat3b& chromaSampled, int c0, int c1, MipSampler::Scratch& scratch) {
+                 cv::Mat3b& chromaSampled, int c0, int c1, MipSampler::Scratch& scratch,
+                 std::vector<float>& gain) {
   const FrameView& f = *p.frame;
   const ChromaLayout& cl = p.cl;
   const int bx0 = p.cx0 * cl.sx - p.roi.x;
@@ -509,7 +510,8 @@ void chromaStrip(const Pass& p, cv::Mat2f& chromaUv, cv::Mat1b& chromaCoverage,
     uint8_t* cr = cl.cr + static_cast<size_t>(p.cy0 + c) * p.crStride + p.cx0 * cl.step;
     if (p.ratio) {
       const int ly = std::max((p.cy0 + c) * cl.sy, p.roi.y) - p.roi.y;
-      blendChromaRatioRow(cb, cr, cl.step, chromaSampled[c], chromaCoverage[c], (*p.gain)[ly], bx0,
+      p.ratio->field.gainRow(ly, gain);
+      blendChromaRatioRow(cb, cr, cl.step, chromaSampled[c], chromaCoverage[c], gain.data(), bx0,
                           cl.sx, p.roi.width, p.cw, *p.ratio);
     } else {
       blendChromaRow(cb, cr, cl.step, chromaSampled[c], chromaCoverage[c], p.cw);
@@ -521,7 +523,7 @@ void chromaStrip(const Pass& p, cv::Mat2f& chromaUv, cv::Mat1b& chromaCoverage,
 // of strips with its own sampler scratch.
 void compositeStrips(const Pass& p, int ch, cv::Mat& sampled, cv::Mat2f& chromaUv,
                      cv::Mat1b& chromaCoverage, cv::Mat3b& chromaSampled,
-                     std::vector<MipSampler::Scratch>& scratch) {
+                     std::vector<Compositor::StripScratch>& scratch) {
   const bool trilinear = p.options.filter == TextureFilter::Trilinear;
   const int stripRows = kStripRows / p.cl.sy, strips = (ch + stripRows - 1) / stripRows;
   const int chunks = ParallelRows::chunks(strips, p.roi.area());
@@ -532,9 +534,11 @@ void compositeStrips(const Pass& p, int ch, cv::Mat& sampled, cv::Mat2f& chromaU
     const int r1 = std::min((p.cy0 + c1) * p.cl.sy - p.roi.y, p.roi.height);
     try {
       MipSampler::sampleRows(*p.levels, p.uv, p.coverage, r0, r1, p.options.wrap, trilinear,
-                             sampled, &scratch[chunk]);
-      lumaStrip(p, sampled, r0, r1);
-      if (p.yuv) chromaStrip(p, chromaUv, chromaCoverage, chromaSampled, c0, c1, scratch[chunk]);
+                             sampled, &scratch[chunk].sampler);
+      lumaStrip(p, sampled, r0, r1, scratch[chunk].gainRow);
+      if (p.yuv)
+        chromaStrip(p, chromaUv, chromaCoverage, chromaSampled, c0, c1, scratch[chunk].sampler,
+                    scratch[chunk].gainRow);
     } catch (const cv::Exception&) {
       // Leaves this strip as it was: the frame path must not throw.
     }
@@ -582,7 +586,6 @@ void Compositor::composite(const UvMap& map, Texture& texture, const CompositeOp
       ratio.black = static_cast<float>(black);
       if (shade_.valid()) p.ratio = &ratio;
     }
-    p.gain = &shade_.gain();
 
     // Work goes in strips of whole chroma rows, so that each strip's uv rows are read from
     // memory once and are still in cache for the chroma block means.

@@ -23,6 +23,12 @@ struct CompositeOptions {
 
 class Compositor {
  public:
+  // What each chunk of strips keeps across frames, so that compositing allocates nothing.
+  struct StripScratch {
+    MipSampler::Scratch sampler;
+    std::vector<float> gainRow;  // ShadeField::gainRow's row
+  };
+
   // At every pixel of map.box with coverage c > 0 (alpha = c / 255), with the texture sampled at
   // uv under `wrap` (MipSampler: bilinear, or trilinear at the uv footprint) and m = shadingWeight:
   // shading=guo (eq. 10-12):
@@ -51,7 +57,7 @@ class Compositor {
   cv::Mat3b chromaSampled_;
   cv::Mat1b lumaScratch_;
   ShadeField shade_;
-  std::vector<MipSampler::Scratch> scratch_;  // one per chunk of strips (ParallelRows)
+  std::vector<StripScratch> scratch_;  // one per chunk of strips (ParallelRows)
 };
 
 }  // namespace retexture

@@ -3,6 +3,7 @@
 #include "render/shade_field.hpp"
 
 #include <algorithm>
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "render/frame_buffer.hpp"
@@ -27,10 +28,25 @@ float quantile(const int* hist, int total, double q) {
   return 255.f;
 }
 
+// s = n / d where d > 1e-3, else 0 (n pixels): normalised convolution's division.
+void normalise(const float* num, const float* den, int n, float* s) {
+  int x = 0;
+#if CV_SIMD128
+  const cv::v_float32x4 eps = cv::v_setall_f32(1e-3f), zero = cv::v_setzero_f32();
+  for (; x + 4 <= n; x += 4) {
+    const cv::v_float32x4 d = cv::v_load(den + x);
+    const cv::v_float32x4 ok = d > eps;
+    cv::v_store(s + x, cv::v_select(ok, cv::v_load(num + x) / cv::v_select(ok, d, eps), zero));
+  }
+#endif
+  for (; x < n; ++x) s[x] = den[x] > 1e-3f ? num[x] / den[x] : 0.f;
+}
+
 }  // namespace
 
 void ShadeField::estimate(const cv::Mat1b& luma, const cv::Mat1b& coverage, int black) {
   albedo_ = 0.f;
+  box_ = luma.size();
   if (luma.empty() || luma.size() != coverage.size()) return;
   // Exactly half of the box's even part: OpenCV's 2x area and 2x linear resizes take their
   // fast paths only at an integer scale (an odd box's generic path cost 4x the whole estimate).
@@ -44,7 +60,6 @@ void ShadeField::estimate(const cv::Mat1b& luma, const cv::Mat1b& coverage, int 
   FrameBuffer::reuseAs(num_, half, kNoCap, CV_32FC1);
   FrameBuffer::reuseAs(den_, half, kNoCap, CV_32FC1);
   FrameBuffer::reuseAs(smooth_, half, kNoCap, CV_32FC1);
-  FrameBuffer::reuseAs(gain_, luma.size(), kNoCap, CV_32FC1);
   cv::resize(luma(even), halfLuma_, half, 0, 0, cv::INTER_AREA);
   cv::resize(coverage(even), halfCoverage_, half, 0, 0, cv::INTER_AREA);
   // Normalised convolution: blur(luma * c) / blur(c), so that the background never counts.
@@ -59,30 +74,71 @@ void ShadeField::estimate(const cv::Mat1b& luma, const cv::Mat1b& coverage, int 
   int hist[256] = {};
   int total = 0;
   for (int r = 0; r < half.height; ++r) {
-    const float* n = num_[r];
-    const float* d = den_[r];
+    normalise(num_[r], den_[r], half.width, smooth_[r]);
+    // The level statistics from every other half-size row and column (a sixteenth of the box's
+    // pixels): the median and the knee of a smooth field need no more.
+    if (r & 1) continue;
+    const float* s = smooth_[r];
     const uint8_t* c = halfCoverage_[r];
-    float* s = smooth_[r];
-    for (int x = 0; x < half.width; ++x) {
-      s[x] = d[x] > 1e-3f ? n[x] / d[x] : 0.f;
+    for (int x = 0; x < half.width; x += 2)
       if (c[x] >= kInside) {
         ++hist[std::min(std::max(cvRound(s[x]), 0), 255)];
         ++total;
       }
-    }
   }
   if (total == 0) return;
   const float level = quantile(hist, total, 0.5);
   if (!(level >= 1.f)) return;  // a black region carries no shading to transfer
   knee_ = std::max(quantile(hist, total, kKneeQuantile), level);
-  // gain = min(smooth, knee) / albedo, brought back to the box's full resolution.
+  // gain = min(smooth, knee) / albedo, at half size: gainRow() brings it up where it is used.
   cv::min(smooth_, knee_, smooth_);
   smooth_ *= 1.f / level;
-  cv::Mat1f evenGain = gain_(even);
-  cv::resize(smooth_, evenGain, even.size(), 0, 0, cv::INTER_LINEAR);
-  if (luma.cols > even.width) gain_.col(even.width - 1).copyTo(gain_.col(even.width));
-  if (luma.rows > even.height) gain_.row(even.height - 1).copyTo(gain_.row(even.height));
   albedo_ = level;
+}
+
+void ShadeField::gainRow(int y, std::vector<float>& row) const {
+  const int hw = smooth_.cols, hh = smooth_.rows, cols = box_.width;
+  row.resize(static_cast<size_t>(cols) + hw);
+  if (!valid()) {
+    std::fill(row.begin(), row.begin() + cols, 0.f);
+    return;
+  }
+  // Source row (y + 0.5) / 2 - 0.5 of the half-size field: 3/4 of row y / 2 and 1/4 of the row
+  // above (y even) or below (y odd), clamped at the edges, as cv::resize does.
+  y = std::min(std::max(y, 0), 2 * hh - 1);
+  const int j = y / 2, k = (y & 1) ? std::min(j + 1, hh - 1) : std::max(j - 1, 0);
+  const float* a = smooth_[j];
+  const float* b = smooth_[k];
+  float* v = row.data() + cols;  // the vertical blend, behind the output
+  for (int x = 0; x < hw; ++x) v[x] = 0.75f * a[x] + 0.25f * b[x];
+  float* out = row.data();
+  // Output columns 2x and 2x + 1: 3/4 of v[x] and 1/4 of its left and right neighbour.
+  auto pair = [&](int x) {
+    out[2 * x] = 0.25f * v[std::max(x - 1, 0)] + 0.75f * v[x];
+    out[2 * x + 1] = 0.75f * v[x] + 0.25f * v[std::min(x + 1, hw - 1)];
+  };
+  pair(0);
+  int x = 1;
+#if CV_SIMD128
+  const cv::v_float32x4 q = cv::v_setall_f32(0.25f), t = cv::v_setall_f32(0.75f);
+  for (; x + 5 <= hw; x += 4) {
+    const cv::v_float32x4 c = cv::v_load(v + x);
+    cv::v_store_interleave(out + 2 * x, q * cv::v_load(v + x - 1) + t * c,
+                           t * c + q * cv::v_load(v + x + 1));
+  }
+#endif
+  for (; x < hw; ++x) pair(x);
+  if (cols > 2 * hw) out[2 * hw] = out[2 * hw - 1];
+}
+
+cv::Mat1f ShadeField::gain() const {
+  cv::Mat1f g(box_, 0.f);
+  std::vector<float> row;
+  for (int y = 0; y < box_.height; ++y) {
+    gainRow(y, row);
+    std::copy(row.begin(), row.begin() + box_.width, g[y]);
+  }
+  return g;
 }
 
 }  // namespace retexture

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <opencv2/core.hpp>
+#include <vector>
 
 namespace retexture {
 
@@ -16,19 +17,26 @@ class ShadeField {
   // weave, and no background leaks in at the outline. The albedo is a robust mean: the median
   // of that low-pass over the region, so gain() is 1 where the surface is as bright as usual.
   // Luma above the 97th percentile of the low-pass is highlight (sheen, specular), added rather
-  // than multiplied: gain() is capped there and highlight() gives the luma above it.
+  // than multiplied: the gain is capped there and highlight() gives the luma above it.
   void estimate(const cv::Mat1b& luma, const cv::Mat1b& coverage, int black);
 
   bool valid() const { return albedo_ > 0.f; }
-  const cv::Mat1f& gain() const { return gain_; }  // box-sized, diffuse shade / albedo
-  float albedo() const { return albedo_; }         // black-relative luma of the albedo
+  // Row y of the box-sized gain, diffuse shade / albedo, into row[0, box width): the half-size
+  // field brought up with cv::resize's INTER_LINEAR weights at exactly 2x, a row at a time where
+  // it is used, so that no box-sized float image is written and read back (0.15 ms at 720p). An
+  // odd last row or column takes its neighbour's gain. `row` grows to 1.5x the box's width.
+  void gainRow(int y, std::vector<float>& row) const;
+  // The whole box-sized gain, row by row (for tests and diagnostics).
+  cv::Mat1f gain() const;
+  float albedo() const { return albedo_; }  // black-relative luma of the albedo
   // Black-relative luma y above the diffuse fit's knee, 0 below it.
   float highlight(float y) const { return y > knee_ ? y - knee_ : 0.f; }
   float knee() const { return knee_; }  // black-relative
 
  private:
   cv::Mat1b halfLuma_, halfCoverage_;
-  cv::Mat1f num_, den_, smooth_, gain_;
+  cv::Mat1f num_, den_, smooth_;  // smooth_: the half-size gain once estimate() is done
+  cv::Size box_;
   float albedo_ = 0.f, knee_ = 0.f;
 };
 
