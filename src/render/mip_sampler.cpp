@@ -203,44 +203,48 @@ void forEachRun(const std::vector<MipSampler::BlockLevel>& blocks, int cols, Key
   }
 }
 
+// The blend weight in 1/128 steps: (b - a) * w stays within int16 (|b - a| <= 255), and the
+// result is within 1.5 levels of the exact blend.
+constexpr int kWeightBits = 7;
+
+// a + ((b - a) * w + 64) >> 7, per byte (arithmetic shift: rounds half up).
+inline uint8_t lerpFixed(int a, int b, int w) {
+  return static_cast<uint8_t>(a + (((b - a) * w + (1 << (kWeightBits - 1))) >> kWeightBits));
+}
+
 #if CV_SIMD128
-// round(a + (b - a) * f) for 16 lanes.
-inline cv::v_uint8x16 lerp16(const cv::v_uint8x16& a, const cv::v_uint8x16& b,
-                             const cv::v_float32x4* f) {
+// lerpFixed() for 16 lanes, the same integer expression.
+inline cv::v_uint8x16 lerpFixed16(const cv::v_uint8x16& a, const cv::v_uint8x16& b,
+                                  const cv::v_int16x8& w) {
   cv::v_uint16x8 a16[2], b16[2];
   cv::v_expand(a, a16[0], a16[1]);
   cv::v_expand(b, b16[0], b16[1]);
-  cv::v_int32x4 res[4];
+  const cv::v_int16x8 half = cv::v_setall_s16(1 << (kWeightBits - 1));
+  cv::v_int16x8 r[2];
   for (int h = 0; h < 2; ++h) {
-    cv::v_uint32x4 a32[2], b32[2];
-    cv::v_expand(a16[h], a32[0], a32[1]);
-    cv::v_expand(b16[h], b32[0], b32[1]);
-    for (int k = 0; k < 2; ++k) {
-      const cv::v_int32x4 ai = cv::v_reinterpret_as_s32(a32[k]);
-      const cv::v_float32x4 diff = cv::v_cvt_f32(cv::v_reinterpret_as_s32(b32[k]) - ai);
-      res[2 * h + k] = cv::v_round(cv::v_cvt_f32(ai) + diff * f[2 * h + k]);
-    }
+    const cv::v_int16x8 ai = cv::v_reinterpret_as_s16(a16[h]);
+    const cv::v_int16x8 d = cv::v_reinterpret_as_s16(b16[h]) - ai;
+    r[h] = ai + ((cv::v_mul_wrap(d, w) + half) >> kWeightBits);
   }
-  return cv::v_pack_u(cv::v_pack(res[0], res[1]), cv::v_pack(res[2], res[3]));
+  return cv::v_pack_u(r[0], r[1]);
 }
-
 #endif
 
-// dst = round(dst + (upper - dst) * f) over columns [x0, x1) of every row: the same float
-// expression in SIMD and scalar, rounded to nearest.
+// dst blended towards upper by f over columns [x0, x1) of every row, in fixed point (lerpFixed;
+// 8-bit bytes, SIMD and scalar alike): 4x fewer instructions than a float blend.
 void blendColumns(cv::Mat& dst, const cv::Mat& upper, int x0, int x1, float f) {
   const int cn = dst.channels(), n = (x1 - x0) * cn;
+  const int w = cvRound(f * (1 << kWeightBits));
   for (int r = 0; r < dst.rows; ++r) {
     uint8_t* o = dst.ptr<uint8_t>(r) + x0 * cn;
     const uint8_t* u = upper.ptr<uint8_t>(r) + x0 * cn;
     int i = 0;
 #if CV_SIMD128
-    const cv::v_float32x4 fv[4] = {cv::v_setall_f32(f), cv::v_setall_f32(f), cv::v_setall_f32(f),
-                                   cv::v_setall_f32(f)};
+    const cv::v_int16x8 wv = cv::v_setall_s16(static_cast<int16_t>(w));
     for (; i + 16 <= n; i += 16)
-      cv::v_store(o + i, lerp16(cv::v_load(o + i), cv::v_load(u + i), fv));
+      cv::v_store(o + i, lerpFixed16(cv::v_load(o + i), cv::v_load(u + i), wv));
 #endif
-    for (; i < n; ++i) o[i] = static_cast<uint8_t>(cvRound(o[i] + (u[i] - o[i]) * f));
+    for (; i < n; ++i) o[i] = lerpFixed(o[i], u[i], w);
   }
 }
 
