@@ -502,7 +502,7 @@ void EngineImpl::awaitKeyFrame(FrameView& frame, FrameStats& stats) {
   if (key.caughtUp)
     trackFromCaughtUp(frame, stats, key);
   else
-    catchUp(frame, stats, rekey);
+    catchUp(frame, stats);
   if (state_ == EngineState::Tracking)
     stats.event = rekey ? FrameEvent::Rekeyed : FrameEvent::Initialised;
 }
@@ -529,7 +529,7 @@ void EngineImpl::trackFromCaughtUp(FrameView& frame, FrameStats& stats, KeyFrame
   stabilizer_.setOptions(detectorOptions(config_));
 }
 
-void EngineImpl::catchUp(FrameView& frame, FrameStats& stats, bool rekey) {
+void EngineImpl::catchUp(FrameView& frame, FrameStats& stats) {
   if (config_.tracker == TrackerKind::Dense) {
     // The newest frame is registered to the key frame as after a jump: from the key positions,
     // then from where the key frame's features put the surface.

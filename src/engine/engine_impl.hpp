@@ -92,7 +92,7 @@ class EngineImpl {
   // While a job runs: the frame passes through; once it is done, its key frame is adopted and
   // the frame is registered to it (catchUp).
   void awaitKeyFrame(FrameView& frame, FrameStats& stats);
-  void catchUp(FrameView& frame, FrameStats& stats, bool rekey);
+  void catchUp(FrameView& frame, FrameStats& stats);
   // The job registered a frame that passed: track on from it (an ordinary frame's cost).
   void trackFromCaughtUp(FrameView& frame, FrameStats& stats, KeyFrame& key);
   void catchUpLk(FrameView& frame, FrameStats& stats);

@@ -63,7 +63,9 @@ TEST_P(LookScene, OutlineCoverageIsFractional) {
     ASSERT_GE(r.keyMae, 0.0);
     ASSERT_GE(r.trackedMae, 0.0);
     EXPECT_LE(r.keyMae, 0.15);
-    if (visibility || GetParam() != SceneKind::Cylinder) EXPECT_LE(r.trackedMae, 0.15);
+    if (visibility || GetParam() != SceneKind::Cylinder) {
+      EXPECT_LE(r.trackedMae, 0.15);
+    }
   }
 }
 

@@ -213,8 +213,10 @@ TEST_F(ErrorTest, BadRectIsAGstWarningNotAGWarning) {
   const bool wasActive = gst_debug_is_active();
   gst_debug_set_active(TRUE);
   gst_debug_set_threshold_for_name("retexture", GST_LEVEL_WARNING);
-  gst_debug_remove_log_function(gst_debug_log_default);
-  gst_debug_add_log_function(countRetextureWarnings, &gstWarnings, nullptr);
+  // The functions, not gstinfo.h's macros of the same name: those compare a function pointer
+  // with void * (a -Wpedantic warning under clang); NULL is how the functions name the default.
+  (gst_debug_remove_log_function)(nullptr);
+  (gst_debug_add_log_function)(countRetextureWarnings, &gstWarnings, nullptr);
   const guint handler =
       g_log_set_handler(nullptr, G_LOG_LEVEL_WARNING, countGlibWarnings, &glibWarnings);
 
@@ -222,8 +224,8 @@ TEST_F(ErrorTest, BadRectIsAGstWarningNotAGWarning) {
   gst_util_set_object_arg(G_OBJECT(e), "region-color", "#zzzzzz");
 
   g_log_remove_handler(nullptr, handler);
-  gst_debug_remove_log_function(countRetextureWarnings);
-  gst_debug_add_log_function(gst_debug_log_default, nullptr, nullptr);
+  (gst_debug_remove_log_function)(countRetextureWarnings);
+  (gst_debug_add_log_function)(nullptr, nullptr, nullptr);
   gst_debug_unset_threshold_for_name("retexture");
   gst_debug_set_active(wasActive);
   EXPECT_EQ(gstWarnings, 2);

@@ -29,7 +29,9 @@ TEST(EngineOptions, NamesAreUniqueKebabCaseAndDocumented) {
       EXPECT_TRUE((*p >= 'a' && *p <= 'z') || (*p >= '0' && *p <= '9') || *p == '-') << o.name;
     EXPECT_GT(std::string(o.blurb).size(), 10u) << o.name;
     EXPECT_LE(o.min, o.max) << o.name;
-    if (o.kind == OptionKind::Choice) EXPECT_EQ(o.max + 1, double(o.choices.size())) << o.name;
+    if (o.kind == OptionKind::Choice) {
+      EXPECT_EQ(o.max + 1, double(o.choices.size())) << o.name;
+    }
   }
   EXPECT_GE(engineOptions().size(), 30u);
   EXPECT_NE(findEngineOption("texture-scale"), nullptr);

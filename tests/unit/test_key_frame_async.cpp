@@ -108,12 +108,16 @@ class AsyncKeyFrameTest : public ::testing::Test {
     EXPECT_TRUE(e.error().ok()) << e.error().message();
     int tookEffect = -1;
     for (int i = 0; i < kFrames; ++i) {
-      if (i == lag) EXPECT_TRUE(waitForKeyFrame(e));
+      if (i == lag) {
+        EXPECT_TRUE(waitForKeyFrame(e));
+      }
       cv::Mat3b f = frame(i);
       const cv::Mat3b input = f.clone();
       FrameView v = bgrView(f);
       const FrameStats s = e.process(v);
-      if (i == 0) EXPECT_EQ(s.event, FrameEvent::KeyFrameStarted);
+      if (i == 0) {
+        EXPECT_EQ(s.event, FrameEvent::KeyFrameStarted);
+      }
       if (s.initialising) {
         EXPECT_FALSE(s.modified);
         EXPECT_EQ(cv::norm(f, input, cv::NORM_INF), 0.0) << "frame " << i << " changed";
@@ -124,8 +128,9 @@ class AsyncKeyFrameTest : public ::testing::Test {
         EXPECT_GT(s.us.initAside, 0);
         EXPECT_TRUE(s.modified);
       }
-      if (tookEffect >= 0)
+      if (tookEffect >= 0) {
         EXPECT_EQ(s.state, EngineState::Tracking) << "frame " << i << ": " << s.message;
+      }
       out.push_back(nodesOf(e));
     }
     return tookEffect;

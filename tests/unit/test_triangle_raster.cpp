@@ -42,9 +42,13 @@ TEST(TriangleRaster, FillsWhatTheTriangleTouchesAndNothingFar) {
     for (int y = 0; y < img.rows; ++y)
       for (int x = 0; x < img.cols; ++x) {
         const cv::Point2f c(static_cast<float>(x), static_cast<float>(y));
-        if (inside(t, c)) ASSERT_EQ(img(y, x), 255) << "centre inside, trial " << trial;
+        if (inside(t, c)) {
+          ASSERT_EQ(img(y, x), 255) << "centre inside, trial " << trial;
+        }
         // A pixel square [x +- 1/2] touches the triangle only within half its diagonal.
-        if (img(y, x)) ASSERT_LE(distance(t, c), 0.7072) << "trial " << trial;
+        if (img(y, x)) {
+          ASSERT_LE(distance(t, c), 0.7072) << "trial " << trial;
+        }
       }
   }
 }
@@ -63,7 +67,9 @@ TEST(TriangleRaster, TwoTrianglesOfAQuadLeaveNoGapAndRowBandsAddUp) {
   for (int y = 0; y < 40; ++y)
     for (int x = 0; x < 40; ++x) {
       const cv::Point2f q(static_cast<float>(x), static_cast<float>(y));
-      if (inside(t0, q) || inside(t1, q)) EXPECT_NE(whole(y, x), 0) << x << "," << y;
+      if (inside(t0, q) || inside(t1, q)) {
+        EXPECT_NE(whole(y, x), 0) << x << "," << y;
+      }
     }
 }
 
