@@ -173,7 +173,15 @@ struct EngineConfig {
   // to hold the texture (90-frame rig, drift median: cloth-fabric 1.42 -> 0.27 px, cylinder
   // 3.13 -> 1.21 px against level 1); level 2 doubled the drift.
   int anchorLevel = 0;
-  int anchorInterval = 5;       // frames between anchor passes, 1 = every frame
+  int anchorInterval = 5;  // frames between anchor passes, 1 = every frame
+  // LK without the visibility stage (visibility=false, or off for a key frame whose colours do
+  // not separate): each frame, move the mesh's outline nodes along their normals onto the key
+  // frame's edge profile (OutlineSnap), since the drawn outline is then the mesh's. Off by
+  // default: on the rendered clips it halves the outline error without visibility (cloth-plain
+  // 0.149 -> 0.104, cylinder 0.360 -> 0.178) and on real clips it holds the texture (blazer loop
+  // p90 55 -> 4.8 px), but on the blazer's white-on-white edge the outline turns jagged and
+  // grows (coverage max 1.10 -> 1.21), and the hoodie's IoU falls 0.87 -> 0.84.
+  bool outlineSnap = false;
   double maxNodeMotion = 80.0;  // px a node may move in one frame
   double stiffness = 4.0;       // smoothing of node motion about a global homography; 0 = off
   bool visibility = true;

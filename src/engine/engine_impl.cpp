@@ -438,6 +438,7 @@ bool EngineImpl::adoptKeyFrame(KeyFrame& key, FrameStats& stats) {
   flags_.assign(positions_.size(), kStable);
   const bool lk = config_.tracker == TrackerKind::Lk;
   if (lk) anchor_ = std::move(key.anchor);
+  outlineSnap_ = std::move(key.outlineSnap);  // not ready() unless lk and outline-snap
   meshChanged();
   stabilizer_.setStiffness(config_.stiffness);
   visibility_ = std::move(key.visibility);
@@ -622,6 +623,9 @@ bool EngineImpl::trackLk(const cv::Mat1b& luma, FrameView& frame, FrameStats& st
     anchorNodes(luma, result.positions);
     stats.us.anchor = since(t);
   }
+  // Without the cut, the drawn outline is the mesh's: keep it on the key frame's edge.
+  if (config_.outlineSnap && !(config_.visibility && visibility_.ready()))
+    outlineSnap_.refine(luma, result.positions);
   positions_ = result.positions;
   return true;
 }
@@ -757,6 +761,7 @@ bool EngineImpl::updateOccluder(const FrameView& frame, FrameStats& stats) {
 
 void EngineImpl::remapNodes(const std::vector<int>& source) {
   const size_t n = source.size();
+  outlineSnap_.reset();  // its nodes are the key mesh's; an edited mesh has the cut's outline
   std::vector<uint8_t> stable(n, 1), flags(n, kStable), trackable(n, 0);
   std::vector<cv::Point2f> fresh;
   std::vector<size_t> freshIndex;

@@ -25,6 +25,7 @@
 #include "tracking/key_matcher.hpp"
 #include "tracking/mesh_stabilizer.hpp"
 #include "tracking/node_tracker.hpp"
+#include "tracking/outline_snap.hpp"
 #include "tracking/patch_sampler.hpp"
 #include "visibility/occluder_mask.hpp"
 #include "visibility/visibility_stage.hpp"
@@ -176,6 +177,7 @@ class EngineImpl {
   std::vector<PatchSampler::Patch> patches_;  // at the last frame's final positions
   MeshStabilizer stabilizer_;
   KeyAnchor anchor_;
+  OutlineSnap outlineSnap_;
   UvMap keyMap_, currentMap_;
   std::unique_ptr<SpringMapper> spring_;  // mapping=spring: the key frame's normals and lattice
   bool drawNormals_ = false;              // overlay: the key frame's normal field (key frame only)

@@ -22,6 +22,7 @@
 #include "tracking/key_anchor.hpp"
 #include "tracking/key_matcher.hpp"
 #include "tracking/node_tracker.hpp"
+#include "tracking/outline_snap.hpp"
 #include "tracking/patch_sampler.hpp"
 #include "visibility/occluder_mask.hpp"
 #include "visibility/visibility_stage.hpp"
@@ -88,6 +89,7 @@ struct KeyFrame {
   // Lk.
   NodeTracker tracker;
   KeyAnchor anchor;
+  OutlineSnap outlineSnap;  // outline-snap
   std::vector<PatchSampler::Patch> patches;
   std::vector<uint8_t> trackable;
   // Dense (and the LK catch-up).

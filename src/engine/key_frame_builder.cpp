@@ -188,6 +188,7 @@ void KeyFrameBuilder::learn(const KeyFrameInputs& in, const FrameView& frame, co
   const bool lk = c.tracker == TrackerKind::Lk;
   if (lk)
     out.anchor.setKey(luma, region, out.mesh.positions, out.mesh.onBoundary, out.mesh.triangles);
+  if (lk && c.outlineSnap) out.outlineSnap.setKey(luma, out.mesh.positions, out.mesh.triangles);
   if (c.visibility) {
     const Status learnt = out.visibility.learn(frame, region);
     if (!learnt)

@@ -127,9 +127,11 @@ ShadingResult LookMeter::shading(const std::vector<synth::ClipFrame>& frames, Sh
   return r;
 }
 
-OutlineResult LookMeter::outline(const std::vector<synth::ClipFrame>& frames, bool visibility) {
+OutlineResult LookMeter::outline(const std::vector<synth::ClipFrame>& frames, bool visibility,
+                                 const Tweak& tweak) {
   EngineConfig c;
   c.visibility = visibility;
+  if (tweak) tweak(c);
   c.shadingWeight = 1.0;
   const cv::Vec3f colour(255, 0, 255);  // magenta: far from the warm surfaces and the background
   OutlineResult r;

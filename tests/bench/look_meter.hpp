@@ -51,7 +51,8 @@ class LookMeter {
   // Coverage read back from a constant-colour texture at weight 1 (alpha = (O - I) . (T - I) /
   // |T - I|^2) against the rendered fractional coverage, on the outline: pixels whose true
   // coverage is fractional and their 8-neighbours.
-  static OutlineResult outline(const std::vector<synth::ClipFrame>& frames, bool visibility);
+  static OutlineResult outline(const std::vector<synth::ClipFrame>& frames, bool visibility,
+                               const Tweak& tweak = {});
   // A still clip: temporal std of the output luma (default look, fine checker) and of the input.
   static ShimmerResult shimmer(const std::vector<synth::ClipFrame>& frames, TextureFilter filter,
                                double textureScale);

@@ -69,6 +69,23 @@ TEST_P(LookScene, OutlineCoverageIsFractional) {
   }
 }
 
+// Without visibility, outline-snap keeps the outline nodes on the key frame's edge: on the plain
+// cloth and the turning cylinder, whose outline LK lets slide, the tracked outline error falls
+// (12 frames: cloth-plain 0.149 -> 0.104, cylinder 0.360 -> 0.178).
+TEST(LookOutlineSnap, KeepsTheOutlineWithoutVisibility) {
+  for (const SceneKind kind : {SceneKind::ClothPlain, SceneKind::Cylinder}) {
+    const auto& frames = clip(kind);
+    const OutlineResult off = LookMeter::outline(frames, false);
+    const OutlineResult on =
+        LookMeter::outline(frames, false, [](EngineConfig& c) { c.outlineSnap = true; });
+    std::printf("%s visibility=0: tracked outline MAE %.3f, with outline-snap %.3f\n",
+                synth::sceneName(kind), off.trackedMae, on.trackedMae);
+    ASSERT_GE(on.trackedMae, 0.0);
+    EXPECT_LT(on.trackedMae, 0.8 * off.trackedMae);
+    EXPECT_LE(on.trackedMae, kind == SceneKind::Cylinder ? 0.2 : 0.12);
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Scenes, LookScene,
                          ::testing::Values(SceneKind::Panel, SceneKind::ClothFabric,
                                            SceneKind::ClothPlain, SceneKind::Cylinder),

@@ -2,6 +2,8 @@
 // Tracking stage: LK on stored pyramids, the forward-backward flag, and eq. 13-14 repair.
 #include <gtest/gtest.h>
 
+#include "grid_mesh.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -15,6 +17,7 @@
 #include "tracking/motion_smoother.hpp"
 #include "tracking/node_repair.hpp"
 #include "tracking/node_tracker.hpp"
+#include "tracking/outline_snap.hpp"
 #include "tracking/patch_sampler.hpp"
 #include "tracking/unstable_detector.hpp"
 
@@ -578,6 +581,56 @@ TEST(MotionSmoother, RemovesNoiseAboutAHomographyAndFillsUnreliableNodes) {
   std::vector<cv::Point2f> untouched = truth;
   EXPECT_FALSE(smoother.smooth(prev, untouched, none));
   EXPECT_EQ(untouched, truth);
+}
+
+// A bright square whose key mesh is a 10 px grid over it; the current frame shows the square
+// 2.4 px further right and 1.6 px lower, the mesh where it was (a tracker that lost the outline).
+// Over a few frames the left and right outline nodes move right by about 2.4 px, the top and
+// bottom ones down by about 1.6, and no interior node moves.
+TEST(OutlineSnap, OutlineNodesFollowTheEdgeAlongTheirNormal) {
+  auto square = [](float dx, float dy, int contrast) {
+    cv::Mat1f f(120, 120, 60.f);
+    for (int y = 0; y < f.rows; ++y)
+      for (int x = 0; x < f.cols; ++x) {
+        // Anti-aliased: coverage of the pixel by [30, 90) shifted.
+        auto span = [](float a, float b, int p) {
+          return std::max(0.f, std::min(b, p + 0.5f) - std::max(a, p - 0.5f));
+        };
+        f(y, x) += contrast * span(30 + dx, 90 + dx, x) * span(30 + dy, 90 + dy, y);
+      }
+    cv::Mat1b out;
+    f.convertTo(out, CV_8U);
+    return out;
+  };
+  const Mesh mesh = gridMesh({30, 30, 60, 60}, 10);
+  OutlineSnap snap;
+  snap.setKey(square(0, 0, 120), mesh.positions, mesh.triangles);
+  ASSERT_TRUE(snap.ready());
+  std::vector<cv::Point2f> p = mesh.positions;
+  // Half the shift per frame (a damped loop): a few frames on the same image converge.
+  const cv::Mat1b moved = square(2.4f, 1.6f, 120);
+  EXPECT_GT(snap.refine(moved, p), 16);
+  for (int frame = 1; frame < 8; ++frame) snap.refine(moved, p);
+  int checked = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    const cv::Point2f k = mesh.positions[i], d = p[i] - k;
+    const bool side = k.x == 30 || k.x == 90, topBottom = k.y == 30 || k.y == 90;
+    if (side && topBottom) continue;  // corners: a diagonal normal
+    if (side) EXPECT_NEAR(d.x, 2.4, 0.35) << k;
+    if (side) EXPECT_NEAR(d.y, 0.0, 0.2) << k;  // next to a corner, normals tilt a little
+    if (topBottom) EXPECT_NEAR(d.y, 1.6, 0.35) << k;
+    if (topBottom) EXPECT_NEAR(d.x, 0.0, 0.2) << k;
+    if (!side && !topBottom) EXPECT_EQ(d, cv::Point2f()) << k;
+    ++checked;
+  }
+  EXPECT_EQ(checked, static_cast<int>(p.size()) - 4);
+  // A weak edge is left to the tracker; so is a mesh that changed since the key frame.
+  OutlineSnap weak;
+  weak.setKey(square(0, 0, 8), mesh.positions, mesh.triangles);
+  EXPECT_FALSE(weak.ready());
+  std::vector<cv::Point2f> more = mesh.positions;
+  more.emplace_back(1.f, 1.f);
+  EXPECT_EQ(snap.refine(square(2.4f, 1.6f, 120), more), 0);
 }
 
 }  // namespace
