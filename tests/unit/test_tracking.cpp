@@ -616,11 +616,16 @@ TEST(OutlineSnap, OutlineNodesFollowTheEdgeAlongTheirNormal) {
     const cv::Point2f k = mesh.positions[i], d = p[i] - k;
     const bool side = k.x == 30 || k.x == 90, topBottom = k.y == 30 || k.y == 90;
     if (side && topBottom) continue;  // corners: a diagonal normal
-    if (side) EXPECT_NEAR(d.x, 2.4, 0.35) << k;
-    if (side) EXPECT_NEAR(d.y, 0.0, 0.2) << k;  // next to a corner, normals tilt a little
-    if (topBottom) EXPECT_NEAR(d.y, 1.6, 0.35) << k;
-    if (topBottom) EXPECT_NEAR(d.x, 0.0, 0.2) << k;
-    if (!side && !topBottom) EXPECT_EQ(d, cv::Point2f()) << k;
+    // Next to a corner the normals tilt a little: 0.2 px along the outline is allowed.
+    const cv::Point2f want(side ? 2.4f : 0.f, topBottom ? 1.6f : 0.f);
+    const cv::Point2f tolerance(side        ? 0.35f
+                                : topBottom ? 0.2f
+                                            : 0.f,
+                                topBottom ? 0.35f
+                                : side    ? 0.2f
+                                          : 0.f);
+    EXPECT_LE(std::abs(d.x - want.x), tolerance.x) << k << " moved " << d;
+    EXPECT_LE(std::abs(d.y - want.y), tolerance.y) << k << " moved " << d;
     ++checked;
   }
   EXPECT_EQ(checked, static_cast<int>(p.size()) - 4);
