@@ -466,7 +466,8 @@ struct Pass {
   const RatioShade* ratio = nullptr;  // null: eq. 10-12
 };
 
-void lumaStrip(const Pass& p, const cv::Mat& sampled, int r0, int r1, std::vector<float>& gain) {
+// Luma rows [r0, r1); gain holds their shade gain (ratio shading), row r at gain[r - r0].
+void lumaStrip(const Pass& p, const cv::Mat& sampled, int r0, int r1, const cv::Mat1f& gain) {
   const FrameView& f = *p.frame;
   const float lumaK = p.m / 255.f, im = 1.f - p.m;
   for (int r = r0; r < r1; ++r) {
@@ -475,12 +476,11 @@ void lumaStrip(const Pass& p, const cv::Mat& sampled, int r0, int r1, std::vecto
     const uint8_t* t = sampled.ptr<uint8_t>(r);
     const uint8_t* cov = p.coverage[r];
     const int n = p.roi.width;
-    if (p.ratio) p.ratio->field.gainRow(r, gain);
     if (p.ratio && (p.yuv || p.gray))
-      blendLumaRatioRow(px, p.lumaStep, t, p.texChannels, p.lumaChannel, cov, gain.data(), n,
+      blendLumaRatioRow(px, p.lumaStep, t, p.texChannels, p.lumaChannel, cov, gain[r - r0], n,
                         *p.ratio);
     else if (p.ratio)
-      blendRgbRatioRow(px, p.bpp, p.rgbOrder, t, cov, gain.data(), n, *p.ratio);
+      blendRgbRatioRow(px, p.bpp, p.rgbOrder, t, cov, gain[r - r0], n, *p.ratio);
     else if (p.yuv || p.gray)  // Y = Yi + alpha * m * (Yt - Yi): eq. 12 blended by coverage
       blendLumaRow(px, p.lumaStep, t, p.texChannels, p.lumaChannel, cov, n, lumaK);
     else
@@ -490,8 +490,8 @@ void lumaStrip(const Pass& p, const cv::Mat& sampled, int r0, int r1, std::vecto
 
 // Chroma rows [c0, c1) at their own resolution: mean uv and mean coverage of each block.
 void chromaStrip(const Pass& p, cv::Mat2f& chromaUv, cv::Mat1b& chromaCoverage,
-                 cv::Mat3b& chromaSampled, int c0, int c1, MipSampler::Scratch& scratch,
-                 std::vector<float>& gain) {
+                 cv::Mat3b& chromaSampled, int c0, int c1, int r0, MipSampler::Scratch& scratch,
+                 const cv::Mat1f& gain) {
   const FrameView& f = *p.frame;
   const ChromaLayout& cl = p.cl;
   const int bx0 = p.cx0 * cl.sx - p.roi.x;
@@ -510,8 +510,7 @@ void chromaStrip(const Pass& p, cv::Mat2f& chromaUv, cv::Mat1b& chromaCoverage,
     uint8_t* cr = cl.cr + static_cast<size_t>(p.cy0 + c) * p.crStride + p.cx0 * cl.step;
     if (p.ratio) {
       const int ly = std::max((p.cy0 + c) * cl.sy, p.roi.y) - p.roi.y;
-      p.ratio->field.gainRow(ly, gain);
-      blendChromaRatioRow(cb, cr, cl.step, chromaSampled[c], chromaCoverage[c], gain.data(), bx0,
+      blendChromaRatioRow(cb, cr, cl.step, chromaSampled[c], chromaCoverage[c], gain[ly - r0], bx0,
                           cl.sx, p.roi.width, p.cw, *p.ratio);
     } else {
       blendChromaRow(cb, cr, cl.step, chromaSampled[c], chromaCoverage[c], p.cw);
@@ -533,12 +532,17 @@ void compositeStrips(const Pass& p, int ch, cv::Mat& sampled, cv::Mat2f& chromaU
     const int r0 = std::max((p.cy0 + c0) * p.cl.sy - p.roi.y, 0);
     const int r1 = std::min((p.cy0 + c1) * p.cl.sy - p.roi.y, p.roi.height);
     try {
+      Compositor::StripScratch& s = scratch[chunk];
       MipSampler::sampleRows(*p.levels, p.uv, p.coverage, r0, r1, p.options.wrap, trilinear,
-                             sampled, &scratch[chunk].sampler);
-      lumaStrip(p, sampled, r0, r1, scratch[chunk].gainRow);
+                             sampled, &s.sampler);
+      if (p.ratio) {  // once per strip: its luma rows and its chroma rows' first luma rows
+        FrameBuffer::reuseAs(s.gain, {p.roi.width, r1 - r0}, {p.frame->width, p.frame->height},
+                             CV_32FC1);
+        for (int r = r0; r < r1; ++r) p.ratio->field.gainRow(r, s.gain[r - r0], s.gainScratch);
+      }
+      lumaStrip(p, sampled, r0, r1, s.gain);
       if (p.yuv)
-        chromaStrip(p, chromaUv, chromaCoverage, chromaSampled, c0, c1, scratch[chunk].sampler,
-                    scratch[chunk].gainRow);
+        chromaStrip(p, chromaUv, chromaCoverage, chromaSampled, c0, c1, r0, s.sampler, s.gain);
     } catch (const cv::Exception&) {
       // Leaves this strip as it was: the frame path must not throw.
     }

@@ -26,7 +26,8 @@ class Compositor {
   // What each chunk of strips keeps across frames, so that compositing allocates nothing.
   struct StripScratch {
     MipSampler::Scratch sampler;
-    std::vector<float> gainRow;  // ShadeField::gainRow's row
+    cv::Mat1f gain;                  // the strip's rows of the shade gain (ratio shading)
+    std::vector<float> gainScratch;  // ShadeField::gainRow's
   };
 
   // At every pixel of map.box with coverage c > 0 (alpha = c / 255), with the texture sampled at

@@ -14,9 +14,8 @@ class MipSampler {
   // Level blocks: kBlockColumns columns of a strip's rows share one level and blend fraction.
   static constexpr int kBlockColumns = 16;
   struct BlockLevel {
-    int level = 0;       // the lower level, or the only one where blend is 0
-    float blend = 0.f;   // towards level + 1
-    bool drawn = false;  // some pixel of the block has coverage
+    int level = 0;      // the lower level, or the only one where blend is 0
+    float blend = 0.f;  // towards level + 1
   };
 
   // Buffers sampleRows() needs, kept by the caller across frames (one per thread or chunk) so

@@ -96,11 +96,10 @@ void ShadeField::estimate(const cv::Mat1b& luma, const cv::Mat1b& coverage, int 
   albedo_ = level;
 }
 
-void ShadeField::gainRow(int y, std::vector<float>& row) const {
+void ShadeField::gainRow(int y, float* out, std::vector<float>& scratch) const {
   const int hw = smooth_.cols, hh = smooth_.rows, cols = box_.width;
-  row.resize(static_cast<size_t>(cols) + hw);
   if (!valid()) {
-    std::fill(row.begin(), row.begin() + cols, 0.f);
+    std::fill(out, out + cols, 0.f);
     return;
   }
   // Source row (y + 0.5) / 2 - 0.5 of the half-size field: 3/4 of row y / 2 and 1/4 of the row
@@ -109,9 +108,9 @@ void ShadeField::gainRow(int y, std::vector<float>& row) const {
   const int j = y / 2, k = (y & 1) ? std::min(j + 1, hh - 1) : std::max(j - 1, 0);
   const float* a = smooth_[j];
   const float* b = smooth_[k];
-  float* v = row.data() + cols;  // the vertical blend, behind the output
+  scratch.resize(hw);
+  float* v = scratch.data();  // the vertical blend
   for (int x = 0; x < hw; ++x) v[x] = 0.75f * a[x] + 0.25f * b[x];
-  float* out = row.data();
   // Output columns 2x and 2x + 1: 3/4 of v[x] and 1/4 of its left and right neighbour.
   auto pair = [&](int x) {
     out[2 * x] = 0.25f * v[std::max(x - 1, 0)] + 0.75f * v[x];
@@ -133,11 +132,8 @@ void ShadeField::gainRow(int y, std::vector<float>& row) const {
 
 cv::Mat1f ShadeField::gain() const {
   cv::Mat1f g(box_, 0.f);
-  std::vector<float> row;
-  for (int y = 0; y < box_.height; ++y) {
-    gainRow(y, row);
-    std::copy(row.begin(), row.begin() + box_.width, g[y]);
-  }
+  std::vector<float> scratch;
+  for (int y = 0; y < box_.height; ++y) gainRow(y, g[y], scratch);
   return g;
 }
 

@@ -21,11 +21,11 @@ class ShadeField {
   void estimate(const cv::Mat1b& luma, const cv::Mat1b& coverage, int black);
 
   bool valid() const { return albedo_ > 0.f; }
-  // Row y of the box-sized gain, diffuse shade / albedo, into row[0, box width): the half-size
-  // field brought up with cv::resize's INTER_LINEAR weights at exactly 2x, a row at a time where
+  // Row y of the box-sized gain, diffuse shade / albedo, into out[0, box width): the half-size
+  // field brought up with cv::resize's INTER_LINEAR weights at exactly 2x, a strip at a time where
   // it is used, so that no box-sized float image is written and read back (0.15 ms at 720p). An
-  // odd last row or column takes its neighbour's gain. `row` grows to 1.5x the box's width.
-  void gainRow(int y, std::vector<float>& row) const;
+  // odd last row or column takes its neighbour's gain. `scratch` grows to half the box's width.
+  void gainRow(int y, float* out, std::vector<float>& scratch) const;
   // The whole box-sized gain, row by row (for tests and diagnostics).
   cv::Mat1f gain() const;
   float albedo() const { return albedo_; }  // black-relative luma of the albedo

@@ -117,12 +117,13 @@ void OutlineSnap::profileAt(const cv::Mat1b& luma, cv::Point2f p, cv::Point2f no
   }
 }
 
-bool OutlineSnap::bestShift(const Node& n, const std::vector<float>& current, float& shift) const {
+bool OutlineSnap::bestShift(const Node& n, float& shift) {
   const int s = options_.search, len = 2 * options_.reach + 1;
-  std::vector<float> score(2 * s + 1);
+  scores_.assign(2 * s + 1, 0.f);  // the zero shift is the candidate until it is scored
+  std::vector<float>& score = scores_;
   int best = 0;
   for (int d = -s; d <= s; ++d) {
-    score[d + s] = zncc(n.profile.data(), current.data() + d + s, len);
+    score[d + s] = zncc(n.profile.data(), current_.data() + d + s, len);
     if (score[d + s] > score[best + s]) best = d;
   }
   if (!(score[best + s] >= options_.minMatch)) return false;
@@ -135,36 +136,34 @@ bool OutlineSnap::bestShift(const Node& n, const std::vector<float>& current, fl
   return true;
 }
 
-int OutlineSnap::refine(const cv::Mat1b& luma, std::vector<cv::Point2f>& positions) const {
+int OutlineSnap::refine(const cv::Mat1b& luma, std::vector<cv::Point2f>& positions) {
   if (nodes_.empty() || positions.size() != meshSize_ || luma.cols < 2 || luma.rows < 2) return 0;
   const size_t n = nodes_.size();
-  std::vector<float> shift(n, 0.f);
-  std::vector<uint8_t> found(n, 0);
-  std::vector<cv::Point2f> normals(n);
-  std::vector<float> current;
+  probes_.assign(n, Probe{});
   for (size_t i = 0; i < n; ++i) {
-    normals[i] = normalAt(nodes_[i], positions);
-    if (normals[i] == cv::Point2f()) continue;
-    profileAt(luma, positions[nodes_[i].index], normals[i], options_.reach + options_.search,
-              current);
-    found[i] = bestShift(nodes_[i], current, shift[i]);
+    Probe& p = probes_[i];
+    p.normal = normalAt(nodes_[i], positions);
+    if (p.normal == cv::Point2f()) continue;
+    profileAt(luma, positions[nodes_[i].index], p.normal, options_.reach + options_.search,
+              current_);
+    p.found = bestShift(nodes_[i], p.shift);
   }
-  // The median of a node's shift and its found neighbours' along the outline.
+  // The median of a node's shift and its found neighbours' along the outline (the shifts and
+  // normals are all measured before any node moves).
   int moved = 0;
-  std::vector<cv::Point2f> out = positions;
   for (size_t i = 0; i < n; ++i) {
-    if (!found[i]) continue;
-    float v[3] = {shift[i], 0.f, 0.f};
+    const Probe& p = probes_[i];
+    if (!p.found) continue;
+    float v[3] = {p.shift, 0.f, 0.f};
     int count = 1;
     for (const int j : {nodes_[i].prev, nodes_[i].next})
-      if (j >= 0 && found[j]) v[count++] = shift[j];
+      if (j >= 0 && probes_[j].found) v[count++] = probes_[j].shift;
     std::sort(v, v + count);
     const float s = count == 2 ? 0.5f * (v[0] + v[1]) : v[count / 2];
     if (s == 0.f) continue;
-    out[nodes_[i].index] += normals[i] * (static_cast<float>(options_.rate) * s);
+    positions[nodes_[i].index] += p.normal * (static_cast<float>(options_.rate) * s);
     ++moved;
   }
-  positions = std::move(out);
   return moved;
 }
 

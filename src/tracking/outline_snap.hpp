@@ -37,7 +37,7 @@ class OutlineSnap {
   void reset() { nodes_.clear(); }
   // Moves the snapped outline nodes of `positions` (the same mesh) in place; returns how many
   // moved. Does nothing if the mesh's size changed since setKey().
-  int refine(const cv::Mat1b& luma, std::vector<cv::Point2f>& positions) const;
+  int refine(const cv::Mat1b& luma, std::vector<cv::Point2f>& positions);
 
  private:
   struct Edge {
@@ -53,12 +53,22 @@ class OutlineSnap {
   cv::Point2f normalAt(const Node& n, const std::vector<cv::Point2f>& positions) const;
   void profileAt(const cv::Mat1b& luma, cv::Point2f p, cv::Point2f normal, int half,
                  std::vector<float>& out) const;
-  bool bestShift(const Node& n, const std::vector<float>& current, float& shift) const;
+  // The shift along the normal at which current_ (the profile at -reach-search..reach+search)
+  // matches n's key profile best; false where no shift matches well enough.
+  bool bestShift(const Node& n, float& shift);
 
   OutlineSnapOptions options_;
   size_t meshSize_ = 0;
   std::vector<Edge> edges_;
   std::vector<Node> nodes_;
+  // refine()'s per-node measurements and buffers, kept so that a frame allocates nothing.
+  struct Probe {
+    cv::Point2f normal;  // zero where the node's outline edges are degenerate
+    float shift = 0.f;
+    bool found = false;
+  };
+  std::vector<Probe> probes_;
+  std::vector<float> current_, scores_;
 };
 
 }  // namespace retexture
