@@ -146,9 +146,10 @@ inline v_uint8x16 loadChannel(const uint8_t* p, int cn, int c) {
   return v[c];
 }
 
-// Ratio shading for 16 lanes: the gains and the shade's parameters (black is 0 for RGB).
+// Ratio shading for 16 lanes: the texture's luma factors f and the shade's parameters (black
+// is 0 for RGB).
 struct Ratio16 {
-  const float* gain;
+  const float* factor;
   float m, knee;
 };
 
@@ -174,8 +175,8 @@ inline void blendRgb16(uint8_t* p, int bpp, bool rgbOrder, const uint8_t* t, con
     // Same as blendRgbPixel: target luma, then the largest chroma scale that stays in gamut.
     v_float32x4 y, f = one;
     if (ratio) {
-      const v_float32x4 g = cv::v_load(ratio->gain + 4 * j), mm = cv::v_setall_f32(ratio->m);
-      f = mm + (one - mm) * g;
+      const v_float32x4 mm = cv::v_setall_f32(ratio->m);
+      f = cv::v_load(ratio->factor + 4 * j);
       const v_float32x4 h = cv::v_max(zero, yi - cv::v_setall_f32(ratio->knee));
       y = cv::v_min(full, cv::v_max(zero, TY.v[j] * f + (one - mm) * h));
     } else {
@@ -291,29 +292,29 @@ void blendChromaRow(uint8_t* cb, uint8_t* cr, int step, const cv::Vec3b* t, cons
 
 // ---- Ratio shading: the texture times the shade, plus the highlight (see ShadeField). ----
 
+// The rows of the texture's luma factor f = m + (1 - m) g come from ShadeField::gainRow scaled
+// and offset, so that the blends load f and do not recompute it per pixel (at least 0.03 ms of
+// the RGB blend per 720p frame).
 struct RatioShade {
   const ShadeField& field;
   float m;      // shading weight: 1 = the texture's own colours
   float black;  // luma code of black
-  // The texture's luma factor at gain g.
-  float factor(float g) const { return m + (1.f - m) * g; }
-  // Target luma for texture luma yt, image luma yi and gain g.
-  float luma(float yt, float yi, float g) const {
-    return black + (yt - black) * factor(g) + (1.f - m) * field.highlight(yi - black);
+  // Target luma for texture luma yt, image luma yi and factor f.
+  float luma(float yt, float yi, float f) const {
+    return black + (yt - black) * f + (1.f - m) * field.highlight(yi - black);
   }
 };
 
 #if CV_SIMD128
 // 16 lanes of blendLumaRatioRow's expression, evaluated in the same order.
-inline v_uint8x16 ratioLuma16(const v_uint8x16& yi8, const v_uint8x16& yt8, const float* gain,
+inline v_uint8x16 ratioLuma16(const v_uint8x16& yi8, const v_uint8x16& yt8, const float* factor,
                               const F16& a, const RatioShade& rs) {
   const F16 YI = toFloat(yi8), YT = toFloat(yt8);
-  const v_float32x4 m = cv::v_setall_f32(rs.m), im = cv::v_setall_f32(1.f - rs.m),
-                    black = cv::v_setall_f32(rs.black), knee = cv::v_setall_f32(rs.field.knee()),
-                    zero = cv::v_setzero_f32();
+  const v_float32x4 im = cv::v_setall_f32(1.f - rs.m), black = cv::v_setall_f32(rs.black),
+                    knee = cv::v_setall_f32(rs.field.knee()), zero = cv::v_setzero_f32();
   v_int32x4 r[4];
   for (int j = 0; j < 4; ++j) {
-    const v_float32x4 f = m + im * cv::v_load(gain + 4 * j);
+    const v_float32x4 f = cv::v_load(factor + 4 * j);
     const v_float32x4 h = cv::v_max(zero, (YI.v[j] - black) - knee);
     const v_float32x4 target = black + (YT.v[j] - black) * f + im * h;
     const v_float32x4 t = cv::v_cvt_f32(clampInt(cv::v_round(target)));
@@ -323,40 +324,40 @@ inline v_uint8x16 ratioLuma16(const v_uint8x16& yi8, const v_uint8x16& yt8, cons
 }
 #endif
 
-inline void ratioLumaPixel(uint8_t* y, const uint8_t* t, uint8_t cov, float gain,
+inline void ratioLumaPixel(uint8_t* y, const uint8_t* t, uint8_t cov, float factor,
                            const RatioShade& rs) {
   const int yi = *y;
-  const float target = rs.luma(static_cast<float>(*t), static_cast<float>(yi), gain);
+  const float target = rs.luma(static_cast<float>(*t), static_cast<float>(yi), factor);
   *y = blendScalar(yi, clampByte(cvRound(target)), cov * (1.f / 255.f));
 }
 
 // Luma row: Y = Yi + alpha * (target - Yi); Yt is channel `tc` of `tcn`-channel t.
 void blendLumaRatioRow(uint8_t* y, int step, const uint8_t* t, int tcn, int tc, const uint8_t* cov,
-                       const float* gain, int n, const RatioShade& rs) {
+                       const float* factor, int n, const RatioShade& rs) {
 #if CV_SIMD128
   auto lanes = [&](const v_uint8x16& yi, const v_uint8x16& yt, int x) {
-    return ratioLuma16(yi, yt, gain + x, alpha16(cv::v_load(cov + x), 1.f / 255.f), rs);
+    return ratioLuma16(yi, yt, factor + x, alpha16(cv::v_load(cov + x), 1.f / 255.f), rs);
   };
 #else
   auto lanes = nullptr;
 #endif
   forLumaRow(
       y, step, t, tcn, tc, cov, n,
-      [&](int i) { ratioLumaPixel(y + i * step, t + i * tcn + tc, cov[i], gain[i], rs); }, lanes);
+      [&](int i) { ratioLumaPixel(y + i * step, t + i * tcn + tc, cov[i], factor[i], rs); }, lanes);
 }
 
 // One RGB-family pixel: RGB_t times the factor plus the highlight, blended by a; the texture's
 // chroma is scaled into the gamut as in blendRgbPixel, so that the luma stays exact.
 inline void blendRgbRatioPixel(uint8_t* p, int offB, int offR, const uint8_t* t, float a,
-                               float gain, const RatioShade& rs) {
+                               float factor, const RatioShade& rs) {
   const float yi = static_cast<float>(rgbLuma(p[offR], p[1], p[offB]));
-  const float y = std::min(255.f, std::max(0.f, rs.luma(static_cast<float>(t[3]), yi, gain)));
-  blendRgbTarget(p, offB, offR, t, a, y, rs.factor(gain));
+  const float y = std::min(255.f, std::max(0.f, rs.luma(static_cast<float>(t[3]), yi, factor)));
+  blendRgbTarget(p, offB, offR, t, a, y, factor);
 }
 
 // RGB-family row of n pixels with ratio shading; t holds BGRY samples.
 void blendRgbRatioRow(uint8_t* p, int bpp, bool rgbOrder, const uint8_t* t, const uint8_t* cov,
-                      const float* gain, int n, const RatioShade& rs) {
+                      const float* factor, int n, const RatioShade& rs) {
   const int offB = rgbOrder ? 2 : 0, offR = rgbOrder ? 0 : 2;
   const float k = 1.f / 255.f;
   int x = 0;
@@ -366,27 +367,27 @@ void blendRgbRatioRow(uint8_t* p, int bpp, bool rgbOrder, const uint8_t* t, cons
     if (kind == 0) continue;
     if (kind == 2) {
       for (int i = x; i < x + 16; ++i)
-        if (cov[i]) blendRgbRatioPixel(p + i * bpp, offB, offR, t + 4 * i, cov[i] * k, gain[i], rs);
+        if (cov[i])
+          blendRgbRatioPixel(p + i * bpp, offB, offR, t + 4 * i, cov[i] * k, factor[i], rs);
       continue;
     }
-    const Ratio16 r16{gain + x, rs.m, rs.field.knee()};
+    const Ratio16 r16{factor + x, rs.m, rs.field.knee()};
     blendRgb16(p + x * bpp, bpp, rgbOrder, t + 4 * x, alpha16(cv::v_load(cov + x), k), 0.f, &r16);
   }
 #endif
   for (; x < n; ++x)
-    if (cov[x]) blendRgbRatioPixel(p + x * bpp, offB, offR, t + 4 * x, cov[x] * k, gain[x], rs);
+    if (cov[x]) blendRgbRatioPixel(p + x * bpp, offB, offR, t + 4 * x, cov[x] * k, factor[x], rs);
 }
 
-// Chroma row: C = Ci + alpha * (128 + f * (Ct - 128) - Ci), f from the gain at each block's
+// Chroma row: C = Ci + alpha * (128 + f * (Ct - 128) - Ci), f the factor at each block's
 // first luma pixel (box column bx0 + x * sx, clamped into the box).
 void blendChromaRatioRow(uint8_t* cb, uint8_t* cr, int step, const cv::Vec3b* t, const uint8_t* cov,
-                         const float* gain, int bx0, int sx, int boxCols, int n,
-                         const RatioShade& rs) {
+                         const float* factor, int bx0, int sx, int boxCols, int n) {
   const float k = 1.f / 255.f;
   for (int x = 0; x < n; ++x) {
     if (!cov[x]) continue;
     const float a = cov[x] * k;
-    const float f = rs.factor(gain[std::min(std::max(bx0 + x * sx, 0), boxCols - 1)]);
+    const float f = factor[std::min(std::max(bx0 + x * sx, 0), boxCols - 1)];
     const float tb = 128.f + f * (static_cast<float>(t[x][1]) - 128.f);
     const float tr = 128.f + f * (static_cast<float>(t[x][2]) - 128.f);
     cb[x * step] = blendScalar(cb[x * step], clampByte(cvRound(tb)), a);
@@ -466,8 +467,9 @@ struct Pass {
   const RatioShade* ratio = nullptr;  // null: eq. 10-12
 };
 
-// Luma rows [r0, r1); gain holds their shade gain (ratio shading), row r at gain[r - r0].
-void lumaStrip(const Pass& p, const cv::Mat& sampled, int r0, int r1, const cv::Mat1f& gain) {
+// Luma rows [r0, r1); factor holds their texture luma factor (ratio shading), row r at
+// factor[r - r0].
+void lumaStrip(const Pass& p, const cv::Mat& sampled, int r0, int r1, const cv::Mat1f& factor) {
   const FrameView& f = *p.frame;
   const float lumaK = p.m / 255.f, im = 1.f - p.m;
   for (int r = r0; r < r1; ++r) {
@@ -477,10 +479,10 @@ void lumaStrip(const Pass& p, const cv::Mat& sampled, int r0, int r1, const cv::
     const uint8_t* cov = p.coverage[r];
     const int n = p.roi.width;
     if (p.ratio && (p.yuv || p.gray))
-      blendLumaRatioRow(px, p.lumaStep, t, p.texChannels, p.lumaChannel, cov, gain[r - r0], n,
+      blendLumaRatioRow(px, p.lumaStep, t, p.texChannels, p.lumaChannel, cov, factor[r - r0], n,
                         *p.ratio);
     else if (p.ratio)
-      blendRgbRatioRow(px, p.bpp, p.rgbOrder, t, cov, gain[r - r0], n, *p.ratio);
+      blendRgbRatioRow(px, p.bpp, p.rgbOrder, t, cov, factor[r - r0], n, *p.ratio);
     else if (p.yuv || p.gray)  // Y = Yi + alpha * m * (Yt - Yi): eq. 12 blended by coverage
       blendLumaRow(px, p.lumaStep, t, p.texChannels, p.lumaChannel, cov, n, lumaK);
     else
@@ -491,7 +493,7 @@ void lumaStrip(const Pass& p, const cv::Mat& sampled, int r0, int r1, const cv::
 // Chroma rows [c0, c1) at their own resolution: mean uv and mean coverage of each block.
 void chromaStrip(const Pass& p, cv::Mat2f& chromaUv, cv::Mat1b& chromaCoverage,
                  cv::Mat3b& chromaSampled, int c0, int c1, int r0, MipSampler::Scratch& scratch,
-                 const cv::Mat1f& gain) {
+                 const cv::Mat1f& factor) {
   const FrameView& f = *p.frame;
   const ChromaLayout& cl = p.cl;
   const int bx0 = p.cx0 * cl.sx - p.roi.x;
@@ -510,8 +512,8 @@ void chromaStrip(const Pass& p, cv::Mat2f& chromaUv, cv::Mat1b& chromaCoverage,
     uint8_t* cr = cl.cr + static_cast<size_t>(p.cy0 + c) * p.crStride + p.cx0 * cl.step;
     if (p.ratio) {
       const int ly = std::max((p.cy0 + c) * cl.sy, p.roi.y) - p.roi.y;
-      blendChromaRatioRow(cb, cr, cl.step, chromaSampled[c], chromaCoverage[c], gain[ly - r0], bx0,
-                          cl.sx, p.roi.width, p.cw, *p.ratio);
+      blendChromaRatioRow(cb, cr, cl.step, chromaSampled[c], chromaCoverage[c], factor[ly - r0],
+                          bx0, cl.sx, p.roi.width, p.cw);
     } else {
       blendChromaRow(cb, cr, cl.step, chromaSampled[c], chromaCoverage[c], p.cw);
     }
@@ -536,13 +538,15 @@ void compositeStrips(const Pass& p, int ch, cv::Mat& sampled, cv::Mat2f& chromaU
       MipSampler::sampleRows(*p.levels, p.uv, p.coverage, r0, r1, p.options.wrap, trilinear,
                              sampled, &s.sampler);
       if (p.ratio) {  // once per strip: its luma rows and its chroma rows' first luma rows
-        FrameBuffer::reuseAs(s.gain, {p.roi.width, r1 - r0}, {p.frame->width, p.frame->height},
+        FrameBuffer::reuseAs(s.factor, {p.roi.width, r1 - r0}, {p.frame->width, p.frame->height},
                              CV_32FC1);
-        for (int r = r0; r < r1; ++r) p.ratio->field.gainRow(r, s.gain[r - r0], s.gainScratch);
+        const float m = p.ratio->m;
+        for (int r = r0; r < r1; ++r)
+          p.ratio->field.gainRow(r, s.factor[r - r0], s.gainScratch, 1.f - m, m);
       }
-      lumaStrip(p, sampled, r0, r1, s.gain);
+      lumaStrip(p, sampled, r0, r1, s.factor);
       if (p.yuv)
-        chromaStrip(p, chromaUv, chromaCoverage, chromaSampled, c0, c1, r0, s.sampler, s.gain);
+        chromaStrip(p, chromaUv, chromaCoverage, chromaSampled, c0, c1, r0, s.sampler, s.factor);
     } catch (const cv::Exception&) {
       // Leaves this strip as it was: the frame path must not throw.
     }

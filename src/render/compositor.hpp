@@ -26,7 +26,7 @@ class Compositor {
   // What each chunk of strips keeps across frames, so that compositing allocates nothing.
   struct StripScratch {
     MipSampler::Scratch sampler;
-    cv::Mat1f gain;                  // the strip's rows of the shade gain (ratio shading)
+    cv::Mat1f factor;                // the strip's rows of m + (1 - m) gain (ratio shading)
     std::vector<float> gainScratch;  // ShadeField::gainRow's
   };
 

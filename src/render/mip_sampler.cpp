@@ -34,21 +34,24 @@ inline float foldPeriodic(float x, float period, float inverse) {
 // remap's fixed-point maps saturate beyond +-32767, so every uv is brought into one period first.
 // Mirror and clamp go further, onto the texel centres [0, size - 1] (equivalent under their
 // borders), so that remap takes its fast in-image path for nearly every pixel. `src` and `dst`
-// hold n interleaved (u, v) pairs.
-void foldRow(const float* src, float* dst, int n, TextureWrap wrap, cv::Size tex) {
+// hold n interleaved (u, v) pairs, taken as level-0 coordinates and first mapped onto a level
+// `scale` times level 0's size: texel centres, so u goes to (u + 0.5) * scale - 0.5.
+void foldRow(const float* src, float* dst, int n, TextureWrap wrap, cv::Size tex, cv::Vec2f scale) {
   const float w = static_cast<float>(tex.width), h = static_cast<float>(tex.height);
   const bool mirror = wrap == TextureWrap::Mirror, clampOnly = wrap == TextureWrap::Clamp;
   const float pu = mirror ? 2.f * w : w, pv = mirror ? 2.f * h : h;
+  const float su = scale[0], sv = scale[1], ou = 0.5f * su - 0.5f, ov = 0.5f * sv - 0.5f;
   int i = 0;
 #if CV_SIMD128
   const cv::v_float32x4 period(pu, pv, pu, pv), inverse(1.f / pu, 1.f / pv, 1.f / pu, 1.f / pv);
+  const cv::v_float32x4 mul(su, sv, su, sv), add(ou, ov, ou, ov);
   const cv::v_float32x4 size(w, h, w, h), last(w - 1.f, h - 1.f, w - 1.f, h - 1.f);
   const cv::v_float32x4 reflect(2.f * w - 1.f, 2.f * h - 1.f, 2.f * w - 1.f, 2.f * h - 1.f);
   const cv::v_float32x4 zero = cv::v_setzero_f32(), lo = cv::v_setall_f32(-1e9f),
                         hi = cv::v_setall_f32(1e9f);
   for (; i + 4 <= 2 * n; i += 4) {
     cv::v_float32x4 x = cv::v_load(src + i);
-    x = x & (x == x);  // NaN -> 0
+    x = (x & (x == x)) * mul + add;  // NaN -> 0, onto the level (exact at level 0)
     if (clampOnly) {
       x = cv::v_min(cv::v_max(x, zero), last);
     } else {
@@ -62,7 +65,7 @@ void foldRow(const float* src, float* dst, int n, TextureWrap wrap, cv::Size tex
   for (; i < 2 * n; ++i) {
     const bool isU = (i & 1) == 0;
     const float sz = isU ? w : h, p = isU ? pu : pv;
-    float x = noNan(src[i]);
+    float x = noNan(src[i]) * (isU ? su : sv) + (isU ? ou : ov);
     if (!clampOnly) x = foldPeriodic(x, p, 1.f / p);
     if (mirror) x = x < sz ? x : 2.f * sz - 1.f - x;
     if (mirror || clampOnly) x = std::min(std::max(x, 0.f), sz - 1.f);
@@ -111,22 +114,10 @@ void remapLevel(const std::vector<cv::Mat>& levels, int lv, const cv::Mat2f& uv,
   const cv::Mat& tex = levels[lv];
   const int n = x1 - x0;
   FrameBuffer::reuseAs(fold, {n, r1 - r0}, kNoCap, CV_32FC2);
-  if (lv == 0) {
-    for (int r = r0; r < r1; ++r) foldRow(uv[r][x0].val, fold[r - r0][0].val, n, wrap, tex.size());
-  } else {
-    // Texel centres: level-0 coordinate u sits at (u + 0.5) * w_lv / w_0 - 0.5 on level lv.
-    const float su = static_cast<float>(tex.cols) / static_cast<float>(levels[0].cols);
-    const float sv = static_cast<float>(tex.rows) / static_cast<float>(levels[0].rows);
-    for (int r = r0; r < r1; ++r) {
-      float* f = fold[r - r0][0].val;
-      const float* s = uv[r][x0].val;
-      for (int i = 0; i < 2 * n; i += 2) {
-        f[i] = (s[i] + 0.5f) * su - 0.5f;
-        f[i + 1] = (s[i + 1] + 0.5f) * sv - 0.5f;
-      }
-      foldRow(f, f, n, wrap, tex.size());
-    }
-  }
+  const cv::Vec2f scale(static_cast<float>(tex.cols) / static_cast<float>(levels[0].cols),
+                        static_cast<float>(tex.rows) / static_cast<float>(levels[0].rows));
+  for (int r = r0; r < r1; ++r)
+    foldRow(uv[r][x0].val, fold[r - r0][0].val, n, wrap, tex.size(), scale);
   cv::Mat cols = dst.colRange(x0, x1);
   cv::remap(tex, cols, fold, cv::noArray(), cv::INTER_LINEAR, borderFor(wrap));
 }
@@ -149,27 +140,47 @@ inline void levelOf(float q, int top, int& a, float& f) {
 }
 
 constexpr int kBlock = MipSampler::kBlockColumns;
-constexpr int kStep = 4;  // the footprint grid within a block: every 4th column and row
+// The footprint grid within a block: every 8th column of every 4th row (4 of a 16x8 block's
+// pixels). A 4 x 4 grid cost twice as much (0.06 ms more per 720p frame of cloth) and moved no
+// block's level by more than the quadratic's growth over 4 columns.
+constexpr int kStepX = 8, kStepY = 4;
 
-// The largest squared footprint of the block's drawn pixels on its grid (columns x0, x0 + 4, ...
-// of rows r0, r0 + 4, ...), or of all its drawn pixels where none on the grid is; -1 where the
+// Whether any coverage byte in rows [r0, r1), columns [x0, x1) is non-zero, 8 bytes at a time:
+// the blocks outside the region (the box's corners) would otherwise be scanned pixel by pixel.
+bool anyDrawn(const cv::Mat1b& coverage, int r0, int r1, int x0, int x1) {
+  for (int r = r0; r < r1; ++r) {
+    const uint8_t* c = coverage[r];
+    int x = x0;
+    for (; x + 8 <= x1; x += 8) {
+      uint64_t word;
+      std::memcpy(&word, c + x, 8);
+      if (word) return true;
+    }
+    for (; x < x1; ++x)
+      if (c[x]) return true;
+  }
+  return false;
+}
+
+// The largest squared footprint of the block's drawn pixels on its grid (columns x0, x0 + 8 of
+// rows r0, r0 + 4), or of all its drawn pixels where none on the grid is; -1 where the
 // block draws nothing. The uv map is smooth within a block, and the largest footprint is the one
 // that must not alias (a GPU takes one level per 2x2 quad in the same spirit).
 float blockFootprint(const cv::Mat2f& uv, const cv::Mat1b& coverage, int r0, int r1, int x0,
                      int x1) {
-  auto largest = [&](int step) {
+  auto largest = [&](int stepX, int stepY) {
     float most = -1.f;
-    for (int r = r0; r < r1; r += step) {
+    for (int r = r0; r < r1; r += stepY) {
       const cv::Vec2f* a = uv[r];
       const cv::Vec2f* b = r + 1 < r1 ? uv[r + 1] : r > r0 ? uv[r - 1] : uv[r];
       const uint8_t* c = coverage[r];
-      for (int x = x0; x < x1; x += step)
+      for (int x = x0; x < x1; x += stepX)
         if (c[x]) most = std::max(most, footprint(a, b, c, x, uv.cols));
     }
     return most;
   };
-  const float onGrid = largest(kStep);
-  return onGrid >= 0.f ? onGrid : largest(1);
+  const float onGrid = largest(kStepX, kStepY);
+  return onGrid >= 0.f ? onGrid : anyDrawn(coverage, r0, r1, x0, x1) ? largest(1, 1) : -1.f;
 }
 
 // Each block's levels. Blocks that draw nothing take their left (else right) neighbour's lower

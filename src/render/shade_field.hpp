@@ -25,7 +25,9 @@ class ShadeField {
   // field brought up with cv::resize's INTER_LINEAR weights at exactly 2x, a strip at a time where
   // it is used, so that no box-sized float image is written and read back (0.15 ms at 720p). An
   // odd last row or column takes its neighbour's gain. `scratch` grows to half the box's width.
-  void gainRow(int y, float* out, std::vector<float>& scratch) const;
+  // out = offset + scale * gain, e.g. the compositor's texture factor m + (1 - m) gain.
+  void gainRow(int y, float* out, std::vector<float>& scratch, float scale = 1.f,
+               float offset = 0.f) const;
   // The whole box-sized gain, row by row (for tests and diagnostics).
   cv::Mat1f gain() const;
   float albedo() const { return albedo_; }  // black-relative luma of the albedo
@@ -34,8 +36,8 @@ class ShadeField {
   float knee() const { return knee_; }  // black-relative
 
  private:
-  cv::Mat1b halfLuma_, halfCoverage_;
-  cv::Mat1f num_, den_, smooth_;  // smooth_: the half-size gain once estimate() is done
+  cv::Mat1f smooth_;         // the half-size low-pass, then the half-size gain
+  std::vector<float> rows_;  // estimate()'s ring of half-size rows, kept across frames
   cv::Size box_;
   float albedo_ = 0.f, knee_ = 0.f;
 };

@@ -326,8 +326,9 @@ TEST(MipLevel, EveryDrawnPixelBlendsTheTwoLevelsAroundItsBlocksFootprint) {
   MipSampler::sampleRows(levels, uv, coverage, 0, size.height, TextureWrap::Clamp, true, tri);
   const int block = MipSampler::kBlockColumns;
   std::vector<float> blockLambda((size.width + block - 1) / block, 0.f);
+  // The sampler's footprint grid: every 8th column of every 4th row.
   for (int y = 0; y < size.height; y += 4)
-    for (int x = 0; x < size.width; x += 4) {
+    for (int x = 0; x < size.width; x += 8) {
       if (!coverage(y, x)) continue;
       const int xn = x + 1 < size.width ? x + 1 : x - 1, yn = y + 1 < size.height ? y + 1 : y - 1;
       const float lambda = MipSampler::level(uv(y, xn) - uv(y, x), uv(yn, x) - uv(y, x));
