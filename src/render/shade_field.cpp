@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "render/frame_buffer.hpp"
+#include "render/parallel_rows.hpp"
 
 namespace retexture {
 
@@ -167,28 +168,22 @@ int addToHistograms(const float* s, const float* c, int n, int (*hist)[256]) {
 // over five kept rows: against OpenCV's two INTER_AREA resizes, two conversions, a multiply and
 // two GaussianBlur calls on separate images, the estimate fell from 0.175 to 0.131 ms on a
 // 540x600 box (the blurs of the small half-size images had cost 0.04 ms each).
-void ShadeField::estimate(const cv::Mat1b& luma, const cv::Mat1b& coverage, int black) {
-  albedo_ = 0.f;
-  box_ = luma.size();
-  if (luma.empty() || luma.size() != coverage.size()) return;
-  // Exactly half of the box's even part; an odd last row or column takes its neighbour's gain.
-  const int hw = luma.cols / 2, hh = luma.rows / 2;
-  if (hw < 1 || hh < 1) return;
-  // The box changes size nearly every frame: views of kept buffers, so that nothing is allocated.
-  FrameBuffer::reuseAs(smooth_, {hw, hh}, kNoCap, CV_32FC1);
-  if (rows_.size() < static_cast<size_t>(16 * hw)) rows_.resize(16 * hw);
+void ShadeField::estimateBand(const cv::Mat1b& luma, const cv::Mat1b& coverage, float black, int j0,
+                              int j1, Band& band) {
+  const int hw = smooth_.cols, hh = smooth_.rows;
+  if (band.rows.size() < static_cast<size_t>(16 * hw)) band.rows.resize(16 * hw);
   // Ring slot r % 5 holds half row r: the horizontally blurred num and den, and the raw den;
   // the last row is the raw num's scratch.
-  auto slot = [&](int r, int part) { return rows_.data() + ((r % 5) * 3 + part) * hw; };
-  float* rawNum = rows_.data() + 15 * hw;
+  auto slot = [&](int r, int part) { return band.rows.data() + ((r % 5) * 3 + part) * hw; };
+  float* rawNum = band.rows.data() + 15 * hw;
   static const Taps taps = gaussianTaps();
-  int hist[4][256] = {};
-  int total = 0;
-  int made = 0;  // half rows [0, made) are in the ring
-  for (int j = 0; j < hh; ++j) {
+  std::fill(&band.hist[0][0], &band.hist[0][0] + 4 * 256, 0);
+  band.total = 0;
+  int made = std::max(j0 - 2, 0);  // half rows [j0 - 2, made) are in the ring
+  for (int j = j0; j < j1; ++j) {
     for (; made < std::min(j + 3, hh); ++made) {
       float* rawDen = slot(made, 2);
-      halfRow(luma, coverage, made, hw, static_cast<float>(black), rawNum, rawDen);
+      halfRow(luma, coverage, made, hw, black, rawNum, rawDen);
       blurRow(rawNum, hw, taps, slot(made, 0));
       blurRow(rawDen, hw, taps, slot(made, 1));
     }
@@ -202,13 +197,39 @@ void ShadeField::estimate(const cv::Mat1b& luma, const cv::Mat1b& coverage, int 
     normaliseRow(num, den, hw, taps, s);
     // The level statistics from every other half-size row and column (a sixteenth of the box's
     // pixels): the median and the knee of a smooth field need no more.
-    if (!(j & 1)) total += addToHistograms(s, slot(j, 2), hw, hist);
+    if (!(j & 1)) band.total += addToHistograms(s, slot(j, 2), hw, band.hist);
   }
-  for (int v = 0; v < 256; ++v) hist[0][v] += hist[1][v] + hist[2][v] + hist[3][v];
+}
+
+void ShadeField::estimate(const cv::Mat1b& luma, const cv::Mat1b& coverage, int black) {
+  albedo_ = 0.f;
+  box_ = luma.size();
+  if (luma.empty() || luma.size() != coverage.size()) return;
+  // Exactly half of the box's even part; an odd last row or column takes its neighbour's gain.
+  const int hw = luma.cols / 2, hh = luma.rows / 2;
+  if (hw < 1 || hh < 1) return;
+  // The box changes size nearly every frame: views of kept buffers, so that nothing is allocated.
+  FrameBuffer::reuseAs(smooth_, {hw, hh}, kNoCap, CV_32FC1);
+  // Bands of half rows, one per chunk, each with its own ring (two rows of halo computed twice)
+  // and histograms: the estimate ran alone on one core while the compositor's strips used both.
+  const int bands = ParallelRows::chunks(std::min(hh / 8, cv::getNumThreads()), luma.size().area());
+  if (bands_.size() < static_cast<size_t>(bands)) bands_.resize(bands);
+  ParallelRows::forEach(bands, bands, [&](int b, int) {
+    estimateBand(luma, coverage, static_cast<float>(black), hh * b / bands, hh * (b + 1) / bands,
+                 bands_[b]);
+  });
+  int hist[256] = {};
+  int total = 0;
+  for (int b = 0; b < bands; ++b) {
+    for (int v = 0; v < 256; ++v)
+      hist[v] +=
+          bands_[b].hist[0][v] + bands_[b].hist[1][v] + bands_[b].hist[2][v] + bands_[b].hist[3][v];
+    total += bands_[b].total;
+  }
   if (total == 0) return;
-  const float level = quantile(hist[0], total, 0.5);
+  const float level = quantile(hist, total, 0.5);
   if (!(level >= 1.f)) return;  // a black region carries no shading to transfer
-  knee_ = std::max(quantile(hist[0], total, kKneeQuantile), level);
+  knee_ = std::max(quantile(hist, total, kKneeQuantile), level);
   // gain = min(smooth, knee) / albedo, at half size: gainRow() brings it up where it is used.
   // (cv::min with a scalar and a scaling MatExpr on this view took 0.045 ms; this loop 0.01.)
   for (int j = 0; j < hh; ++j) capRow(smooth_[j], hw, knee_, 1.f / level);

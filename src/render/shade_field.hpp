@@ -36,8 +36,17 @@ class ShadeField {
   float knee() const { return knee_; }  // black-relative
 
  private:
+  // One band of half rows [j0, j1) of estimate(): its ring of rows and its level histograms.
+  struct Band {
+    std::vector<float> rows;  // kept across frames
+    int hist[4][256];
+    int total = 0;
+  };
+  void estimateBand(const cv::Mat1b& luma, const cv::Mat1b& coverage, float black, int j0, int j1,
+                    Band& band);
+
   cv::Mat1f smooth_;         // the half-size low-pass, then the half-size gain
-  std::vector<float> rows_;  // estimate()'s ring of half-size rows, kept across frames
+  std::vector<Band> bands_;  // one per chunk of estimate()'s rows
   cv::Size box_;
   float albedo_ = 0.f, knee_ = 0.f;
 };
