@@ -164,6 +164,29 @@ TEST(RatioShading, GainDoesNotDependOnWhatAnEarlierFrameLeft) {
   EXPECT_EQ(cv::norm(afterBlack.gain(), afterWhite.gain(), cv::NORM_INF), 0.0);
 }
 
+// The estimate runs in bands of rows, one per thread: the field must not depend on how many.
+TEST(RatioShading, GainIsTheSameForAnyThreadCount) {
+  cv::Mat1b luma(600, 540);
+  for (int y = 0; y < luma.rows; ++y)
+    for (int x = 0; x < luma.cols; ++x)
+      luma(y, x) = cv::saturate_cast<uint8_t>(200.f * shadeAt(x / 4, y / 4) + ((x ^ y) & 7));
+  cv::Mat1b coverage(luma.size(), uint8_t(0));
+  cv::ellipse(coverage, {270, 300}, {250, 290}, 0, 0, 360, 255, cv::FILLED);
+  const int threads = cv::getNumThreads();
+  cv::Mat1f gains[2];
+  float knees[2];
+  for (int k = 0; k < 2; ++k) {
+    cv::setNumThreads(k == 0 ? 1 : 4);
+    ShadeField field;
+    field.estimate(luma, coverage, 16);
+    ASSERT_TRUE(field.valid());
+    gains[k] = field.gain(), knees[k] = field.knee();
+  }
+  cv::setNumThreads(threads);
+  EXPECT_EQ(knees[0], knees[1]);
+  EXPECT_EQ(cv::norm(gains[0], gains[1], cv::NORM_INF), 0.0);
+}
+
 TEST(RatioShading, AFinePrintStaysOutOfTheShade) {
   // A 2 px weave of +-20 % on a flat shade: the low-pass keeps it out of the gain.
   cv::Mat1b luma(80, 80);
