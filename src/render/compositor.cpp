@@ -187,7 +187,13 @@ inline void blendRgb16(uint8_t* p, int bpp, bool rgbOrder, const uint8_t* t, con
     auto bound = [&](const v_float32x4& d) {
       return cv::v_select(d > zero, full - y, y) / (cv::v_abs(d) + tiny);
     };
-    const v_float32x4 sc = cv::v_min(one, cv::v_min(bound(db), cv::v_min(bound(dg), bound(dr))));
+    // Nearly every pixel stays in the gamut at full chroma: its scale is 1 without the three
+    // divisions (they were a third of the blend's time).
+    const v_float32x4 lo = cv::v_min(db, cv::v_min(dg, dr)), hi = cv::v_max(db, cv::v_max(dg, dr));
+    const v_float32x4 sc =
+        cv::v_check_all((y + hi <= full) & (y + lo >= zero))
+            ? one
+            : cv::v_min(one, cv::v_min(bound(db), cv::v_min(bound(dg), bound(dr))));
     auto blendOne = [&](const F16& I, const v_float32x4& d) {
       const v_float32x4 target = cv::v_cvt_f32(clampInt(cv::v_round(y + sc * d)));
       return cv::v_round(I.v[j] + (target - I.v[j]) * a.v[j]);
