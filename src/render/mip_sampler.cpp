@@ -141,8 +141,8 @@ inline void levelOf(float q, int top, int& a, float& f) {
 
 constexpr int kBlock = MipSampler::kBlockColumns;
 // The footprint grid within a block: every 8th column of every 4th row (4 of a 16x8 block's
-// pixels). A 4 x 4 grid cost twice as much (0.06 ms more per 720p frame of cloth) and moved no
-// block's level by more than the quadratic's growth over 4 columns.
+// pixels). A 4 x 4 grid evaluated twice as many footprints, for no change the look gate sees
+// (shimmer on the still 60-degree panel 0.084 -> 0.073 levels, input 0.74).
 constexpr int kStepX = 8, kStepY = 4;
 
 // Whether any coverage byte in rows [r0, r1), columns [x0, x1) is non-zero, 8 bytes at a time:
