@@ -284,16 +284,78 @@ void blendRgbRow(uint8_t* p, int bpp, bool rgbOrder, const uint8_t* t, const uin
     if (cov[x]) blendRgbPixel(p + x * bpp, offB, offR, t + 4 * x, cov[x] * k, im);
 }
 
+#if CV_SIMD128
+// clamp(round(128 + f (t - 128))) for 16 lanes, f at factor[0], factor[2], ... factor[30].
+inline v_uint8x16 ratioChroma16(const v_uint8x16& t8, const float* factor) {
+  const F16 t = toFloat(t8);
+  const v_float32x4 mid = cv::v_setall_f32(128.f);
+  v_int32x4 r[4];
+  for (int j = 0; j < 4; ++j) {
+    v_float32x4 even, odd;
+    cv::v_load_deinterleave(factor + 8 * j, even, odd);
+    r[j] = clampInt(cv::v_round(mid + even * (t.v[j] - mid)));
+  }
+  return toBytes(r[0], r[1], r[2], r[3]);
+}
+
+// 16 covered chroma samples, planar (step 1) or NV12's interleaved pairs (step 2, cr = cb + 1):
+// the scalar rows' float expressions, rounded alike. factor: as ratioChroma16, null for eq. 10-11.
+inline void chroma16(uint8_t* cb, uint8_t* cr, int step, const cv::Vec3b* t, const uint8_t* cov,
+                     const float* factor) {
+  v_uint8x16 ty, tb, tr, ib, ir;
+  cv::v_load_deinterleave(t[0].val, ty, tb, tr);
+  if (step == 1)
+    ib = cv::v_load(cb), ir = cv::v_load(cr);
+  else
+    cv::v_load_deinterleave(cb, ib, ir);
+  if (factor) tb = ratioChroma16(tb, factor), tr = ratioChroma16(tr, factor);
+  const F16 a = alpha16(cv::v_load(cov), 1.f / 255.f);
+  const v_uint8x16 ob = blend16(ib, tb, a), orr = blend16(ir, tr, a);
+  if (step == 1)
+    cv::v_store(cb, ob), cv::v_store(cr, orr);
+  else
+    cv::v_store_interleave(cb, ob, orr);
+}
+#endif
+
+// The walk over one chroma row shared by both shading models: sample(i) blends sample i alone,
+// lanes(x) the 16 covered samples from x where it can (false: they go one by one). YUY2's
+// samples (step 4) go one by one: its chroma was 7 % of the composite.
+template <typename Sample, typename Lanes>
+void forChromaRow(uint8_t* cb, uint8_t* cr, int step, const uint8_t* cov, int n, Sample&& sample,
+                  [[maybe_unused]] Lanes&& lanes) {
+  int x = 0;
+#if CV_SIMD128
+  if (step == 1 || (step == 2 && cr == cb + 1))
+    for (; x + 16 <= n; x += 16) {
+      const int kind = coverageKind(cov + x);
+      if (kind == 0) continue;
+      if (kind == 1 && lanes(x)) continue;
+      for (int i = x; i < x + 16; ++i)
+        if (cov[i]) sample(i);
+    }
+#endif
+  for (; x < n; ++x)
+    if (cov[x]) sample(x);
+}
+
 // Chroma row: Cb/Cr = Ci + alpha * (Ct - Ci), t holds Y'CbCr samples.
 void blendChromaRow(uint8_t* cb, uint8_t* cr, int step, const cv::Vec3b* t, const uint8_t* cov,
                     int n) {
   const float k = 1.f / 255.f;
-  for (int x = 0; x < n; ++x) {
-    if (!cov[x]) continue;
-    const float a = cov[x] * k;
-    cb[x * step] = blendScalar(cb[x * step], t[x][1], a);
-    cr[x * step] = blendScalar(cr[x * step], t[x][2], a);
-  }
+  forChromaRow(
+      cb, cr, step, cov, n,
+      [&](int x) {
+        const float a = cov[x] * k;
+        cb[x * step] = blendScalar(cb[x * step], t[x][1], a);
+        cr[x * step] = blendScalar(cr[x * step], t[x][2], a);
+      },
+      [&]([[maybe_unused]] int x) {
+#if CV_SIMD128
+        chroma16(cb + x * step, cr + x * step, step, t + x, cov + x, nullptr);
+#endif
+        return true;
+      });
 }
 
 // ---- Ratio shading: the texture times the shade, plus the highlight (see ShadeField). ----
@@ -390,15 +452,25 @@ void blendRgbRatioRow(uint8_t* p, int bpp, bool rgbOrder, const uint8_t* t, cons
 void blendChromaRatioRow(uint8_t* cb, uint8_t* cr, int step, const cv::Vec3b* t, const uint8_t* cov,
                          const float* factor, int bx0, int sx, int boxCols, int n) {
   const float k = 1.f / 255.f;
-  for (int x = 0; x < n; ++x) {
-    if (!cov[x]) continue;
-    const float a = cov[x] * k;
-    const float f = factor[std::min(std::max(bx0 + x * sx, 0), boxCols - 1)];
-    const float tb = 128.f + f * (static_cast<float>(t[x][1]) - 128.f);
-    const float tr = 128.f + f * (static_cast<float>(t[x][2]) - 128.f);
-    cb[x * step] = blendScalar(cb[x * step], clampByte(cvRound(tb)), a);
-    cr[x * step] = blendScalar(cr[x * step], clampByte(cvRound(tr)), a);
-  }
+  forChromaRow(
+      cb, cr, step, cov, n,
+      [&](int x) {
+        const float a = cov[x] * k;
+        const float f = factor[std::min(std::max(bx0 + x * sx, 0), boxCols - 1)];
+        const float tb = 128.f + f * (static_cast<float>(t[x][1]) - 128.f);
+        const float tr = 128.f + f * (static_cast<float>(t[x][2]) - 128.f);
+        cb[x * step] = blendScalar(cb[x * step], clampByte(cvRound(tb)), a);
+        cr[x * step] = blendScalar(cr[x * step], clampByte(cvRound(tr)), a);
+      },
+      [&]([[maybe_unused]] int x) {
+        // The 16 samples' factors are every other one from their first block's pixel.
+        const int f0 = bx0 + x * sx;
+        if (sx != 2 || f0 < 0 || f0 + 32 > boxCols) return false;
+#if CV_SIMD128
+        chroma16(cb + x * step, cr + x * step, step, t + x, cov + x, factor + f0);
+#endif
+        return true;
+      });
 }
 
 // The frame's luma over roi: a view for planar luma, else converted into `scratch`.

@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
+#include "owned_frame.hpp"
 #include "render/compositor.hpp"
 #include "render/mip_sampler.hpp"
 #include "render/shade_field.hpp"
@@ -144,6 +145,59 @@ TEST(RatioShading, EveryPixelFollowsTheFormulaOnAnOddBox) {
   cv::Mat1b outside = out != image;
   outside(box).setTo(0);
   EXPECT_EQ(cv::countNonZero(outside), 0);
+}
+
+// Subsampled chroma, whatever path draws it (16-sample groups, groups with a gap, the row's tail)
+// in the planar, the interleaved and the packed layout: C = Ci + a (clamp(round(128 + f (Ct -
+// 128))) - Ci), a the block's mean coverage and f = m + (1 - m) g at the block's first pixel.
+TEST(RatioShading, EveryChromaSampleFollowsTheFormula) {
+  cv::Mat3b cells(32, 32), pattern;
+  cv::RNG(11).fill(cells, cv::RNG::UNIFORM, 0, 256);
+  cv::resize(cells, pattern, {64, 64}, 0, 0, cv::INTER_NEAREST);  // constant over 2x2 texels
+  Texture texture;
+  ASSERT_TRUE(texture.fromBgr(pattern));
+  const cv::Mat3b& yuv = texture.yuv(YuvMatrix::Bt601, true);
+  const cv::Rect box(4, 2, 150, 100);  // even origin: chroma blocks lie inside the box
+  UvMap map = identityMap(box, 1.f);
+  for (int y = 0; y < box.height; y += 5) map.coverage(y, 41) = 0;  // mixed groups, a < 1
+  CompositeOptions o;
+  o.shading = ShadingModel::Ratio, o.shadingWeight = 0.3, o.filter = TextureFilter::Bilinear;
+  const float m = 0.3f;
+  for (const PixelFormat format : {PixelFormat::I420, PixelFormat::NV12, PixelFormat::YUY2}) {
+    SCOPED_TRACE(toString(format));
+    OwnedFrame frame(format, 160, 106, 3);
+    const OwnedFrame before = frame;
+    FrameView v = frame.view();
+    cv::Mat1b luma(frame.height, frame.width);
+    for (int y = 0; y < frame.height; ++y)
+      for (int x = 0; x < frame.width; ++x) luma(y, x) = before.planes[0][before.pixel(x, y)];
+    ShadeField field;
+    field.estimate(luma(box).clone(), map.coverage, 16);
+    ASSERT_TRUE(field.valid());
+    const cv::Mat1f gain = field.gain();
+    Compositor().composite(map, texture, o, v);
+    const int sy = frame.chromaSy();
+    int wrong = 0, checked = 0;
+    for (int by = 0; by < box.height / sy; ++by)
+      for (int bx = 0; bx < box.width / 2; ++bx) {
+        int sum = 0;
+        for (int y = by * sy; y < by * sy + sy; ++y)
+          for (int x = 2 * bx; x < 2 * bx + 2; ++x) sum += map.coverage(y, x);
+        const int n = 2 * sy, alphaByte = (sum + n / 2) / n;
+        const float a = alphaByte / 255.f, f = m + (1.f - m) * gain(by * sy, 2 * bx);
+        for (int c = 0; c < 2; ++c) {
+          const auto [plane, off] = frame.chroma(box.x / 2 + bx, box.y / sy + by, c);
+          const int ci = before.planes[plane][off];
+          const float ct = yuv((by * sy) % 64 / 2 * 2, (2 * bx) % 64)[1 + c];
+          const int target = std::min(std::max(cvRound(128.f + f * (ct - 128.f)), 0), 255);
+          const int expected = cvRound(ci + (target - ci) * a);
+          wrong += std::abs(frame.planes[plane][off] - expected) > 1;
+          ++checked;
+        }
+      }
+    EXPECT_GT(checked, 2 * 70 * 45);
+    EXPECT_EQ(wrong, 0);
+  }
 }
 
 // The field keeps its buffers across frames; a smaller box after a larger one is a view into
