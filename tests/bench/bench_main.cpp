@@ -283,12 +283,15 @@ void lookCost(const Options& o, const LookRow& row) {
     c.seed = o.seed;
     std::vector<synth::ClipFrame> frames720;
     LookMeter::render(c, frames720);
-    const CostResult r = LookMeter::cost(frames720);
-    const std::string name = std::string(synth::sceneName(kind)) + "-720p";
-    row(name, "warp+comp ms, before (guo, bilinear)", r.beforeMs);
-    row(name, "warp+comp ms, ratio shading alone", r.ratioMs);
-    row(name, "warp+comp ms, trilinear filter alone", r.trilinearMs);
-    row(name, "warp+comp ms, after (ratio, trilinear)", r.afterMs);
+    for (const bool i420 : {false, true}) {  // BGR, and I420 as webcams give
+      const CostResult r = LookMeter::cost(frames720, i420);
+      const std::string name =
+          std::string(synth::sceneName(kind)) + (i420 ? "-720p-i420" : "-720p");
+      row(name, "warp+comp ms, before (guo, bilinear)", r.beforeMs);
+      row(name, "warp+comp ms, ratio shading alone", r.ratioMs);
+      row(name, "warp+comp ms, trilinear filter alone", r.trilinearMs);
+      row(name, "warp+comp ms, after (ratio, trilinear)", r.afterMs);
+    }
   }
 }
 

@@ -28,8 +28,10 @@ using FrameFn =
 
 // Runs one engine per config (key mask = frame 0's true mask, texture written to a temp file)
 // over every frame, in lockstep, and hands each frame's outputs to `fn`.
+// With `i420`, the engines see each frame converted to I420 (what webcams give), and `out` holds
+// the BGR input unchanged.
 Status runEngines(const std::vector<synth::ClipFrame>& frames, const cv::Mat3b& texture,
-                  std::vector<EngineConfig> configs, const FrameFn& fn) {
+                  std::vector<EngineConfig> configs, const FrameFn& fn, bool i420 = false) {
   if (frames.empty()) return Status::error("no frames");
   metrics::TempDir tmp;
   const std::string mask = tmp.file("mask.png"), tex = tmp.file("texture.png");
@@ -45,10 +47,18 @@ Status runEngines(const std::vector<synth::ClipFrame>& frames, const cv::Mat3b& 
   }
   std::vector<cv::Mat3b> out(engines.size());
   std::vector<FrameStats> stats(engines.size());
+  cv::Mat yuv;
   for (size_t i = 0; i < frames.size(); ++i) {
     for (size_t e = 0; e < engines.size(); ++e) {
       out[e] = frames[i].image.clone();
       FrameView v = EngineMethod::viewOf(out[e]);
+      if (i420) {
+        cv::cvtColor(frames[i].image, yuv, cv::COLOR_BGR2YUV_I420);
+        const int w = v.width, h = v.height;
+        v.format = PixelFormat::I420;
+        v.data[0] = yuv.data, v.data[1] = yuv.data + w * h, v.data[2] = v.data[1] + w * h / 4;
+        v.stride[0] = w, v.stride[1] = v.stride[2] = w / 2;
+      }
       stats[e] = engines[e]->process(v);
     }
     fn(i, out, stats);
@@ -206,7 +216,7 @@ ShimmerResult LookMeter::shimmer(const std::vector<synth::ClipFrame>& frames, Te
   return r;
 }
 
-CostResult LookMeter::cost(const std::vector<synth::ClipFrame>& frames) {
+CostResult LookMeter::cost(const std::vector<synth::ClipFrame>& frames, bool i420) {
   // Four engines on the same frames, alternately, so that load hits them alike.
   std::vector<EngineConfig> configs(4);
   for (size_t e = 0; e < configs.size(); ++e) {
@@ -215,14 +225,14 @@ CostResult LookMeter::cost(const std::vector<synth::ClipFrame>& frames) {
   }
   double sums[4] = {0, 0, 0, 0};
   int n = 0;
-  const Status st =
-      runEngines(frames, blobTexture(512), configs,
-                 [&](size_t i, const std::vector<cv::Mat3b>&, const std::vector<FrameStats>& s) {
-                   if (i == 0) return;
-                   for (int e = 0; e < 4; ++e)
-                     sums[e] += (s[e].us.warp + s[e].us.composite) / 1000.0;
-                   ++n;
-                 });
+  const Status st = runEngines(
+      frames, blobTexture(512), configs,
+      [&](size_t i, const std::vector<cv::Mat3b>&, const std::vector<FrameStats>& s) {
+        if (i == 0) return;
+        for (int e = 0; e < 4; ++e) sums[e] += (s[e].us.warp + s[e].us.composite) / 1000.0;
+        ++n;
+      },
+      i420);
   CostResult r;
   if (st && n)
     r.beforeMs = sums[0] / n, r.ratioMs = sums[1] / n, r.trilinearMs = sums[2] / n,

@@ -58,7 +58,8 @@ class LookMeter {
                                double textureScale);
   // Warp + composite time of today's render (guo, bilinear) and the new one (ratio, trilinear),
   // two engines fed the same frames alternately so that machine load hits both alike.
-  static CostResult cost(const std::vector<synth::ClipFrame>& frames);
+  // i420: the frames as I420 (planar YUV, as webcams give), else BGR.
+  static CostResult cost(const std::vector<synth::ClipFrame>& frames, bool i420 = false);
 
   // Test textures: smooth colourful blobs, and a checker of `cell`-texel squares.
   static cv::Mat3b blobTexture(int size);
