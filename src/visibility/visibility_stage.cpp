@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "mesh/triangle_raster.hpp"
+#include "render/frame_buffer.hpp"
 #include "visibility/frame_colour.hpp"
 
 namespace retexture {
@@ -119,7 +120,7 @@ void VisibilityStage::keepAttached() {
 void VisibilityStage::rasterizeMesh(const std::vector<cv::Vec3i>& triangles,
                                     const std::vector<cv::Point2f>& positions) {
   const cv::Rect& box = trimap_.box;
-  meshMask_.create(box.size());
+  meshMask_ = FrameBuffer::viewOf(meshBuffer_, box.size());  // the box moves every frame
   meshMask_.setTo(0);
   for (const cv::Vec3i& t : triangles) {
     cv::Point2f p[3];
@@ -155,8 +156,16 @@ bool VisibilityStage::needsEdit(const Mesh& mesh, const std::vector<cv::Point2f>
   // (extrapolated coordinates) that the region left goes.
   const int k = 2 * slack() + 1;
   const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, {k, k});
-  cv::dilate(meshMask_, scratch_, kernel);
-  cv::bitwise_and(region_, ~scratch_, grown_);
+  // Views of kept buffers, and no ~Mat temporaries: each was a box-sized allocation per frame
+  // (about 0.3 MB at 720p, so an mmap and its page faults). ISOLATED: the views' buffers hold
+  // stale pixels beyond them, which the dilation must not read.
+  scratch_ = FrameBuffer::viewOf(scratchBuffer_, meshMask_.size());
+  grown_ = FrameBuffer::viewOf(grownBuffer_, meshMask_.size());
+  const int border = cv::BORDER_CONSTANT | cv::BORDER_ISOLATED;
+  const cv::Point centre(-1, -1);
+  cv::dilate(meshMask_, scratch_, kernel, centre, 1, border);
+  cv::bitwise_not(scratch_, scratch_);
+  cv::bitwise_and(region_, scratch_, grown_);
   // Growth waits for about four triangles' worth of new region: the cut draws the outline either
   // way (the warp extrapolates the coordinates beyond the mesh), and one edit that appends a run
   // of nodes costs what one that appends a node does (720p: with 24 px the mesh was edited on most
@@ -175,8 +184,10 @@ bool VisibilityStage::needsEdit(const Mesh& mesh, const std::vector<cv::Point2f>
   // of 165 frames, 7.4 ms each).
   rasterizeMesh(appended_, positions);
   const int reach = 2 * std::max(slack(), options_.spacing / 2) + 1;
-  cv::dilate(region_, scratch_, cv::getStructuringElement(cv::MORPH_RECT, {reach, reach}));
-  cv::bitwise_and(meshMask_, ~scratch_, grown_);
+  cv::dilate(region_, scratch_, cv::getStructuringElement(cv::MORPH_RECT, {reach, reach}), centre,
+             1, border);
+  cv::bitwise_not(scratch_, scratch_);
+  cv::bitwise_and(meshMask_, scratch_, grown_);
   return cv::countNonZero(grown_) >
          std::max(options_.editPixels, options_.spacing * options_.spacing / 4);
 }

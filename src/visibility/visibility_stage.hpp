@@ -123,7 +123,8 @@ class VisibilityStage {
   cv::Mat3b colour_;
   cv::Mat1b region_, coverage_;  // trimap box sized, full resolution
   cv::Rect coverageBox_;
-  cv::Mat1b meshMask_, grown_, scratch_;
+  cv::Mat1b meshMask_, grown_, scratch_;  // views of the buffers below
+  cv::Mat1b meshBuffer_, grownBuffer_, scratchBuffer_;
   cv::Mat1i components_;
   std::vector<uint8_t> attached_;
   cv::Mat1b occluder_;  // keepUnder()'s, for one update()
