@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
+#include "render/frame_buffer.hpp"
 #include "tracking/band_pass.hpp"
 
 namespace retexture {
@@ -117,7 +118,10 @@ int KeyAnchor::refine(const cv::Mat1b& currentLuma, std::vector<cv::Point2f>& po
   // Both images are high-passed over the region where the mesh puts it, so that neither shows
   // the outline's contrast with the background.
   const cv::Point o = warped_.box.tl() - box.tl();
-  regionMask_.create(box.size());
+  // Views of kept buffers (the box moves every frame; each was an allocation per anchored frame).
+  // Not the two images LK reads: its pyramid's border would take the stale pixels beyond a view.
+  regionMask_ = FrameBuffer::viewOf(buffers_[0], box.size());
+  keyed_ = FrameBuffer::viewOf(buffers_[1], warped_.uv.size());
   regionMask_.setTo(0);
   warped_.coverage.copyTo(regionMask_(cv::Rect(o, warped_.coverage.size())));
   maskedHighPass(current_(box), regionMask_, options_.highPassSigma, currentHighPass_, highPass_);

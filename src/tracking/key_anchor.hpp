@@ -76,6 +76,7 @@ class KeyAnchor {
   UvWarper warper_;
   UvMap warped_;
   cv::Mat1b current_, currentHighPass_, predicted_, regionMask_, keyed_;
+  cv::Mat1b buffers_[2];  // kept under regionMask_ and keyed_
   HighPassBuffers highPass_;
   std::vector<cv::Point2f> scaled_, probes_, found_;
   std::vector<Observation> observations_;

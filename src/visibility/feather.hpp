@@ -28,8 +28,8 @@ class Feather {
 
  private:
   FeatherOptions options_;
-  cv::Mat1b binary_;
-  cv::Mat1b smooth_;
+  cv::Mat1b binary_, smooth_;              // views of the buffers below
+  cv::Mat1b binaryBuffer_, smoothBuffer_;  // kept across frames
 };
 
 }  // namespace retexture

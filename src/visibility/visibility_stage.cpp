@@ -281,6 +281,7 @@ Status VisibilityStage::update(const FrameView& frame, Mesh& mesh,
   if (needsEdit(mesh, positions)) editMesh(mesh, positions, report);
   classify(mesh, positions);
   report.hiddenNodes = visible_.hiddenNodeCount();
+  coverage_ = FrameBuffer::viewOf(coverageBuffer_, region_.size());
   st = feather_.apply(region_, coverage_);
   if (!st) return st;
   coverageBox_ = cv::boundingRect(coverage_) + trimap_.box.tl();

@@ -121,7 +121,8 @@ class VisibilityStage {
   std::vector<double> keyAreas_;
   std::vector<cv::Vec3i> appended_;  // scratch: triangles with a node appended since the key
   cv::Mat3b colour_;
-  cv::Mat1b region_, coverage_;  // trimap box sized, full resolution
+  cv::Mat1b region_, coverage_;  // trimap box sized, full resolution; coverage_ a view of:
+  cv::Mat1b coverageBuffer_;
   cv::Rect coverageBox_;
   cv::Mat1b meshMask_, grown_, scratch_;  // views of the buffers below
   cv::Mat1b meshBuffer_, grownBuffer_, scratchBuffer_;
