@@ -559,18 +559,9 @@ void EngineImpl::track(FrameView& frame, FrameStats& stats) {
   if (found) finishFrame(frame, stats);
 }
 
-bool EngineImpl::trackLk(const cv::Mat1b& luma, FrameView& frame, FrameStats& stats) {
-  Clock::time_point t = Clock::now();
-  tracker_.pushFrame(luma);
-  stats.us.pyramid += since(t);
-
-  t = Clock::now();
-  TrackResult result;
-  tracker_.track(positions_, result, &drawnTriangles(), lkGuess_);
-  stats.us.track = since(t);
-  stats.nodes = static_cast<int>(positions_.size());
-  stats.trackedNodes = result.goodCount;
-  // Nodes on flat areas never track; only the loss of trackable ones means the region is lost.
+// Nodes on flat areas never track; only the loss of trackable ones means the region is lost.
+// Hidden nodes are marked untracked in `result`. False (and Lost entered) when the region is.
+bool EngineImpl::lkHolds(TrackResult& result, FrameStats& stats) {
   int trackable = 0, trackedOfThose = 0;
   // Hidden nodes (behind an occluder, turned away) are not expected to track: the stabiliser
   // carries them with their neighbours, and their loss is not the region's.
@@ -594,6 +585,21 @@ bool EngineImpl::trackLk(const cv::Mat1b& luma, FrameView& frame, FrameStats& st
     enterLost(stats, "too few nodes tracked");
     return false;
   }
+  return true;
+}
+
+bool EngineImpl::trackLk(const cv::Mat1b& luma, FrameView& frame, FrameStats& stats) {
+  Clock::time_point t = Clock::now();
+  tracker_.pushFrame(luma);
+  stats.us.pyramid += since(t);
+
+  t = Clock::now();
+  TrackResult result;
+  tracker_.track(positions_, result, &drawnTriangles(), lkGuess_);
+  stats.us.track = since(t);
+  stats.nodes = static_cast<int>(positions_.size());
+  stats.trackedNodes = result.goodCount;
+  if (!lkHolds(result, stats)) return false;
 
   t = Clock::now();
   if (config_.stabilize) {

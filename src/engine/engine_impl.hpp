@@ -109,6 +109,8 @@ class EngineImpl {
   // Loaded texels per file texel: 1 for a synthesized texture.
   double texelScale() const { return swatch_.empty() ? texture_.texelScale() : 1.0; }
   // Node positions for this frame; false: tracking was lost on it.
+  // After LK: whether enough of the shown, trackable nodes tracked (else Lost is entered).
+  bool lkHolds(TrackResult& result, FrameStats& stats);
   bool trackLk(const cv::Mat1b& luma, FrameView& frame, FrameStats& stats);
   bool trackDense(const cv::Mat1b& luma, FrameStats& stats);
   // Registers positions (in: a guess) to the key frame; true if the surface is found there.

@@ -281,8 +281,12 @@ Status VisibilityStage::update(const FrameView& frame, Mesh& mesh,
   if (needsEdit(mesh, positions)) editMesh(mesh, positions, report);
   classify(mesh, positions);
   report.hiddenNodes = visible_.hiddenNodeCount();
+  return featherCoverage();
+}
+
+Status VisibilityStage::featherCoverage() {
   coverage_ = FrameBuffer::viewOf(coverageBuffer_, region_.size());
-  st = feather_.apply(region_, coverage_);
+  const Status st = feather_.apply(region_, coverage_);
   if (!st) return st;
   coverageBox_ = cv::boundingRect(coverage_) + trimap_.box.tl();
   return Status::success();

@@ -97,6 +97,8 @@ class VisibilityStage {
 
  private:
   void keepAttached();
+  // The cut's labels feathered into coverage_ (and its box).
+  Status featherCoverage();
   void rasterizeMesh(const std::vector<cv::Vec3i>& triangles,
                      const std::vector<cv::Point2f>& positions);
   // After rasterizeMesh(all triangles); overwrites meshMask_.
