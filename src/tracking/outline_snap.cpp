@@ -55,7 +55,13 @@ void OutlineSnap::setKey(const cv::Mat1b& keyLuma, const std::vector<cv::Point2f
   std::map<int, int> nodeOf;  // mesh node -> index into nodes_
   for (const auto& [edge, use] : uses) {
     if (use.first != 1) continue;
-    edges_.push_back({edge.first, edge.second, use.second});
+    // Oriented once, with the key triangle on the left of a -> b, so that the normal stays
+    // outward when tracking folds that triangle over the outline.
+    int a = edge.first, b = edge.second;
+    const cv::Point2f d = keyPositions[b] - keyPositions[a];
+    const cv::Point2f o = keyPositions[use.second] - keyPositions[a];
+    if (d.x * o.y - d.y * o.x < 0.f) std::swap(a, b);
+    edges_.push_back({a, b});
     for (const int v : {edge.first, edge.second}) {
       auto it = nodeOf.find(v);
       if (it == nodeOf.end()) {
@@ -92,13 +98,12 @@ void OutlineSnap::setKey(const cv::Mat1b& keyLuma, const std::vector<cv::Point2f
 }
 
 cv::Point2f OutlineSnap::normalAt(const Node& n, const std::vector<cv::Point2f>& positions) const {
-  // The sum of the node's outline edges' normals, each pointing away from its triangle.
+  // The sum of the node's outline edges' normals, each pointing away from its key triangle.
   cv::Point2f sum(0.f, 0.f);
   for (const int e : n.edges) {
     const Edge& edge = edges_[e];
     const cv::Point2f d = positions[edge.b] - positions[edge.a];
-    cv::Point2f normal(d.y, -d.x);
-    if (normal.dot(positions[edge.opposite] - positions[edge.a]) > 0.f) normal = -normal;
+    const cv::Point2f normal(d.y, -d.x);
     const float len = std::sqrt(normal.dot(normal));
     if (len > 1e-3f) sum += normal * (1.f / len);
   }

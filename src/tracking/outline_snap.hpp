@@ -41,7 +41,7 @@ class OutlineSnap {
 
  private:
   struct Edge {
-    int a, b, opposite;  // an outline edge and its triangle's third node
+    int a, b;  // an outline edge; at the key, its triangle lies on the left of a -> b
   };
   struct Node {
     int index;                   // mesh node

@@ -629,6 +629,17 @@ TEST(OutlineSnap, OutlineNodesFollowTheEdgeAlongTheirNormal) {
     ++checked;
   }
   EXPECT_EQ(checked, static_cast<int>(p.size()) - 4);
+  // Tracking can fold the outline's triangles: the interior column next to the right side
+  // crosses it. The right side's normals stay outward, so its nodes still follow the edge.
+  std::vector<cv::Point2f> folded = mesh.positions;
+  for (cv::Point2f& q : folded)
+    if (q.x == 80.f) q.x = 96.f;
+  for (int frame = 0; frame < 8; ++frame) snap.refine(moved, folded);
+  for (size_t i = 0; i < folded.size(); ++i) {
+    const cv::Point2f k = mesh.positions[i];
+    if (k.x != 90.f || k.y == 30.f || k.y == 90.f) continue;
+    EXPECT_NEAR(folded[i].x - k.x, 2.4f, 0.35f) << k << " on the folded side";
+  }
   // A weak edge is left to the tracker; so is a mesh that changed since the key frame.
   OutlineSnap weak;
   weak.setKey(square(0, 0, 8), mesh.positions, mesh.triangles);
