@@ -136,16 +136,6 @@ inline v_int32x4 clampInt(const v_int32x4& x) {
   return cv::v_min(cv::v_max(x, cv::v_setzero_s32()), cv::v_setall_s32(255));
 }
 
-// Channel `c` of 16 pixels of `cn` interleaved channels (3 or 4).
-inline v_uint8x16 loadChannel(const uint8_t* p, int cn, int c) {
-  v_uint8x16 v[4] = {};
-  if (cn == 3)
-    cv::v_load_deinterleave(p, v[0], v[1], v[2]);
-  else
-    cv::v_load_deinterleave(p, v[0], v[1], v[2], v[3]);
-  return v[c];
-}
-
 // Ratio shading for 16 lanes: the texture's luma factors f and the shade's parameters (black
 // is 0 for RGB).
 struct Ratio16 {
@@ -221,8 +211,8 @@ inline int coverageKind(const uint8_t* cov) {
 // The walk over one luma row shared by both shading models: pixel(i) blends pixel i alone,
 // lanes(yi, yt, x) the 16 pixels from x (all covered) given their image and texture luma.
 template <typename Pixel, typename Lanes>
-void forLumaRow(uint8_t* y, int step, const uint8_t* t, int tcn, int tc, const uint8_t* cov, int n,
-                Pixel&& pixel, [[maybe_unused]] Lanes&& lanes) {
+void forLumaRow(uint8_t* y, int step, const uint8_t* t, const uint8_t* cov, int n, Pixel&& pixel,
+                [[maybe_unused]] Lanes&& lanes) {
   int x = 0;
 #if CV_SIMD128
   for (; x + 16 <= n; x += 16) {
@@ -233,7 +223,7 @@ void forLumaRow(uint8_t* y, int step, const uint8_t* t, int tcn, int tc, const u
         if (cov[i]) pixel(i);
       continue;
     }
-    const v_uint8x16 tv = loadChannel(t + x * tcn, tcn, tc);
+    const v_uint8x16 tv = cv::v_load(t + x);
     if (step == 1) {
       cv::v_store(y + x, lanes(cv::v_load(y + x), tv, x));
     } else {  // YUY2: chroma bytes pass through unchanged
@@ -247,9 +237,8 @@ void forLumaRow(uint8_t* y, int step, const uint8_t* t, int tcn, int tc, const u
     if (cov[x]) pixel(x);
 }
 
-// Luma row: y[i * step] = Yi + alpha * m * (Yt - Yi); Yt is channel `tc` of `tcn`-channel t.
-void blendLumaRow(uint8_t* y, int step, const uint8_t* t, int tcn, int tc, const uint8_t* cov,
-                  int n, float k) {
+// Luma row: y[i * step] = Yi + alpha * m * (Yt - Yi); t holds the texture's luma.
+void blendLumaRow(uint8_t* y, int step, const uint8_t* t, const uint8_t* cov, int n, float k) {
 #if CV_SIMD128
   auto lanes = [&](const v_uint8x16& yi, const v_uint8x16& yt, int x) {
     return blend16(yi, yt, alpha16(cv::v_load(cov + x), k));
@@ -258,8 +247,8 @@ void blendLumaRow(uint8_t* y, int step, const uint8_t* t, int tcn, int tc, const
   auto lanes = nullptr;
 #endif
   forLumaRow(
-      y, step, t, tcn, tc, cov, n,
-      [&](int i) { y[i * step] = blendScalar(y[i * step], t[i * tcn + tc], cov[i] * k); }, lanes);
+      y, step, t, cov, n, [&](int i) { y[i * step] = blendScalar(y[i * step], t[i], cov[i] * k); },
+      lanes);
 }
 
 // RGB-family row of n pixels; t holds BGRY samples.
@@ -399,8 +388,8 @@ inline void ratioLumaPixel(uint8_t* y, const uint8_t* t, uint8_t cov, float fact
   *y = blendScalar(yi, clampByte(cvRound(target)), cov * (1.f / 255.f));
 }
 
-// Luma row: Y = Yi + alpha * (target - Yi); Yt is channel `tc` of `tcn`-channel t.
-void blendLumaRatioRow(uint8_t* y, int step, const uint8_t* t, int tcn, int tc, const uint8_t* cov,
+// Luma row: Y = Yi + alpha * (target - Yi); t holds the texture's luma.
+void blendLumaRatioRow(uint8_t* y, int step, const uint8_t* t, const uint8_t* cov,
                        const float* factor, int n, const RatioShade& rs) {
 #if CV_SIMD128
   auto lanes = [&](const v_uint8x16& yi, const v_uint8x16& yt, int x) {
@@ -410,8 +399,8 @@ void blendLumaRatioRow(uint8_t* y, int step, const uint8_t* t, int tcn, int tc, 
   auto lanes = nullptr;
 #endif
   forLumaRow(
-      y, step, t, tcn, tc, cov, n,
-      [&](int i) { ratioLumaPixel(y + i * step, t + i * tcn + tc, cov[i], factor[i], rs); }, lanes);
+      y, step, t, cov, n,
+      [&](int i) { ratioLumaPixel(y + i * step, t + i, cov[i], factor[i], rs); }, lanes);
 }
 
 // One RGB-family pixel: RGB_t times the factor plus the highlight, blended by a; the texture's
@@ -535,10 +524,11 @@ struct Pass {
   cv::Rect roi;
   cv::Mat2f uv;
   cv::Mat1b coverage;
-  const std::vector<cv::Mat>* levels = nullptr;
+  const std::vector<cv::Mat>* levels = nullptr;        // sampled for the luma plane / RGB
+  const std::vector<cv::Mat>* chromaLevels = nullptr;  // Y'CbCr, for the chroma planes
   CompositeOptions options;
   bool yuv = false, gray = false, rgbOrder = false;
-  int bpp = 0, lumaStep = 1, lumaChannel = 0, texChannels = 0;
+  int bpp = 0, lumaStep = 1;
   float m = 1.f;
   ChromaLayout cl;
   int crStride = 0, cx0 = 0, cy0 = 0, cw = 0;
@@ -557,12 +547,11 @@ void lumaStrip(const Pass& p, const cv::Mat& sampled, int r0, int r1, const cv::
     const uint8_t* cov = p.coverage[r];
     const int n = p.roi.width;
     if (p.ratio && (p.yuv || p.gray))
-      blendLumaRatioRow(px, p.lumaStep, t, p.texChannels, p.lumaChannel, cov, factor[r - r0], n,
-                        *p.ratio);
+      blendLumaRatioRow(px, p.lumaStep, t, cov, factor[r - r0], n, *p.ratio);
     else if (p.ratio)
       blendRgbRatioRow(px, p.bpp, p.rgbOrder, t, cov, factor[r - r0], n, *p.ratio);
     else if (p.yuv || p.gray)  // Y = Yi + alpha * m * (Yt - Yi): eq. 12 blended by coverage
-      blendLumaRow(px, p.lumaStep, t, p.texChannels, p.lumaChannel, cov, n, lumaK);
+      blendLumaRow(px, p.lumaStep, t, cov, n, lumaK);
     else
       blendRgbRow(px, p.bpp, p.rgbOrder, t, cov, n, im);
   }
@@ -583,7 +572,7 @@ void chromaStrip(const Pass& p, cv::Mat2f& chromaUv, cv::Mat1b& chromaCoverage,
                chromaCoverage[c]);
   }
   cv::Mat sampled = chromaSampled;
-  MipSampler::sampleRows(*p.levels, chromaUv, chromaCoverage, c0, c1, p.options.wrap,
+  MipSampler::sampleRows(*p.chromaLevels, chromaUv, chromaCoverage, c0, c1, p.options.wrap,
                          p.options.filter == TextureFilter::Trilinear, sampled, &scratch);
   for (int c = c0; c < c1; ++c) {
     uint8_t* cb = cl.cb + static_cast<size_t>(p.cy0 + c) * cl.stride + p.cx0 * cl.step;
@@ -660,10 +649,15 @@ void Compositor::composite(const UvMap& map, Texture& texture, const CompositeOp
     p.rgbOrder =
         format == PixelFormat::RGB || format == PixelFormat::RGBx || format == PixelFormat::RGBA;
     p.bpp = bytesPerPixel(format), p.lumaStep = format == PixelFormat::YUY2 ? 2 : 1;
-    // YUV frames take the texture in their own colorimetry; RGB and GRAY8 take BGR + BT.601 Y.
-    p.levels = p.yuv ? &texture.yuvLevels(frame.matrix, frame.limitedRange) : &texture.bgryLevels();
+    // YUV frames take the texture in their own colorimetry, RGB BGR + BT.601 Y, and GRAY8 that
+    // Y; luma planes sample a one-channel pyramid, chroma planes the Y'CbCr one.
+    if (p.yuv) {
+      p.levels = &texture.yuvLumaLevels(frame.matrix, frame.limitedRange);
+      p.chromaLevels = &texture.yuvLevels(frame.matrix, frame.limitedRange);
+    } else {
+      p.levels = p.gray ? &texture.grayLevels() : &texture.bgryLevels();
+    }
     const cv::Mat& tex = p.levels->front();
-    p.lumaChannel = p.yuv ? 0 : 3, p.texChannels = tex.channels();
     // Ratio shading reads the frame's luma over the box before anything is written.
     RatioShade ratio{shade_, p.m, 0.f};
     if (options.shading == ShadingModel::Ratio && p.m < 1.f) {

@@ -125,8 +125,10 @@ Status Texture::fromBgr(const cv::Mat3b& bgr) {
   }
   yuv_.release();  // recomputed on demand for the frame's colorimetry
   yuvLevels_.clear();
+  yuvLumaLevels_.clear();
   try {
     buildPyramid(bgry_, bgryLevels_);
+    channelPyramid(bgryLevels_, 3, grayLevels_);
   } catch (const cv::Exception&) {
     return Status::error("texture: cannot build its mip pyramid");
   }
@@ -155,12 +157,24 @@ const cv::Mat3b& Texture::yuv(YuvMatrix matrix, bool limitedRange) {
   yuvMatrix_ = matrix;
   yuvLimited_ = limitedRange;
   buildPyramid(yuv_, yuvLevels_);
+  channelPyramid(yuvLevels_, 0, yuvLumaLevels_);
   return yuv_;
 }
 
 const std::vector<cv::Mat>& Texture::yuvLevels(YuvMatrix matrix, bool limitedRange) {
   yuv(matrix, limitedRange);
   return yuvLevels_;
+}
+
+const std::vector<cv::Mat>& Texture::yuvLumaLevels(YuvMatrix matrix, bool limitedRange) {
+  yuv(matrix, limitedRange);
+  return yuvLumaLevels_;
+}
+
+void Texture::channelPyramid(const std::vector<cv::Mat>& levels, int channel,
+                             std::vector<cv::Mat>& out) {
+  out.resize(levels.size());
+  for (size_t k = 0; k < levels.size(); ++k) cv::extractChannel(levels[k], out[k], channel);
 }
 
 void Texture::buildPyramid(const cv::Mat& base, std::vector<cv::Mat>& levels) {

@@ -45,15 +45,23 @@ class Texture {
   // (per colorimetry for Y'CbCr), so that minified sampling costs no filtering per frame.
   const std::vector<cv::Mat>& bgryLevels() const { return bgryLevels_; }
   const std::vector<cv::Mat>& yuvLevels(YuvMatrix matrix, bool limitedRange);
+  // The luma channel alone of those pyramids (one channel per level), for the frames' luma
+  // planes: a one-channel remap costs about 70 % of a three-channel one (OpenCV 4.6, measured).
+  const std::vector<cv::Mat>& grayLevels() const { return grayLevels_; }
+  const std::vector<cv::Mat>& yuvLumaLevels(YuvMatrix matrix, bool limitedRange);
 
   // The pyramid of `base` as described above (level 0 shares base's data).
   static void buildPyramid(const cv::Mat& base, std::vector<cv::Mat>& levels);
+  // Channel `channel` of every level of `levels`.
+  static void channelPyramid(const std::vector<cv::Mat>& levels, int channel,
+                             std::vector<cv::Mat>& out);
 
  private:
   cv::Mat3b bgr_;
   cv::Mat4b bgry_;
   cv::Mat3b yuv_;
   std::vector<cv::Mat> bgryLevels_, yuvLevels_;
+  std::vector<cv::Mat> grayLevels_, yuvLumaLevels_;  // their luma channels
   YuvMatrix yuvMatrix_ = YuvMatrix::Bt601;
   bool yuvLimited_ = true;
   double texelScale_ = 1.0;
