@@ -383,6 +383,44 @@ TEST(MipLevel, MinifiedCheckerSamplesItsLevel) {
 // every drawn pixel equals the blend, at its 16-column block's level, of bilinear samples of the
 // two levels around it. The block's level is that of the largest footprint among its drawn pixels
 // at every 4th column and row, and the blend fraction ramps over the middle half of each level.
+// Luma planes sample the one-channel pyramids: every level must be the luma channel of the
+// colour pyramid's level, and sampling it must give that channel of the colour samples, so that
+// YUV and GRAY8 frames get the same luma as before.
+TEST(MipLevel, LumaPyramidSamplesTheColourPyramidsLuma) {
+  cv::Mat3b pattern(96, 80);
+  cv::RNG(5).fill(pattern, cv::RNG::UNIFORM, 0, 256);
+  Texture texture;
+  ASSERT_TRUE(texture.fromBgr(pattern));
+  const auto& yuv = texture.yuvLevels(YuvMatrix::Bt709, true);
+  const auto& luma = texture.yuvLumaLevels(YuvMatrix::Bt709, true);
+  const auto& bgry = texture.bgryLevels();
+  const auto& gray = texture.grayLevels();
+  ASSERT_EQ(luma.size(), yuv.size());
+  ASSERT_EQ(gray.size(), bgry.size());
+  auto channelOf = [](const cv::Mat& m, int c) {
+    cv::Mat out;
+    cv::extractChannel(m, out, c);
+    return out;
+  };
+  for (size_t k = 0; k < yuv.size(); ++k) {
+    ASSERT_EQ(luma[k].type(), CV_8UC1);
+    EXPECT_EQ(cv::norm(luma[k], channelOf(yuv[k], 0), cv::NORM_INF), 0.0) << "level " << k;
+  }
+  for (size_t k = 0; k < bgry.size(); ++k)
+    EXPECT_EQ(cv::norm(gray[k], channelOf(bgry[k], 3), cv::NORM_INF), 0.0) << "level " << k;
+  // Minified along x from 1.2 to 5 texels per pixel: blocks read one level or blend two.
+  const cv::Size size(90, 8);
+  cv::Mat2f uv(size);
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x)
+      uv(y, x) = cv::Vec2f(1.f + 1.2f * x + 3.8f * x * x / (2.f * size.width), 2.f + 3.f * y);
+  const cv::Mat1b coverage(size, 255);
+  cv::Mat colour(size, CV_8UC3), alone(size, CV_8UC1);
+  MipSampler::sampleRows(yuv, uv, coverage, 0, size.height, TextureWrap::Repeat, true, colour);
+  MipSampler::sampleRows(luma, uv, coverage, 0, size.height, TextureWrap::Repeat, true, alone);
+  EXPECT_EQ(cv::norm(alone, channelOf(colour, 0), cv::NORM_INF), 0.0);
+}
+
 TEST(MipLevel, EveryDrawnPixelBlendsTheTwoLevelsAroundItsBlocksFootprint) {
   cv::Mat3b pattern(128, 128);
   cv::RNG(3).fill(pattern, cv::RNG::UNIFORM, 0, 256);
