@@ -150,29 +150,30 @@ int VisibilityStage::keepOccluded() {
   return kept;
 }
 
+int VisibilityStage::pixelsBeyond(const cv::Mat1b& what, const cv::Mat1b& from, int size) {
+  // Views of kept buffers, and no ~Mat temporaries: each was a box-sized allocation per frame
+  // (about 0.3 MB at 720p, so an mmap and its page faults). ISOLATED: the views' buffers hold
+  // stale pixels beyond them, which the dilation must not read.
+  scratch_ = FrameBuffer::viewOf(scratchBuffer_, from.size());
+  grown_ = FrameBuffer::viewOf(grownBuffer_, from.size());
+  cv::dilate(from, scratch_, cv::getStructuringElement(cv::MORPH_RECT, {size, size}), {-1, -1}, 1,
+             cv::BORDER_CONSTANT | cv::BORDER_ISOLATED);
+  cv::bitwise_not(scratch_, scratch_);
+  cv::bitwise_and(what, scratch_, grown_);
+  return cv::countNonZero(grown_);
+}
+
 bool VisibilityStage::needsEdit(const Mesh& mesh, const std::vector<cv::Point2f>& positions) {
   // Region that no triangle reaches, drawn or hidden, needs nodes. Key-frame mesh that the region
   // left is hidden, not deleted, and comes back with its own coordinates; only appended mesh
   // (extrapolated coordinates) that the region left goes.
-  const int k = 2 * slack() + 1;
-  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, {k, k});
-  // Views of kept buffers, and no ~Mat temporaries: each was a box-sized allocation per frame
-  // (about 0.3 MB at 720p, so an mmap and its page faults). ISOLATED: the views' buffers hold
-  // stale pixels beyond them, which the dilation must not read.
-  scratch_ = FrameBuffer::viewOf(scratchBuffer_, meshMask_.size());
-  grown_ = FrameBuffer::viewOf(grownBuffer_, meshMask_.size());
-  const int border = cv::BORDER_CONSTANT | cv::BORDER_ISOLATED;
-  const cv::Point centre(-1, -1);
-  cv::dilate(meshMask_, scratch_, kernel, centre, 1, border);
-  cv::bitwise_not(scratch_, scratch_);
-  cv::bitwise_and(region_, scratch_, grown_);
   // Growth waits for about four triangles' worth of new region: the cut draws the outline either
   // way (the warp extrapolates the coordinates beyond the mesh), and one edit that appends a run
   // of nodes costs what one that appends a node does (720p: with 24 px the mesh was edited on most
   // frames, 7 ms each; webcam's visibility stage went from 11.7 to 5.3 ms, still-shirt's from 19.3
   // to 9.1, their IoU unchanged or better).
   const int growth = std::max(options_.editPixels, 2 * options_.spacing * options_.spacing);
-  if (cv::countNonZero(grown_) > growth) return true;
+  if (pixelsBeyond(region_, meshMask_, 2 * slack() + 1) > growth) return true;
   appended_.clear();
   for (const cv::Vec3i& t : mesh.triangles)
     if (mesh.ids[t[0]] >= keyNextId_ || mesh.ids[t[1]] >= keyNextId_ ||
@@ -184,11 +185,7 @@ bool VisibilityStage::needsEdit(const Mesh& mesh, const std::vector<cv::Point2f>
   // of 165 frames, 7.4 ms each).
   rasterizeMesh(appended_, positions);
   const int reach = 2 * std::max(slack(), options_.spacing / 2) + 1;
-  cv::dilate(region_, scratch_, cv::getStructuringElement(cv::MORPH_RECT, {reach, reach}), centre,
-             1, border);
-  cv::bitwise_not(scratch_, scratch_);
-  cv::bitwise_and(meshMask_, scratch_, grown_);
-  return cv::countNonZero(grown_) >
+  return pixelsBeyond(meshMask_, region_, reach) >
          std::max(options_.editPixels, options_.spacing * options_.spacing / 4);
 }
 

@@ -101,6 +101,9 @@ class VisibilityStage {
   Status featherCoverage();
   void rasterizeMesh(const std::vector<cv::Vec3i>& triangles,
                      const std::vector<cv::Point2f>& positions);
+  // Pixels of `what` farther than (size - 1) / 2 px (a square) from every pixel of `from`;
+  // both box sized. Uses scratch_ and grown_.
+  int pixelsBeyond(const cv::Mat1b& what, const cv::Mat1b& from, int size);
   // After rasterizeMesh(all triangles); overwrites meshMask_.
   bool needsEdit(const Mesh& mesh, const std::vector<cv::Point2f>& positions);
   void classify(const Mesh& mesh, const std::vector<cv::Point2f>& positions);
