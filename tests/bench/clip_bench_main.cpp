@@ -41,8 +41,10 @@ void printRow(const char* what, const synth::SceneConfig& s, uint64_t key,
 }
 
 ClipSceneResult runClip(const synth::SceneConfig& s, uint64_t key, double smoothing,
-                        std::vector<uint64_t> extra = {}, bool measure = true) {
+                        std::vector<uint64_t> extra = {}, bool measure = true,
+                        bool reversed = false) {
   ClipSceneOptions o;
+  o.reversed = reversed;
   o.scene = s;
   o.keyFrame = key;
   o.extraKeys = std::move(extra);
@@ -57,6 +59,19 @@ void seam(synth::SceneKind kind) {
   s.frames = 90;
   printRow("seam", s, 45, runClip(s, 45, 0.0));
   printRow("seam+sm", s, 45, runClip(s, 45, ClipConfig().trajectorySmoothing));
+}
+
+// The seam's control: the same clip played backwards with the key frame on the same scene frame
+// (45), so that each pass of one run covers the motion of the other pass of the other run. Where
+// the halves of a scene move differently (the cylinder turns 32 degrees before frame 45 and 13
+// after), "bwd" of the clip is to be compared with "fwd" of the reversed clip: a backward pass
+// that tracks as well as a forward one gives the same drift over the same motion.
+void seamControl(synth::SceneKind kind) {
+  synth::SceneConfig s;
+  s.kind = kind;
+  s.frames = 90;
+  printRow("clip", s, 45, runClip(s, 45, 0.0));
+  printRow("reversed", s, 44, runClip(s, 44, 0.0, {}, true, true));
 }
 
 std::vector<double> gWeights = {ClipConfig().trajectorySmoothing};
@@ -133,14 +148,19 @@ int main(int argc, char** argv) {
       if (!std::strcmp(argv[i], mode)) return true;
     return false;
   };
-  if (!all && !want("--seam") && !want("--smooth") && !want("--extra") && !want("--speed")) {
-    std::printf("usage: retexture-clip-bench [--seam] [--smooth] [--extra] [--speed]\n");
+  if (!all && !want("--seam") && !want("--seam-control") && !want("--smooth") && !want("--extra") &&
+      !want("--speed")) {
+    std::printf(
+        "usage: retexture-clip-bench [--seam] [--seam-control] [--smooth] [--extra] [--speed]\n");
     return 2;
   }
   if (want("--seam"))
     for (synth::SceneKind k : {synth::SceneKind::Panel, synth::SceneKind::ClothFabric,
                                synth::SceneKind::ClothPlain, synth::SceneKind::Cylinder})
       seam(k);
+  if (want("--seam-control"))
+    for (synth::SceneKind k : {synth::SceneKind::ClothPlain, synth::SceneKind::Cylinder})
+      seamControl(k);
   if (want("--smooth"))
     for (synth::SceneKind k : {synth::SceneKind::ClothPlain, synth::SceneKind::Panel}) smoothing(k);
   if (want("--extra")) extraKey();

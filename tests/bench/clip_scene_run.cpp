@@ -107,6 +107,10 @@ ClipSceneResult ClipSceneRun::run() {
     return r;
   }
   synth::SceneRenderer renderer(scene);
+  const bool reversed = options_.reversed;
+  auto frameAt = [&](uint64_t i) {
+    return renderer.render(static_cast<int>(reversed ? n - 1 - i : i));
+  };
   const cv::Size size(scene.width, scene.height);
   metrics::CoordinateTexture texture(metrics::CoordinateTexture::sizeFor(size));
   metrics::TempDir tmp;
@@ -124,7 +128,7 @@ ClipSceneResult ClipSceneRun::run() {
   clip.input.resize(n);
   ClipConfig config;
   for (uint64_t i = 0; i < n; ++i) {
-    synth::ClipFrame f = renderer.render(static_cast<int>(i));
+    synth::ClipFrame f = frameAt(i);
     clip.input[i] = f.image;
     if (i == key) cv::imwrite(ctx.maskPath, f.mask);
     for (uint64_t k : options_.extraKeys)
@@ -173,20 +177,20 @@ ClipSceneResult ClipSceneRun::run() {
   auto decode = [&](uint64_t i) { return decoder.decode(coarseOut[i], clip.output[i]); };
   ExtraSurfaceDrift extra;
   if (!options_.extraKeys.empty()) {
-    extra.setKey(renderer.render(static_cast<int>(key)));
+    extra.setKey(frameAt(key));
     const uint64_t k2 = options_.extraKeys.back();
-    extra.setExtraKey(renderer.render(static_cast<int>(k2)), decode(k2));
+    extra.setExtraKey(frameAt(k2), decode(k2));
   }
   metrics::DriftMeter fwd, bwd;
   for (uint64_t i = key; i < n; ++i) {
-    const synth::ClipFrame truth = renderer.render(static_cast<int>(i));
+    const synth::ClipFrame truth = frameAt(i);
     const metrics::DecodedFrame d = decode(i);
     fwd.add(truth, d);
     extra.add(truth, d);
     if (i == key) bwd.add(truth, d);
   }
   for (uint64_t i = key; i-- > 0;) {
-    const synth::ClipFrame truth = renderer.render(static_cast<int>(i));
+    const synth::ClipFrame truth = frameAt(i);
     const metrics::DecodedFrame d = decode(i);
     bwd.add(truth, d);
     extra.add(truth, d);

@@ -19,6 +19,9 @@ struct ClipSceneOptions {
   std::vector<uint64_t> extraKeys;  // each with the true region at that frame as its mask
   std::function<void(ClipConfig&)> tweak;
   bool measure = true;  // false: speed only (the coarse texture once, nothing decoded)
+  // The clip played backwards (its frame i is the scene's frame n - 1 - i): the control for the
+  // seam, whose forward pass then covers the motion of the unreversed clip's backward pass.
+  bool reversed = false;
 };
 
 struct ClipSceneResult {

@@ -19,11 +19,12 @@ using retexture::synth::SceneKind;
 
 namespace {
 
-ClipSceneResult runClip(SceneKind kind, uint64_t key) {
+ClipSceneResult runClip(SceneKind kind, uint64_t key, bool reversed = false) {
   ClipSceneOptions o;
   o.scene.kind = kind;
   o.scene.frames = 90;
   o.keyFrame = key;
+  o.reversed = reversed;
   return ClipSceneRun(o).run();
 }
 
@@ -45,6 +46,27 @@ TEST(ClipGate, KeyFrameInTheMiddleHasNoSeam) {
   EXPECT_LE(r.jitterBefore, r.jitterMean);
   EXPECT_LE(r.jitterAfter, r.jitterMean);
   EXPECT_GE(r.iouMin, 0.95);
+}
+
+// Acceptance 1's premise on a scene whose halves move differently: the cylinder turns 32 degrees
+// before frame 45 and 13 after it, so its backward half drifts more than its forward half
+// (measured 0.86 against 0.41 px). Played backwards with the key frame on the same scene frame,
+// each pass covers the other's motion: the backward pass must drift as the forward pass does over
+// the same motion. Measured (640x480, key on scene frame 45, default smoothing): clip fwd 0.41,
+// bwd 0.86; reversed fwd 0.80, bwd 0.41 px.
+TEST(ClipGate, BackwardPassDriftsAsTheForwardPassOverTheSameMotion) {
+  const ClipSceneResult clip = runClip(SceneKind::Cylinder, 45);
+  const ClipSceneResult reversed = runClip(SceneKind::Cylinder, 44, true);
+  ASSERT_TRUE(clip.error.empty()) << clip.error;
+  ASSERT_TRUE(reversed.error.empty()) << reversed.error;
+  std::printf(
+      "clip gate seam control cylinder: clip drift median fwd %.3f bwd %.3f; reversed fwd %.3f "
+      "bwd %.3f\n",
+      clip.forward.driftMedianMean, clip.backward.driftMedianMean, reversed.forward.driftMedianMean,
+      reversed.backward.driftMedianMean);
+  EXPECT_EQ(clip.untrackedFrames + reversed.untrackedFrames, 0);
+  EXPECT_LE(std::abs(clip.backward.driftMedianMean - reversed.forward.driftMedianMean), 0.1);
+  EXPECT_LE(std::abs(clip.forward.driftMedianMean - reversed.backward.driftMedianMean), 0.1);
 }
 
 // Acceptance 2. Jitter is compared above the code's floor (the perfect tracker's, 0.105 px: the
