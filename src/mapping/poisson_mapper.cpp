@@ -112,11 +112,15 @@ bool PoissonMapper::samePlacement(const PoissonOptions& a, const PoissonOptions&
          a.offsetY == b.offsetY && a.texelScale == b.texelScale;
 }
 
+cv::Matx23d PoissonMapper::replacement(const PoissonOptions& from, const PoissonOptions& to,
+                                       cv::Point2d centre) {
+  const cv::Matx33d m = placement(to, centre) * placement(from, centre).inv();
+  return {m(0, 0), m(0, 1), m(0, 2), m(1, 0), m(1, 1), m(1, 2)};
+}
+
 void PoissonMapper::replace(const PoissonOptions& from, const PoissonOptions& to, UvMap& map,
                             std::vector<cv::Point2f>& uvs) {
-  const cv::Matx33d m =
-      placement(to, map.placementCentre) * placement(from, map.placementCentre).inv();
-  const cv::Matx23d affine(m(0, 0), m(0, 1), m(0, 2), m(1, 0), m(1, 1), m(1, 2));
+  const cv::Matx23d affine = replacement(from, to, map.placementCentre);
   if (!map.uv.empty()) cv::transform(map.uv, map.uv, affine);
   if (!uvs.empty()) {
     cv::Mat2f nodes(static_cast<int>(uvs.size()), 1, reinterpret_cast<cv::Vec2f*>(uvs.data()));

@@ -48,6 +48,9 @@ class PoissonMapper {
   // one affine transform of map.uv and of the nodes' uvs, with no new solve or mesh.
   static void replace(const PoissonOptions& from, const PoissonOptions& to, UvMap& map,
                       std::vector<cv::Point2f>& uvs);
+  // That affine map, for coordinates placed by `from` about `centre`.
+  static cv::Matx23d replacement(const PoissonOptions& from, const PoissonOptions& to,
+                                 cv::Point2d centre);
   static bool samePlacement(const PoissonOptions& a, const PoissonOptions& b);
 
  private:

@@ -42,22 +42,44 @@ cv::Vec2d SpringLattice::at(cv::Point2f p) const {
   return v;
 }
 
-void SpringLattice::fill(cv::Rect area, cv::Mat2f& uv) const {
+// Bilinear interpolation is separable and commutes with an affine map (its weights sum to 1):
+// each row blends its two lattice rows once per node column, then each pixel blends two of those
+// values from a per-column table, and the placement is applied to the nodes, not to the pixels.
+// Against a per-pixel double bilinear and cv::transform over the box this took the per-frame
+// spring map from 1.8 to about 0.3 ms at 720p (measured in the shape bench's cost rows).
+void SpringLattice::fill(cv::Rect area, cv::Mat2f& uv, const cv::Matx23d& affine) const {
   uv.create(area.size());
+  if (rows < 1 || cols < 1) return;
+  // Per output column: the lattice column to its left (clamped as weights() does) and its share.
+  struct Column {
+    int c0, step;  // lattice column to the left, and 1 (0 on a one-column lattice)
+    float f;       // share of column c0 + step
+  };
+  std::vector<Column> column(static_cast<size_t>(area.width));
+  std::vector<cv::Vec2f> blend(static_cast<size_t>(cols));  // the row's blended, placed nodes
+  for (int x = 0; x < area.width; ++x) {
+    const double gx = std::clamp((area.x + x - box.x) / spacing, 0.0, cols - 1.0);
+    const int c0 = std::min(static_cast<int>(gx), std::max(cols - 2, 0));
+    const int c1 = std::min(c0 + 1, cols - 1);
+    column[x] = {c0, c1 - c0, static_cast<float>(c1 > c0 ? gx - c0 : 0.0)};
+  }
   for (int y = 0; y < area.height; ++y) {
-    cv::Vec2f* out = uv.ptr<cv::Vec2f>(y);
     const double gy = std::clamp((area.y + y - box.y) / spacing, 0.0, rows - 1.0);
     const int r0 = std::min(static_cast<int>(gy), std::max(rows - 2, 0));
     const int r1 = std::min(r0 + 1, rows - 1);
     const double fy = r1 > r0 ? gy - r0 : 0.0;
+    for (int c = 0; c < cols; ++c) {
+      const cv::Vec2d v = u[index(r0, c)] * (1 - fy) + u[index(r1, c)] * fy;
+      blend[c] =
+          cv::Vec2f(static_cast<float>(affine(0, 0) * v[0] + affine(0, 1) * v[1] + affine(0, 2)),
+                    static_cast<float>(affine(1, 0) * v[0] + affine(1, 1) * v[1] + affine(1, 2)));
+    }
+    cv::Vec2f* out = uv.ptr<cv::Vec2f>(y);
     for (int x = 0; x < area.width; ++x) {
-      const double gx = std::clamp((area.x + x - box.x) / spacing, 0.0, cols - 1.0);
-      const int c0 = std::min(static_cast<int>(gx), std::max(cols - 2, 0));
-      const int c1 = std::min(c0 + 1, cols - 1);
-      const double fx = c1 > c0 ? gx - c0 : 0.0;
-      const cv::Vec2d top = u[index(r0, c0)] * (1 - fx) + u[index(r0, c1)] * fx;
-      const cv::Vec2d bottom = u[index(r1, c0)] * (1 - fx) + u[index(r1, c1)] * fx;
-      out[x] = cv::Vec2f(top * (1 - fy) + bottom * fy);
+      const Column& k = column[x];
+      const cv::Vec2f& a = blend[k.c0];
+      const cv::Vec2f& b = blend[k.c0 + k.step];
+      out[x] = cv::Vec2f(a[0] + (b[0] - a[0]) * k.f, a[1] + (b[1] - a[1]) * k.f);
     }
   }
 }

@@ -23,8 +23,9 @@ struct SpringLattice {
   // The four nodes around p (clamped to the lattice) and their bilinear weights.
   void weights(cv::Point2f p, int idx[4], double w[4]) const;
   cv::Vec2d at(cv::Point2f p) const;
-  // Per pixel of `area` (inside box), bilinearly from the nodes: map.uv, unplaced.
-  void fill(cv::Rect area, cv::Mat2f& uv) const;
+  // Per pixel of `area` (inside box), bilinearly from the nodes, then through `affine` (the
+  // placement; identity: unplaced).
+  void fill(cv::Rect area, cv::Mat2f& uv, const cv::Matx23d& affine = {1, 0, 0, 0, 1, 0}) const;
   // The bilinear interpolation from `coarse`'s nodes to this lattice's, 2 rows per node and 2
   // columns per coarse node (x and y apart).
   Eigen::SparseMatrix<double> basisFrom(const SpringLattice& coarse) const;

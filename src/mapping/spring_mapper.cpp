@@ -60,10 +60,9 @@ void SpringMapper::alignRigidly(std::vector<cv::Vec2d>& u, const std::vector<cv:
 
 void SpringMapper::writeMap(const SpringLattice& lattice, cv::Point2d centre,
                             const PoissonOptions& placement, UvMap& map) {
-  lattice.fill(map.box, map.uv);
+  // The placement is affine: applied to the lattice's nodes as fill() interpolates them.
+  lattice.fill(map.box, map.uv, PoissonMapper::replacement(PoissonOptions(), placement, centre));
   map.placementCentre = centre;
-  std::vector<cv::Point2f> none;
-  PoissonMapper::replace(PoissonOptions(), placement, map, none);
 }
 
 Status SpringMapper::compute(const cv::Mat1b& luma, const cv::Mat1b& mask, Mesh& mesh, UvMap& map,

@@ -72,6 +72,16 @@ TEST(SpringLattice, BilinearFromTheNodesAndExactCoarseBasis) {
   cv::Mat2f uv;
   l.fill(cv::Rect(40, 50, 5, 5), uv);
   EXPECT_NEAR(uv(1, 2)[0], 2 * 32 + 3, 1e-4);
+  // The placement applied to the nodes is the placement of the filled pixels (over the box's
+  // edges too, where the lattice is clamped).
+  const cv::Matx23d place(0.8, -0.6, 5.0, 0.6, 0.8, -2.0);
+  const cv::Rect all(5, 15, 115, 75);
+  cv::Mat2f plain, placed, expected;
+  l.fill(all, plain);
+  l.fill(all, placed, place);
+  cv::transform(plain, expected, place);
+  EXPECT_LE(cv::norm(placed, expected, cv::NORM_INF), 1e-3);
+  EXPECT_NEAR(placed(0, 0)[0], 0.8 * plain(0, 0)[0] - 0.6 * plain(0, 0)[1] + 5.0, 1e-3);
   // The coarse lattice's interpolation reproduces affine fields exactly on the fine nodes.
   SpringLattice coarse;
   coarse.cover(l.box, 32.0);
