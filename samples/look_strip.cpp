@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// retexture-look-strip: before/after strips of a clip (input | guo + bilinear | ratio + trilinear).
+// retexture-look-strip: before/after strips of a clip (input | before options | after options).
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "retexture/engine.hpp"
+#include "retexture/engine_options.hpp"
 
 namespace {
 
@@ -19,9 +20,11 @@ const char* kUsage =
     "Usage: retexture-look-strip --input CLIP (--mask M | --rect x,y,w,h) --out STRIP.png\n"
     "         [--texture T | --tartan] [--frames 0,30,60] [--panel-width 320]\n"
     "         [--shading-weight W] [--texture-scale F] [--first N] [--crop x,y,w,h]\n"
+    "         [--before key=value,...] [--after key=value,...]\n"
     "CLIP is a directory of frame_%04d.png, read from frame N (the key frame) and cropped.\n"
-    "Each listed frame (counted from N) becomes a row:\n"
-    "the input, shading=guo with bilinear sampling (before), and the defaults (after).\n"
+    "Each listed frame (counted from N) becomes a row: the input, before and after.\n"
+    "Before is shading=guo,texture-filter=bilinear and after the defaults, unless --before or\n"
+    "--after gives engine options (the element's property names) instead.\n"
     "--tartan: a generated red-and-navy tartan instead of a texture file.\n";
 
 struct Options {
@@ -33,6 +36,7 @@ struct Options {
   double textureScale = 1.0;
   int first = 0;
   std::string crop;
+  std::string before = "shading=guo,texture-filter=bilinear", after;
 };
 
 bool parse(int argc, char** argv, Options& o) {
@@ -57,6 +61,10 @@ bool parse(int argc, char** argv, Options& o) {
       o.shadingWeight = std::atof(argv[++i]);
     } else if (more && a == "--first") {
       o.first = std::atoi(argv[++i]);
+    } else if (more && a == "--before") {
+      o.before = argv[++i];
+    } else if (more && a == "--after") {
+      o.after = argv[++i];
     } else if (more && a == "--crop") {
       o.crop = argv[++i];
     } else if (more && a == "--texture-scale") {
@@ -114,6 +122,23 @@ class Clip {
   int index_ = 0;
 };
 
+// Applies "key=value,key=value" (engine option names) to `config`; false after a message.
+bool applyOptions(const std::string& list, retexture::EngineConfig& config) {
+  std::stringstream items(list);
+  for (std::string item; std::getline(items, item, ',');) {
+    const size_t eq = item.find('=');
+    const retexture::Status st =
+        eq == std::string::npos
+            ? retexture::Status::error("'" + item + "' is not key=value")
+            : retexture::setEngineOption(config, item.substr(0, eq), item.substr(eq + 1));
+    if (!st) {
+      std::fprintf(stderr, "retexture-look-strip: %s\n", st.message().c_str());
+      return false;
+    }
+  }
+  return true;
+}
+
 cv::Mat3b panel(const cv::Mat3b& image, int width, const char* label) {
   cv::Mat3b p;
   const int height = image.rows * width / image.cols;
@@ -149,8 +174,11 @@ int main(int argc, char** argv) {
     }
   }
   retexture::EngineConfig before = after;
-  before.shading = retexture::ShadingModel::Guo;
-  before.textureFilter = retexture::TextureFilter::Bilinear;
+  if (!applyOptions(o.before, before) || !applyOptions(o.after, after)) return 2;
+  // The labels name the options, or for the defaults the look they give.
+  const bool lookDefaults = o.before == Options().before && o.after.empty();
+  const std::string beforeLabel = lookDefaults ? "before: guo, bilinear" : "before: " + o.before;
+  const std::string afterLabel = lookDefaults ? "after: ratio, trilinear" : "after: " + o.after;
   retexture::Engine engines[2] = {retexture::Engine(before), retexture::Engine(after)};
   for (const retexture::Engine& e : engines)
     if (!e.valid()) {
@@ -179,8 +207,8 @@ int main(int argc, char** argv) {
     const std::string n = " " + std::to_string(i);
     cv::Mat3b row;
     cv::hconcat(std::vector<cv::Mat3b>{panel(frame, o.panelWidth, ("input" + n).c_str()),
-                                       panel(out[0], o.panelWidth, "before: guo, bilinear"),
-                                       panel(out[1], o.panelWidth, "after: ratio, trilinear")},
+                                       panel(out[0], o.panelWidth, beforeLabel.c_str()),
+                                       panel(out[1], o.panelWidth, afterLabel.c_str())},
                 row);
     rows.push_back(row);
   }

@@ -1,7 +1,8 @@
 #!/bin/sh
 # SPDX-License-Identifier: GPL-3.0-or-later
-# Before/after strips of the look (issue 20) into docs/: a rendered cloth clip and two real clips
-# from Debian's opencv-doc (apt-get install opencv-doc; decoded with gst-launch-1.0).
+# Before/after strips into docs/: the look (issue 20) on a rendered cloth clip and two clips from
+# Debian's opencv-doc (apt-get install opencv-doc; decoded with gst-launch-1.0), and the mapping
+# (issue 17, Poisson | spring) on the opencv-doc sweater.
 # Usage: docs/tools/look_strips.sh [BUILD_DIR]   (after cmake --build BUILD_DIR)
 set -eu
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -31,3 +32,6 @@ decode "$data/vtest.avi" vtest 40
 decode "$data/Megamind.avi" megamind 160
 "$strip" --input "$tmp/megamind" --first 120 --crop 300,180,420,348 --rect 125,140,150,200 \
   --tartan --frames 0,12,24 --panel-width 200 --out "$root/docs/look_megamind.png"
+"$strip" --input "$tmp/megamind" --first 120 --crop 300,180,420,348 --rect 125,140,150,200 \
+  --tartan --frames 0,12,24 --panel-width 240 --before mapping=poisson --after mapping=spring \
+  --out "$root/docs/spring_megamind.png"
