@@ -104,6 +104,11 @@ FrameSpringOptions frameSpringOptions(const EngineConfig& c, const ProcessingSca
   o.coarseSpacing = c.springCoarseSpacing;
   o.iterations = c.springFrameIterations;
   o.featureWeight = c.featureWeight;
+  // temporal-smoothing also draws each coarse node to its last solution, 1000 w (w = 0.1: twice
+  // the features' alpha). Measured on cloth-plain (shape bench, w = 0.1): jitter 0.270 -> 0.168
+  // px and drift 1.21 -> 0.60 px; the weight saturates beyond it (3000: 0.167, 0.53 px), where
+  // the per-frame solve no longer moves from the key frame's.
+  o.temporalWeight = 1000.0 * c.temporalSmoothing;
   // The paper tracks a few feature points: one node per 4 x 4 mesh cells.
   o.featureSpacing = 4.0 * s.spacing;
   o.shape.light = cv::Vec3d(c.lightX, c.lightY, c.lightZ);

@@ -90,6 +90,15 @@ cv::Point2f SpringFrameSolver::nodeAt(size_t i, const std::vector<cv::Point2f>& 
 void SpringFrameSolver::anchors(const std::vector<uint8_t>& stable,
                                 std::vector<SpringAnchor>& out) const {
   out.clear();
+  if (options_.temporalWeight > 0.0)
+    for (size_t j = 0; j < v_.size(); ++j) {
+      SpringAnchor t;
+      t.node[0] = static_cast<int>(j);
+      t.w[0] = 1.0;
+      t.target = v_[j];
+      t.weight = options_.temporalWeight;
+      out.push_back(t);
+    }
   const double sigma = 0.25 * options_.featureSpacing, reach = options_.featureSpacing;
   for (int k : features_) {
     if (k >= static_cast<int>(stable.size()) || !stable[k]) continue;

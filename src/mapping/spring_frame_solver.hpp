@@ -21,6 +21,9 @@ struct FrameSpringOptions {
   // Feature points: at most one tracked node per cell of this many px (the paper tracks few).
   double featureSpacing = 64.0;
   double outsideWeight = 0.05;
+  // Each coarse node drawn to its last solution with this weight (0: off): a temporal prior on
+  // the per-frame solve, whose normals are re-estimated from each frame's noisy shading.
+  double temporalWeight = 0.0;
   ShapeOptions shape;  // its sigmas are scaled to the quarter-resolution luma the frame uses
 };
 

@@ -2,6 +2,8 @@
 // Unit tests of the spring mapping (Fang & Hart sec. III): lattice, network, mapper and options.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "moving_square.hpp"
 
 #include <cmath>
@@ -311,6 +313,44 @@ TEST(SpringFrameSolver, FeaturesKeepTheirTextureCoordinates) {
   EXPECT_LT(worst, 1.0);  // a rigid move changes no normal: nothing should swim
 }
 
+// The temporal prior: on a still disc whose shading is re-noised every frame, the per-frame
+// solution moves less from frame to frame with each node drawn to its last solution (weight
+// 100, what temporal-smoothing 0.1 sets).
+TEST(SpringFrameSolver, TemporalWeightDampsNoisyShading) {
+  cv::Mat1b luma, mask;
+  shadedDisc({160, 120}, luma, mask);
+  const cv::Rect box = cv::boundingRect(mask);
+  Mesh mesh = gridMesh(box, 16);
+  UvMap map;
+  SpringMapper mapper{SpringOptions(), PoissonOptions()};
+  ASSERT_TRUE(mapper.compute(luma, mask, mesh, map, nullptr, 16));
+  const std::vector<uint8_t> stable(mesh.positions.size(), 1);
+  auto frameToFrame = [&](double weight) {
+    SpringFrameSolver solver;
+    FrameSpringOptions o;
+    o.featureSpacing = 48;
+    o.temporalWeight = weight;
+    EXPECT_TRUE(solver.setKey(mapper.lattice(), mapper.normals().light(), luma, mask, mesh, o));
+    cv::RNG rng(7);
+    std::vector<cv::Vec2d> last = solver.v();
+    double change = 0;
+    for (int f = 0; f < 8; ++f) {
+      cv::Mat1b noisy = luma.clone(), noise(luma.size());
+      rng.fill(noise, cv::RNG::UNIFORM, 0, 24);
+      cv::add(noisy, noise, noisy, mask);
+      EXPECT_TRUE(solver.solve(noisy, mask(map.box), map.box, mesh.positions, stable));
+      for (size_t i = 0; i < last.size(); ++i) change += cv::norm(solver.v()[i] - last[i]);
+      last = solver.v();
+    }
+    return change / (8.0 * static_cast<double>(last.size()));
+  };
+  const double free = frameToFrame(0.0), damped = frameToFrame(100.0);
+  std::printf("per-frame spring, noisy shading: mean node change %.4f free, %.4f damped\n", free,
+              damped);
+  EXPECT_GT(free, 0.0);
+  EXPECT_LT(damped, 0.6 * free);  // measured 0.0168 against 0.0325
+}
+
 TEST(FrameHold, CopiesEveryPlane) {
   cv::Mat1b y(6, 8), u(3, 4), v(3, 4);
   cv::randu(y, 0, 255), cv::randu(u, 0, 255), cv::randu(v, 0, 255);
@@ -425,13 +465,19 @@ TEST(EngineSpring, TemporalSmoothingHoldsOneFrame) {
     }
     EXPECT_EQ(sa.outputFrame, static_cast<int64_t>(i - 1));
     EXPECT_TRUE(sa.modified);
-    EXPECT_LT(cv::norm(a, direct[i - 1], cv::NORM_L1) / a.total(), 3.0) << i;
+    // Close to the plain engine's frame i - 1: they differ by the look-ahead and by the temporal
+    // prior that temporal-smoothing also sets, which holds the solution near the key frame's
+    // where the plain engine moves to each frame's quarter-resolution one (flushed frame: 3.16,
+    // 0.26 without the prior).
+    EXPECT_LT(cv::norm(a, direct[i - 1], cv::NORM_L1) / a.total(), 4.0) << i;
     EXPECT_GT(cv::norm(a, frames[i - 1], cv::NORM_L1) / a.total(), 10.0) << i;  // retextured
   }
   cv::Mat3b last = frames.back().clone();
   FrameView vl = bgrView(last);
   EXPECT_EQ(delayed.flush(vl).outputFrame, 3);
-  EXPECT_LT(cv::norm(last, direct[3], cv::NORM_L1) / last.total(), 3.0);
+  const double flushed = cv::norm(last, direct[3], cv::NORM_L1) / last.total();
+  std::printf("flushed frame against the plain engine's: %.2f\n", flushed);
+  EXPECT_LT(flushed, 4.0);
   EXPECT_EQ(delayed.flush(vl).outputFrame, -1);  // nothing held any more
 }
 
