@@ -269,34 +269,43 @@ void shadedDisc(cv::Point2d c, cv::Mat1b& luma, cv::Mat1b& mask) {
     }
 }
 
+// The disc's key frame: its luma and mask, a 16 px grid mesh and the spring mapping.
+struct DiscKey {
+  cv::Mat1b luma, mask;
+  Mesh mesh;
+  UvMap map;
+  SpringMapper mapper{SpringOptions(), PoissonOptions()};
+  DiscKey() {
+    shadedDisc({160, 120}, luma, mask);
+    mesh = gridMesh(cv::boundingRect(mask), 16);
+  }
+  bool map16() { return static_cast<bool>(mapper.compute(luma, mask, mesh, map, nullptr, 16)); }
+};
+
 // Per frame, the tracked nodes are the feature points: when the surface moves (here by (6, 4)
 // px, the mesh with it), the texture coordinate at each feature stays the key frame's; on the
 // key frame itself the solution does not move.
 TEST(SpringFrameSolver, FeaturesKeepTheirTextureCoordinates) {
-  cv::Mat1b luma, mask;
-  shadedDisc({160, 120}, luma, mask);
-  const cv::Rect box = cv::boundingRect(mask);
-  Mesh mesh = gridMesh(box, 16);
-  UvMap map;
-  SpringMapper mapper{SpringOptions(), PoissonOptions()};
-  ASSERT_TRUE(mapper.compute(luma, mask, mesh, map, nullptr, 16));
+  DiscKey d;
+  ASSERT_TRUE(d.map16());
   SpringFrameSolver solver;
   FrameSpringOptions o;
   o.featureSpacing = 48;
   o.iterations = 2;
-  ASSERT_TRUE(solver.setKey(mapper.lattice(), mapper.normals().light(), luma, mask, mesh, o));
+  ASSERT_TRUE(
+      solver.setKey(d.mapper.lattice(), d.mapper.normals().light(), d.luma, d.mask, d.mesh, o));
   const std::vector<cv::Vec2d> key = solver.v();
-  const std::vector<uint8_t> stable(mesh.positions.size(), 1);
-  ASSERT_TRUE(solver.solve(luma, mask(map.box), map.box, mesh.positions, stable));
+  const std::vector<uint8_t> stable(d.mesh.positions.size(), 1);
+  ASSERT_TRUE(solver.solve(d.luma, d.mask(d.map.box), d.map.box, d.mesh.positions, stable));
   double moved = 0;
   for (size_t i = 0; i < key.size(); ++i) moved = std::max(moved, cv::norm(solver.v()[i] - key[i]));
   EXPECT_LT(moved, 0.5);
 
   cv::Mat1b luma2, mask2;
   shadedDisc({166, 124}, luma2, mask2);
-  std::vector<cv::Point2f> shifted = mesh.positions;
+  std::vector<cv::Point2f> shifted = d.mesh.positions;
   for (cv::Point2f& p : shifted) p += cv::Point2f(6.f, 4.f);
-  const cv::Rect box2 = map.box + cv::Point(6, 4);
+  const cv::Rect box2 = d.map.box + cv::Point(6, 4);
   for (int k = 0; k < 3; ++k)
     ASSERT_TRUE(solver.solve(luma2, mask2(box2 & cv::Rect(0, 0, 320, 240)),
                              box2 & cv::Rect(0, 0, 320, 240), shifted, stable));
@@ -304,9 +313,9 @@ TEST(SpringFrameSolver, FeaturesKeepTheirTextureCoordinates) {
   solver.fineFor(solver.v(), now);
   double worst = 0;
   int inside = 0;
-  for (const cv::Point2f& p : mesh.positions) {
-    if (!mask(cvRound(p.y), cvRound(p.x))) continue;
-    worst = std::max(worst, cv::norm(now.at(p) - mapper.lattice().at(p)));
+  for (const cv::Point2f& p : d.mesh.positions) {
+    if (!d.mask(cvRound(p.y), cvRound(p.x))) continue;
+    worst = std::max(worst, cv::norm(now.at(p) - d.mapper.lattice().at(p)));
     ++inside;
   }
   EXPECT_GT(inside, 50);
@@ -317,28 +326,24 @@ TEST(SpringFrameSolver, FeaturesKeepTheirTextureCoordinates) {
 // solution moves less from frame to frame with each node drawn to its last solution (weight
 // 100, what temporal-smoothing 0.1 sets).
 TEST(SpringFrameSolver, TemporalWeightDampsNoisyShading) {
-  cv::Mat1b luma, mask;
-  shadedDisc({160, 120}, luma, mask);
-  const cv::Rect box = cv::boundingRect(mask);
-  Mesh mesh = gridMesh(box, 16);
-  UvMap map;
-  SpringMapper mapper{SpringOptions(), PoissonOptions()};
-  ASSERT_TRUE(mapper.compute(luma, mask, mesh, map, nullptr, 16));
-  const std::vector<uint8_t> stable(mesh.positions.size(), 1);
+  DiscKey d;
+  ASSERT_TRUE(d.map16());
+  const std::vector<uint8_t> stable(d.mesh.positions.size(), 1);
   auto frameToFrame = [&](double weight) {
     SpringFrameSolver solver;
     FrameSpringOptions o;
     o.featureSpacing = 48;
     o.temporalWeight = weight;
-    EXPECT_TRUE(solver.setKey(mapper.lattice(), mapper.normals().light(), luma, mask, mesh, o));
+    EXPECT_TRUE(
+        solver.setKey(d.mapper.lattice(), d.mapper.normals().light(), d.luma, d.mask, d.mesh, o));
     cv::RNG rng(7);
     std::vector<cv::Vec2d> last = solver.v();
     double change = 0;
     for (int f = 0; f < 8; ++f) {
-      cv::Mat1b noisy = luma.clone(), noise(luma.size());
+      cv::Mat1b noisy = d.luma.clone(), noise(d.luma.size());
       rng.fill(noise, cv::RNG::UNIFORM, 0, 24);
-      cv::add(noisy, noise, noisy, mask);
-      EXPECT_TRUE(solver.solve(noisy, mask(map.box), map.box, mesh.positions, stable));
+      cv::add(noisy, noise, noisy, d.mask);
+      EXPECT_TRUE(solver.solve(noisy, d.mask(d.map.box), d.map.box, d.mesh.positions, stable));
       for (size_t i = 0; i < last.size(); ++i) change += cv::norm(solver.v()[i] - last[i]);
       last = solver.v();
     }
