@@ -47,7 +47,7 @@ struct Options {
   bool costOnly = false;     // only the look's cost rows
   bool shapeOnly = false;    // only the RotoTexture rows (shape.md)
   std::string shapePicture;  // write the Poisson vs spring picture there and stop
-  std::string shapePart;     // --shape-part jitter|cost: only those RotoTexture rows
+  std::string shapePart;     // --shape-part jitter|cost|distortion: only those rows
   int speedFrames = 30;
   uint64_t seed = 1;
   double sceneSpeed = 1.0;  // 0: a still subject (only the sensor noise changes)
@@ -78,7 +78,8 @@ void usage() {
       "mapping=poisson\n"
       "  vs spring against the true surface metric, drift with mapping=spring, and the key\n"
       "  frame's mapping cost at 1280x720.\n"
-      "--shape-part jitter|cost: only the per-frame jitter or the 720p cost rows of it.\n"
+      "--shape-part jitter|cost|distortion: only the per-frame jitter, the 720p cost or the\n"
+      "  key-frame distortion rows of it.\n"
       "--shape-picture FILE: the cylinder's key frame with a checker, Poisson | spring (PNG).\n"
       "--look-only: only the look table (look.md): shading error against the true shade,\n"
       "  outline coverage error, shimmer on a still 60-degree panel, and the render stage's cost\n"

@@ -167,6 +167,7 @@ void ShapeBench::run(const Row& row, int frames, uint64_t seed, bool drift, bool
     row(name, "key distortion p90, spring", s.p90);
     row(name, "key distortion pixels, poisson / spring", double(p.pixels) / std::max(1, s.pixels));
   }
+  if (only == "distortion") return;
   if (drift) driftRows(row, frames, seed);
   jitterRows(row, frames, seed);
   if (cost) costRows(row, seed);
