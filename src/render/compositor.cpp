@@ -118,18 +118,30 @@ inline v_uint8x16 toBytes(const v_int32x4& a, const v_int32x4& b, const v_int32x
   return cv::v_pack_u(cv::v_pack(a, b), cv::v_pack(c, d));
 }
 
-// base + round((target - base) * coverage * k), 16 lanes.
-inline v_uint8x16 blend16(const v_uint8x16& base, const v_uint8x16& target, const F16& a) {
-  const F16 b = toFloat(base), t = toFloat(target);
-  v_int32x4 r[4];
-  for (int j = 0; j < 4; ++j) r[j] = cv::v_round(b.v[j] + (t.v[j] - b.v[j]) * a.v[j]);
-  return toBytes(r[0], r[1], r[2], r[3]);
+// 16 blend weights coverage * k. Opaque: every coverage is 255 and k 1/255, so each blend is its
+// target (base + round((target - base) * a) with a = 1, to the bit) and skips the float work:
+// the region's inside, most of its pixels.
+struct Alpha16 {
+  F16 f;
+  bool opaque = false;
+};
+
+inline Alpha16 alpha16(const v_uint8x16& coverage, float k) {
+  Alpha16 a;
+  a.opaque = k == 1.f / 255.f && cv::v_check_all(coverage == cv::v_setall_u8(255));
+  if (a.opaque) return a;
+  a.f = toFloat(coverage);
+  for (v_float32x4& v : a.f.v) v = v * cv::v_setall_f32(k);
+  return a;
 }
 
-inline F16 alpha16(const v_uint8x16& coverage, float k) {
-  F16 a = toFloat(coverage);
-  for (v_float32x4& v : a.v) v = v * cv::v_setall_f32(k);
-  return a;
+// base + round((target - base) * coverage * k), 16 lanes.
+inline v_uint8x16 blend16(const v_uint8x16& base, const v_uint8x16& target, const Alpha16& a) {
+  if (a.opaque) return target;
+  const F16 b = toFloat(base), t = toFloat(target);
+  v_int32x4 r[4];
+  for (int j = 0; j < 4; ++j) r[j] = cv::v_round(b.v[j] + (t.v[j] - b.v[j]) * a.f.v[j]);
+  return toBytes(r[0], r[1], r[2], r[3]);
 }
 
 inline v_int32x4 clampInt(const v_int32x4& x) {
@@ -145,8 +157,8 @@ struct Ratio16 {
 
 // 16 RGB-family pixels at p (3 or 4 bytes each) from 16 BGRY texture samples; eq. 12, or ratio
 // shading when `ratio` is set (as blendRgbRatioRow).
-inline void blendRgb16(uint8_t* p, int bpp, bool rgbOrder, const uint8_t* t, const F16& a, float im,
-                       const Ratio16* ratio = nullptr) {
+inline void blendRgb16(uint8_t* p, int bpp, bool rgbOrder, const uint8_t* t, const Alpha16& a,
+                       float im, const Ratio16* ratio = nullptr) {
   v_uint8x16 c0, c1, c2, c3 = cv::v_setzero_u8(), tb, tg, tr, ty;
   if (bpp == 3)
     cv::v_load_deinterleave(p, c0, c1, c2);
@@ -185,8 +197,10 @@ inline void blendRgb16(uint8_t* p, int bpp, bool rgbOrder, const uint8_t* t, con
             ? one
             : cv::v_min(one, cv::v_min(bound(db), cv::v_min(bound(dg), bound(dr))));
     auto blendOne = [&](const F16& I, const v_float32x4& d) {
-      const v_float32x4 target = cv::v_cvt_f32(clampInt(cv::v_round(y + sc * d)));
-      return cv::v_round(I.v[j] + (target - I.v[j]) * a.v[j]);
+      const v_int32x4 target = clampInt(cv::v_round(y + sc * d));
+      if (a.opaque) return target;
+      const v_float32x4 tf = cv::v_cvt_f32(target);
+      return cv::v_round(I.v[j] + (tf - I.v[j]) * a.f.v[j]);
     };
     ob[j] = blendOne(B, db), og[j] = blendOne(G, dg), orr[j] = blendOne(R, dr);
   }
@@ -298,7 +312,7 @@ inline void chroma16(uint8_t* cb, uint8_t* cr, int step, const cv::Vec3b* t, con
   else
     cv::v_load_deinterleave(cb, ib, ir);
   if (factor) tb = ratioChroma16(tb, factor), tr = ratioChroma16(tr, factor);
-  const F16 a = alpha16(cv::v_load(cov), 1.f / 255.f);
+  const Alpha16 a = alpha16(cv::v_load(cov), 1.f / 255.f);
   const v_uint8x16 ob = blend16(ib, tb, a), orr = blend16(ir, tr, a);
   if (step == 1)
     cv::v_store(cb, ob), cv::v_store(cr, orr);
@@ -365,7 +379,7 @@ struct RatioShade {
 #if CV_SIMD128
 // 16 lanes of blendLumaRatioRow's expression, evaluated in the same order.
 inline v_uint8x16 ratioLuma16(const v_uint8x16& yi8, const v_uint8x16& yt8, const float* factor,
-                              const F16& a, const RatioShade& rs) {
+                              const Alpha16& a, const RatioShade& rs) {
   const F16 YI = toFloat(yi8), YT = toFloat(yt8);
   const v_float32x4 im = cv::v_setall_f32(1.f - rs.m), black = cv::v_setall_f32(rs.black),
                     knee = cv::v_setall_f32(rs.field.knee()), zero = cv::v_setzero_f32();
@@ -374,8 +388,8 @@ inline v_uint8x16 ratioLuma16(const v_uint8x16& yi8, const v_uint8x16& yt8, cons
     const v_float32x4 f = cv::v_load(factor + 4 * j);
     const v_float32x4 h = cv::v_max(zero, (YI.v[j] - black) - knee);
     const v_float32x4 target = black + (YT.v[j] - black) * f + im * h;
-    const v_float32x4 t = cv::v_cvt_f32(clampInt(cv::v_round(target)));
-    r[j] = cv::v_round(YI.v[j] + (t - YI.v[j]) * a.v[j]);
+    const v_int32x4 t = clampInt(cv::v_round(target));
+    r[j] = a.opaque ? t : cv::v_round(YI.v[j] + (cv::v_cvt_f32(t) - YI.v[j]) * a.f.v[j]);
   }
   return toBytes(r[0], r[1], r[2], r[3]);
 }
