@@ -46,7 +46,7 @@ cv::Vec2d SpringLattice::at(cv::Point2f p) const {
 // each row blends its two lattice rows once per node column, then each pixel blends two of those
 // values from a per-column table, and the placement is applied to the nodes, not to the pixels.
 // Against a per-pixel double bilinear and cv::transform over the box this took the per-frame
-// spring map from 1.8 to about 0.3 ms at 720p (measured in the shape bench's cost rows).
+// spring map (lattice and fill) from 1.8 to 0.5 ms at 720p (the shape bench, cost rows).
 void SpringLattice::fill(cv::Rect area, cv::Mat2f& uv, const cv::Matx23d& affine) const {
   uv.create(area.size());
   if (rows < 1 || cols < 1) return;
