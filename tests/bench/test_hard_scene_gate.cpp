@@ -52,6 +52,9 @@ struct HardLimit {
 // from these; lookalike's from the worst of the merges (occl 87.6 %): its table rises in front of
 // the shirt, an occluder of the shirt's colour that the global colour model cannot tell from it
 // and that the key frame's local windows never saw.
+// Turn-half (the cylinder turns 178 degrees one way; added 2026-12-25 at c471829): drift 23.13 /
+// 37.98, iou 1.000, ret.med 29.8 (58 frames). Its drift about doubled with hidden-not-deleted
+// (6472c2d; the clip tool's bench: 14.3 -> 23.5 px, docs/retexture-clip.md) while no gate ran it.
 const HardLimit kLimits[] = {
     {SceneKind::Satin, 30, 11.5, 22.5, kUnchecked, kUnchecked, kUnchecked, 9},
     {SceneKind::Hand, 80, 131, 175, 0.49, 0.9, 250, 0},
@@ -59,6 +62,7 @@ const HardLimit kLimits[] = {
     {SceneKind::Exposure, 70, 0.4, 0.85, 0.94, kUnchecked, kUnchecked, 0},
     {SceneKind::H264, 30, 0.72, 1.65, 0.95, kUnchecked, kUnchecked, 0},
     {SceneKind::Lookalike, 70, 0.86, 5.9, 0.50, 0.95, 13, 0},
+    {SceneKind::TurnHalf, 90, 35, 57, 0.95, kUnchecked, 45, 0},
 };
 
 void PrintTo(const HardLimit& l, std::ostream* os) {
