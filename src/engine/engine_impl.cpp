@@ -708,7 +708,7 @@ void EngineImpl::finishFrame(FrameView& frame, FrameStats& stats) {
   lastCut_ = cut;
   lastTracked_ = true;
   if (trackOnly_) return;
-  const bool perFrame = springFrame(frame, stats) && !deferRender_;
+  const bool perFrame = springFrame(frame, stats);
   const Clock::time_point t = Clock::now();
   warper_.warp(perFrame ? frameMap_ : keyMap_, mesh_.positions, positions_, drawn, size_,
                currentMap_, cut ? visibility_.coverageBox() : cv::Rect());
@@ -849,9 +849,10 @@ bool EngineImpl::springFrame(const FrameView& frame, FrameStats& stats) {
   // A deferred frame is drawn from the smoothed coordinates (outputHeld builds that map): this
   // frame's own map would only be warped for its coverage, which is the key map's (writeMap
   // keeps it), so that warp takes the key map and no map is filled here.
-  if (st && !deferRender_) buildFrameMap(frameSpring_.v());
+  const bool ownMap = st && !deferRender_;
+  if (ownMap) buildFrameMap(frameSpring_.v());
   stats.us.spring = since(t);
-  return static_cast<bool>(st);
+  return ownMap;
 }
 
 void EngineImpl::buildFrameMap(const std::vector<cv::Vec2d>& v) {

@@ -141,7 +141,8 @@ class EngineImpl {
   // Composites and draws the overlay for these node positions and triangles.
   void renderAt(FrameView& frame, FrameStats& stats, const UvMap& map,
                 const std::vector<cv::Point2f>& positions, const std::vector<cv::Vec3i>& triangles);
-  // Per-frame spring: solves this frame and builds frameMap_ from the result; false: not run.
+  // Per-frame spring: solves this frame and, unless its render is deferred, builds frameMap_
+  // from the result; true when frameMap_ is this frame's.
   bool springFrame(const FrameView& frame, FrameStats& stats);
   // frameMap_ (over the key map's box, its coverage) from the coarse state v.
   void buildFrameMap(const std::vector<cv::Vec2d>& v);
