@@ -161,6 +161,11 @@ bool parse(int argc, char** argv, Options& o) {
     } else if (a == "--shape-part" && more) {
       o.shapeOnly = true;
       o.shapePart = argv[++i];
+      if (o.shapePart != "jitter" && o.shapePart != "cost" && o.shapePart != "distortion") {
+        std::fprintf(stderr, "--shape-part: '%s' is not jitter, cost or distortion\n",
+                     o.shapePart.c_str());
+        return false;
+      }
     } else if (a == "--shape-picture" && more) {
       o.shapePicture = argv[++i];
     } else if (a == "--look-cost-only") {
