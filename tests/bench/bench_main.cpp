@@ -325,7 +325,7 @@ int runShape(const Options& o) {
     std::fflush(stdout);
     md << "| " << scene << " | " << what << " | " << cv::format("%.4f", v) << " |\n";
   };
-  ShapeBench::run(row, o.frames, o.seed, true, o.speed, o.shapePart);
+  ShapeBench::run(row, o.frames, o.seed, true, o.speed, o.shapePart, o.realOptions.engine);
   std::ofstream(o.out + "/shape.md") << md.str();
   std::printf("wrote %s/shape.md\n", o.out.c_str());
   return 0;

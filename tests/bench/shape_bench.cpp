@@ -16,24 +16,32 @@ namespace retexture::bench {
 
 namespace {
 
-void spring(EngineConfig& c) {
-  c.mapping = MappingKind::Spring;
+// mapping=spring, then the bench's --engine-opt pairs.
+EngineMethod::Tweak spring(const EngineOptions& extra) {
+  return [extra](EngineConfig& c) {
+    c.mapping = MappingKind::Spring;
+    extra.apply(c);
+  };
 }
 
-void perFrame(EngineConfig& c, double w) {
-  c.mapping = MappingKind::Spring;
-  c.springPerFrame = true;
-  c.temporalSmoothing = w;
+// Per-frame spring with temporal smoothing w, then the --engine-opt pairs.
+EngineMethod::Tweak perFrame(const EngineOptions& extra, double w) {
+  return [extra, w](EngineConfig& c) {
+    c.mapping = MappingKind::Spring;
+    c.springPerFrame = true;
+    c.temporalSmoothing = w;
+    extra.apply(c);
+  };
 }
 
-void driftRows(const ShapeBench::Row& row, int frames, uint64_t seed) {
+void driftRows(const ShapeBench::Row& row, int frames, uint64_t seed, const EngineOptions& x) {
   for (synth::SceneKind kind : synth::allScenes()) {
     synth::SceneConfig c;
     c.kind = kind, c.seed = seed;
     c.frames = frames > 0 ? frames : synth::sceneFrames(kind);
     metrics::ClipRunner runner(c, true);
     runner.add(std::make_unique<EngineMethod>("poisson"));
-    runner.add(std::make_unique<EngineMethod>("spring", spring));
+    runner.add(std::make_unique<EngineMethod>("spring", spring(x)));
     if (Status st = runner.run(); !st) {
       row(synth::sceneName(kind), "drift run failed: " + st.message(), 0.0);
       continue;
@@ -47,15 +55,15 @@ void driftRows(const ShapeBench::Row& row, int frames, uint64_t seed) {
 
 // Per-frame mode on the low-texture cloth: jitter (frame-to-frame change of a surface point's
 // coordinate) without and with the temporal smoothing.
-void jitterRows(const ShapeBench::Row& row, int frames, uint64_t seed) {
+void jitterRows(const ShapeBench::Row& row, int frames, uint64_t seed, const EngineOptions& x) {
   synth::SceneConfig c;
   c.kind = synth::SceneKind::ClothPlain, c.seed = seed;
   c.frames = frames > 0 ? frames : synth::sceneFrames(c.kind);
   metrics::ClipRunner runner(c, true);
-  runner.add(std::make_unique<EngineMethod>("spring key frame", spring));
+  runner.add(std::make_unique<EngineMethod>("spring key frame", spring(x)));
   for (double w : {0.0, 0.1, 0.5, 1.0})
-    runner.add(std::make_unique<EngineMethod>(cv::format("spring per frame, w=%.1f", w),
-                                              [w](EngineConfig& e) { perFrame(e, w); }));
+    runner.add(
+        std::make_unique<EngineMethod>(cv::format("spring per frame, w=%.1f", w), perFrame(x, w)));
   if (Status st = runner.run(); !st) {
     row("cloth-plain", "jitter run failed: " + st.message(), 0.0);
     return;
@@ -67,16 +75,15 @@ void jitterRows(const ShapeBench::Row& row, int frames, uint64_t seed) {
   }
 }
 
-void costRows(const ShapeBench::Row& row, uint64_t seed) {
+void costRows(const ShapeBench::Row& row, uint64_t seed, const EngineOptions& x) {
   for (synth::SceneKind kind : {synth::SceneKind::Cylinder, synth::SceneKind::ClothFabric}) {
     synth::SceneConfig c;
     c.kind = kind, c.width = 1280, c.height = 720, c.frames = 30, c.supersample = 1;
     c.seed = seed;
     metrics::ClipRunner runner(c, false);
     runner.add(std::make_unique<EngineMethod>("poisson"));
-    runner.add(std::make_unique<EngineMethod>("spring", spring));
-    runner.add(std::make_unique<EngineMethod>("spring per frame, w=0.1",
-                                              [](EngineConfig& e) { perFrame(e, 0.1); }));
+    runner.add(std::make_unique<EngineMethod>("spring", spring(x)));
+    runner.add(std::make_unique<EngineMethod>("spring per frame, w=0.1", perFrame(x, 0.1)));
     if (Status st = runner.run(); !st) continue;
     const std::string name = std::string(synth::sceneName(kind)) + "-720p";
     for (const metrics::MethodResult& m : runner.results()) {
@@ -153,14 +160,14 @@ Status ShapeBench::picture(const std::string& path, uint64_t seed) {
 }
 
 void ShapeBench::run(const Row& row, int frames, uint64_t seed, bool drift, bool cost,
-                     const std::string& only) {
-  if (only == "jitter") return jitterRows(row, frames, seed);
-  if (only == "cost") return costRows(row, seed);
+                     const std::string& only, const EngineOptions& extra) {
+  if (only == "jitter") return jitterRows(row, frames, seed, extra);
+  if (only == "cost") return costRows(row, seed, extra);
   using K = synth::SceneKind;
   for (K kind : {K::Cylinder, K::Sphere, K::ClothFabric, K::ClothPlain, K::Panel}) {
     const std::string name = synth::sceneName(kind);
     const metrics::DistortionResult p = distortion(kind, {}, seed);
-    const metrics::DistortionResult s = distortion(kind, spring, seed);
+    const metrics::DistortionResult s = distortion(kind, spring(extra), seed);
     row(name, "key distortion median, poisson", p.median);
     row(name, "key distortion median, spring", s.median);
     row(name, "key distortion p90, poisson", p.p90);
@@ -168,9 +175,9 @@ void ShapeBench::run(const Row& row, int frames, uint64_t seed, bool drift, bool
     row(name, "key distortion pixels, poisson / spring", double(p.pixels) / std::max(1, s.pixels));
   }
   if (only == "distortion") return;
-  if (drift) driftRows(row, frames, seed);
-  jitterRows(row, frames, seed);
-  if (cost) costRows(row, seed);
+  if (drift) driftRows(row, frames, seed, extra);
+  jitterRows(row, frames, seed, extra);
+  if (cost) costRows(row, seed, extra);
 }
 
 }  // namespace retexture::bench

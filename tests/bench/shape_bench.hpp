@@ -7,6 +7,7 @@
 #include <string>
 
 #include "engine_method.hpp"
+#include "engine_options.hpp"
 #include "generator/scene_config.hpp"
 #include "metrics/distortion_meter.hpp"
 
@@ -21,9 +22,10 @@ class ShapeBench {
                                               const EngineMethod::Tweak& tweak, uint64_t seed = 1);
   // All rows: distortion on cylinder, sphere, cloth-fabric, cloth-plain and panel; drift on the
   // default scenes (frames each, 0 = their own length); cost at 720p.
-  // only: "jitter" or "cost" runs those rows alone; empty = all.
+  // only: "jitter", "cost" or "distortion" runs those rows alone; empty = all.
+  // extra: the bench's --engine-opt pairs, applied to every spring configuration.
   static void run(const Row& row, int frames, uint64_t seed, bool drift, bool cost,
-                  const std::string& only = "");
+                  const std::string& only = "", const EngineOptions& extra = {});
   // docs/spring_cylinder.png: the turning cylinder's key frame with a checker texture, mapped by
   // Poisson (left) and by the spring network (right), cropped to the cylinder, half size.
   static Status picture(const std::string& path, uint64_t seed = 1);
