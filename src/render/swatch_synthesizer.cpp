@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <new>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -27,56 +29,86 @@ std::vector<int> origins(int length, int side, int step, bool wrap) {
   return starts;
 }
 
+// Each patch's generator: the seed and the patch's index, whatever thread places it.
+uint64_t patchSeed(uint64_t seed, int id) {
+  return seed + 0x9E3779B97F4A7C15ull * static_cast<uint64_t>(id + 1);
+}
+
+// Whether two patches of `side` px at a and b touch along one axis: one's window (its ring
+// included) meets the other's pixels.
+bool touches(int a, int b, int side, int length, bool wrap) {
+  int d = b - a;
+  if (wrap) {
+    d = (d % length + length) % length;
+    if (d > length / 2) d -= length;
+  }
+  return std::abs(d) <= side + 1;
+}
+
 }  // namespace
 
-// Texture placed so far, its state per pixel (SeamCut's kEmpty / kFilled) and patch index.
-struct SwatchSynthesizer::Canvas {
-  cv::Mat3b colour;
-  cv::Mat1b state;
-  cv::Mat1i label;
-  bool wrap = false;
-  std::vector<int> xs, ys;  // window column / row -> canvas column / row, or -1 beyond it
+SwatchSynthesizer::SwatchSynthesizer(const SwatchOptions& options) : options_(options) {
+  for (auto& p : placers_) p = std::make_unique<PatchPlacer>(options.tolerance, options.reconcile);
+}
 
-  Canvas(cv::Size size, bool wraps)
-      : colour(size, cv::Vec3b(0, 0, 0)),
-        state(size, SeamCut::kEmpty),
-        label(size, -1),
-        wrap(wraps) {}
+// A wavefront: patch (r, c) is in wave c + 2 r, so that it follows its left neighbour and the
+// three above it, as in raster order, while patches two columns and a row apart, which do not
+// touch, are placed at once. (Two bands of rows at once, the other way to use two cores, starts
+// the second band at a random place: a periodic texture's rows then miss each other's phase.)
+// Where patches of one wave would touch (a canvas of a few patches), every patch is a wave.
+std::vector<std::vector<int>> SwatchSynthesizer::wavePlan(const std::vector<int>& xs,
+                                                          const std::vector<int>& ys, int side,
+                                                          cv::Size canvas, bool wrap) {
+  const int n = static_cast<int>(xs.size()), m = static_cast<int>(ys.size());
+  std::vector<std::vector<int>> waves(n + 2 * m);
+  for (int r = 0; r < m; ++r)
+    for (int c = 0; c < n; ++c) waves[c + 2 * r].push_back(r * n + c);
+  for (const std::vector<int>& wave : waves)
+    for (size_t i = 0; i < wave.size(); ++i)
+      for (size_t j = i + 1; j < wave.size(); ++j) {
+        const int a = wave[i], b = wave[j];
+        if (touches(xs[a % n], xs[b % n], side, canvas.width, wrap) &&
+            touches(ys[a / n], ys[b / n], side, canvas.height, wrap)) {
+          std::vector<std::vector<int>> serial(n * m);
+          for (int k = 0; k < n * m; ++k) serial[k] = {k};
+          return serial;
+        }
+      }
+  return waves;
+}
 
-  void index(int from, int count, int length, std::vector<int>& out) const {
-    out.resize(count);
-    for (int i = 0; i < count; ++i) {
-      const int c = from + i;
-      out[i] = wrap ? (c % length + length) % length : (c >= 0 && c < length ? c : -1);
-    }
-  }
-  // The (side + 2)^2 window around the patch at `at`, ring included.
-  void gather(cv::Point at, int side, cv::Mat3b& old, cv::Mat1b& st) {
-    index(at.x - 1, side + 2, colour.cols, xs);
-    index(at.y - 1, side + 2, colour.rows, ys);
-    old.create(side + 2, side + 2);
-    st.create(side + 2, side + 2);
-    for (int y = 0; y < side + 2; ++y) {
-      for (int x = 0; x < side + 2; ++x) {
-        const bool in = xs[x] >= 0 && ys[y] >= 0;
-        old(y, x) = in ? colour(ys[y], xs[x]) : cv::Vec3b(0, 0, 0);
-        st(y, x) = in ? state(ys[y], xs[x]) : SeamCut::kOutside;
+Status SwatchSynthesizer::placeWave(const std::vector<int>& wave, const std::vector<int>& xs,
+                                    const std::vector<int>& ys, QuiltCanvas& canvas) {
+  const int n = static_cast<int>(xs.size());
+  const int count = static_cast<int>(wave.size());
+  const int parts = std::min(count, static_cast<int>(placers_.size()));
+  std::vector<Status> status(parts);
+  // Part g places its share of the wave with placers_[g]; parts touch no common pixel.
+  const auto body = [&](const cv::Range& range) {
+    for (int g = range.start; g < range.end; ++g) {
+      try {
+        for (int i = g * count / parts; i < (g + 1) * count / parts && status[g]; ++i) {
+          const int id = wave[i];
+          cv::RNG rng(patchSeed(options_.seed, id));
+          status[g] =
+              placers_[g]->place({xs[id % n], ys[id / n]}, id, rng, canvas, placements_[id]);
+        }
+      } catch (const cv::Exception& e) {
+        status[g] =
+            Status::error(std::string("swatch synthesis: ") + e.what(), StatusCode::Internal);
+      } catch (const std::bad_alloc&) {
+        status[g] = Status::error("swatch synthesis: out of memory", StatusCode::Internal);
       }
     }
-  }
-  // The patch's taken pixels onto the canvas (indices of the last gather).
-  void scatter(const cv::Mat3b& patch, const cv::Mat1b& take, int id) {
-    for (int y = 0; y < patch.rows; ++y) {
-      for (int x = 0; x < patch.cols; ++x) {
-        const int cx = xs[x + 1], cy = ys[y + 1];
-        if (!take(y, x) || cx < 0 || cy < 0) continue;
-        colour(cy, cx) = patch(y, x);
-        state(cy, cx) = SeamCut::kFilled;
-        label(cy, cx) = id;
-      }
-    }
-  }
-};
+  };
+  if (parts == 1)
+    body(cv::Range(0, 1));
+  else
+    cv::parallel_for_(cv::Range(0, parts), body);
+  for (const Status& st : status)
+    if (!st) return st;
+  return Status::success();
+}
 
 Status SwatchOptions::check() const {
   if (patchSize != 0 && (patchSize < 8 || patchSize > SwatchSynthesizer::kMaxSwatchSide))
@@ -150,103 +182,25 @@ Status SwatchSynthesizer::synthesize(const cv::Mat3b& swatch, cv::Size size, cv:
   const bool wrap = options_.tileable;
   const std::vector<int> xs = origins(size.width, side, step, wrap);
   const std::vector<int> ys = origins(size.height, side, step, wrap);
-  Canvas canvas(wrap ? size : cv::Size(xs.back() + side, ys.back() + side), wrap);
-  matcher_.setSwatch(swatch, side);
-  cv::RNG rng(options_.seed);
-  int id = 0;
+  QuiltCanvas canvas(wrap ? size : cv::Size(xs.back() + side, ys.back() + side), wrap);
+  placements_.assign(xs.size() * ys.size(), PatchPlacement{});
   try {
-    for (int y : ys) {
-      for (int x : xs) {
-        st = place(swatch, cv::Point(x, y), side, id++, rng, canvas);
-        if (!st) return st;
-      }
+    for (auto& p : placers_) p->setSwatch(swatch, side);
+    for (const std::vector<int>& wave : wavePlan(xs, ys, side, canvas.colour().size(), wrap)) {
+      st = placeWave(wave, xs, ys, canvas);
+      if (!st) return st;
+    }
+    if (options_.blend) {
+      st = blender_.blend(swatch, side, placements_, canvas.label(), wrap, canvas.colour());
+      if (!st) return st;
     }
   } catch (const cv::Exception& e) {
     return Status::error(std::string("swatch synthesis: ") + e.what(), StatusCode::Internal);
   }
   const cv::Rect box(0, 0, size.width, size.height);
-  out = canvas.colour(box).clone();
-  if (patches) *patches = canvas.label(box).clone();
+  out = canvas.colour()(box).clone();
+  if (patches) *patches = canvas.label()(box).clone();
   return Status::success();
-}
-
-Status SwatchSynthesizer::place(const cv::Mat3b& swatch, cv::Point at, int side, int id,
-                                cv::RNG& rng, Canvas& canvas) {
-  canvas.gather(at, side, old_, state_);
-  const cv::Rect inner(1, 1, side, side);
-  cv::compare(state_(inner), SeamCut::kFilled, overlap_, cv::CMP_EQ);
-  cv::Point from;
-  if (cv::countNonZero(overlap_) == 0) {
-    from =
-        cv::Point(rng.uniform(0, swatch.cols - side + 1), rng.uniform(0, swatch.rows - side + 1));
-  } else {
-    from = choose(old_(inner), overlap_, rng);
-  }
-  const cv::Mat3b patch = swatch(cv::Rect(from, cv::Size(side, side)));
-  Status st = cut_.cut(old_, state_, patch, take_);
-  if (!st) return st;
-  if (options_.reconcile > 0.0) {
-    reconcile(patch, take_, corrected_);
-    canvas.scatter(corrected_, take_, id);
-  } else {
-    canvas.scatter(patch, take_, id);
-  }
-  return Status::success();
-}
-
-void SwatchSynthesizer::reconcile(const cv::Mat3b& patch, const cv::Mat1b& take, cv::Mat3b& out) {
-  // Where the patch meets kept texture (overlap cells within 1 px of the seam, either side),
-  // the colour mismatch old - new; spread smoothly over the patch by normalised convolution.
-  const int side = patch.rows;
-  cv::Mat1b kept;
-  cv::compare(state_(cv::Rect(1, 1, side, side)), SeamCut::kFilled, kept, cv::CMP_EQ);
-  cv::Mat1b away = kept & ~take, seam;
-  cv::dilate(away, seam, cv::Mat());
-  cv::Mat1b near;
-  cv::dilate(take, near, cv::Mat());
-  seam &= near & kept;
-  cv::Mat3f mismatch;
-  cv::subtract(old_(cv::Rect(1, 1, side, side)), patch, mismatch, seam, CV_32F);
-  mismatch.setTo(cv::Scalar::all(0), ~seam);
-  cv::Mat1f weight;
-  seam.convertTo(weight, CV_32F, 1.0 / 255.0);
-  const double sigma = options_.reconcile;
-  cv::GaussianBlur(mismatch, mismatch, cv::Size(), sigma, sigma, cv::BORDER_CONSTANT);
-  cv::GaussianBlur(weight, weight, cv::Size(), sigma, sigma, cv::BORDER_CONSTANT);
-  out.create(patch.size());
-  for (int y = 0; y < side; ++y) {
-    for (int x = 0; x < side; ++x) {
-      const float w = weight(y, x);
-      const cv::Vec3f c = w > 1e-4f ? mismatch(y, x) / w : cv::Vec3f();
-      const cv::Vec3b p = patch(y, x);
-      out(y, x) = cv::Vec3b(cv::saturate_cast<uint8_t>(p[0] + c[0]),
-                            cv::saturate_cast<uint8_t>(p[1] + c[1]),
-                            cv::saturate_cast<uint8_t>(p[2] + c[2]));
-    }
-  }
-}
-
-cv::Point SwatchSynthesizer::choose(const cv::Mat3b& templ, const cv::Mat1b& overlap,
-                                    cv::RNG& rng) {
-  matcher_.match(templ, overlap, cost_);
-  double best = 0.0;
-  cv::minMaxLoc(cost_, &best);
-  // Near-exact matches (a regular pattern's periods) all qualify: one level per channel and
-  // pixel of slack, which also absorbs the FFT's rounding.
-  const double slack = 3.0 * cv::countNonZero(overlap);
-  const float limit = static_cast<float>(std::max(best, 0.0) * (1.0 + options_.tolerance) + slack);
-  candidates_.clear();
-  for (int y = 0; y < cost_.rows; ++y) {
-    const float* row = cost_[y];
-    for (int x = 0; x < cost_.cols; ++x)
-      if (row[x] <= limit) candidates_.emplace_back(x, y);
-  }
-  if (candidates_.empty()) {  // cannot happen (the best is within); keep the best anyway
-    cv::Point at;
-    cv::minMaxLoc(cost_, nullptr, nullptr, &at);
-    return at;
-  }
-  return candidates_[rng.uniform(0, static_cast<int>(candidates_.size()))];
 }
 
 }  // namespace retexture

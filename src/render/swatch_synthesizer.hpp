@@ -2,13 +2,16 @@
 // SwatchSynthesizer: a large, seamless texture quilted from a small swatch with graph-cut seams.
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <memory>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
 
-#include "render/overlap_matcher.hpp"
-#include "render/seam_cut.hpp"
+#include "render/patch_placer.hpp"
+#include "render/quilt_canvas.hpp"
+#include "render/seam_blender.hpp"
 #include "retexture/status.hpp"
 
 namespace retexture {
@@ -23,9 +26,13 @@ struct SwatchOptions {
   // drawn at random, so that the result does not repeat the same patch (Efros-Freeman: 0.1).
   double tolerance = 0.1;
   // Gaussian sigma (px) of a smooth colour correction of each patch that cancels its mismatch
-  // with the texture along the seam: a cheap stand-in for gradient-domain blending, for what the
-  // cut cannot hide (noise-128: seam ratio 2.1 -> 1.0; see docs/swatch.md). 0 = off, to 16.
-  double reconcile = 2.0;
+  // with the texture along the seam, as it is placed: the cheap stand-in for gradient-domain
+  // blending used before `blend` (noise-128: seam ratio 2.1 -> 1.0, coarse noise 1.9), off by
+  // default since the blend does better alone and 40 ms sooner (docs/swatch.md). 0 = off, to 16.
+  double reconcile = 0.0;
+  // Blend the whole quilt's seams in the gradient domain at the end (SeamBlender): the steps
+  // across seams become the patches' own (coarse noise, 64 px swatch: seam ratio 1.91 -> 0.95).
+  bool blend = true;
   // The canvas wraps around: the result tiles without a seam (for TextureWrap::Repeat).
   bool tileable = true;
   uint64_t seed = 1;  // same seed, swatch and size: the same texture, bit for bit
@@ -40,7 +47,7 @@ class SwatchSynthesizer {
   static constexpr int kMaxSwatchSide = 256;
   static constexpr int kMaxOutputSide = 4096;
 
-  explicit SwatchSynthesizer(const SwatchOptions& options = {}) : options_(options) {}
+  explicit SwatchSynthesizer(const SwatchOptions& options = {});
 
   // Empty, smaller than kMinSwatchSide or larger than kMaxSwatchSide on a side: refused.
   static Status checkSwatch(const cv::Mat3b& swatch);
@@ -61,23 +68,18 @@ class SwatchSynthesizer {
   const SwatchOptions& options() const { return options_; }
 
  private:
-  struct Canvas;
-  // Places patch `id` with its top-left corner at canvas pixel `at`.
-  Status place(const cv::Mat3b& swatch, cv::Point at, int side, int id, cv::RNG& rng,
-               Canvas& canvas);
-  // out = patch plus a smooth correction that cancels its low-frequency mismatch at the seam.
-  void reconcile(const cv::Mat3b& patch, const cv::Mat1b& take, cv::Mat3b& out);
-  // A swatch place for the patch, given the overlap mask (255 = placed texture) of its window.
-  cv::Point choose(const cv::Mat3b& templ, const cv::Mat1b& overlap, cv::RNG& rng);
+  // Patch indices (row * columns + column) by wave; a wave's patches are placed at once.
+  static std::vector<std::vector<int>> wavePlan(const std::vector<int>& xs,
+                                                const std::vector<int>& ys, int side,
+                                                cv::Size canvas, bool wrap);
+  // One wave, shared out between the placers.
+  Status placeWave(const std::vector<int>& wave, const std::vector<int>& xs,
+                   const std::vector<int>& ys, QuiltCanvas& canvas);
 
   SwatchOptions options_;
-  SeamCut cut_;
-  cv::Mat3b old_;
-  cv::Mat1b state_, overlap_, take_;
-  cv::Mat3b corrected_;
-  OverlapMatcher matcher_;
-  cv::Mat1f cost_;
-  std::vector<cv::Point> candidates_;
+  std::array<std::unique_ptr<PatchPlacer>, 2> placers_;
+  SeamBlender blender_;
+  std::vector<PatchPlacement> placements_;  // by patch index
 };
 
 }  // namespace retexture

@@ -22,7 +22,7 @@ using retexture::SwatchSynthesizer;
 constexpr const char* kUsage =
     "Usage: retexture-swatch-bench [--size N] [--runs R] [--out DIR] [--sheet FILE]\n"
     "                              [--patch P] [--overlap F] [--tolerance T] [--reconcile S]\n"
-    "                              [PHOTO...]\n"
+    "                              [--no-blend] [PHOTO...]\n"
     "Synthesizes an N x N (default 1024) tileable texture from generated swatches (bricks,\n"
     "fine-noise, noise, coarse-noise, pebbles, grain at 64 and 128 px) and from a 64 and a\n"
     "128 px crop of each PHOTO (FILE, or FILE@X,Y to crop at X,Y rather than the centre), and\n"
@@ -32,7 +32,7 @@ constexpr const char* kUsage =
     "/tmp/retexture-swatch): a PNG of each result and a band (swatch | part of the result).\n"
     "--sheet: the 128 px bands of bricks, pebbles, grain and the photos, stacked, for docs/.\n"
     "--patch, --overlap, --tolerance, --reconcile: SwatchOptions (defaults: automatic, 0.25,\n"
-    "0.1, 2 px).\n";
+    "0.1, 0 = off). --no-blend: without the gradient-domain seam blend.\n";
 
 struct Case {
   std::string name;
@@ -42,14 +42,15 @@ struct Case {
 struct Outcome {
   cv::Mat3b texture;
   cv::Mat1i patches;
-  double ms = 0.0, cpuMs = 0.0;  // medians: wall clock, and this thread's CPU time
+  double ms = 0.0, cpuMs = 0.0;  // medians: wall clock, and the process's CPU time (threads)
   bool same = true;
 };
 
-// On a shared machine the wall clock also counts other processes' time slices.
-double threadCpuMs() {
+// On a shared machine the wall clock also counts other processes' time slices; the CPU time of
+// every thread of this process does not (the synthesis runs on two).
+double processCpuMs() {
   timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
   return t.tv_sec * 1e3 + t.tv_nsec / 1e6;
 }
 
@@ -61,9 +62,9 @@ Outcome run(const cv::Mat3b& swatch, int size, int runs, const retexture::Swatch
     cv::Mat3b texture;
     cv::Mat1i patches;
     const auto t0 = std::chrono::steady_clock::now();
-    const double c0 = threadCpuMs();
+    const double c0 = processCpuMs();
     const retexture::Status st = synth.synthesize(swatch, cv::Size(size, size), texture, &patches);
-    cpu.push_back(threadCpuMs() - c0);
+    cpu.push_back(processCpuMs() - c0);
     ms.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     if (!st) {
@@ -149,6 +150,8 @@ int main(int argc, char** argv) {
       options.tolerance = std::atof(argv[++i]);
     else if (arg == "--reconcile" && hasValue)
       options.reconcile = std::atof(argv[++i]);
+    else if (arg == "--no-blend")
+      options.blend = false;
     else if (arg.rfind("--", 0) == 0)
       return std::fputs(kUsage, stderr), 2;
     else

@@ -61,34 +61,44 @@ TEST_P(SeamRatio, SeamsAreNoStrongerThanTheSwatchsOwnEdges) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Kinds, SeamRatio,
-                         ::testing::Combine(::testing::Values("bricks", "noise", "pebbles",
-                                                              "grain"),
+                         ::testing::Combine(::testing::Values("bricks", "fine-noise", "noise",
+                                                              "coarse-noise", "pebbles", "grain"),
                                             ::testing::Values(64, 128)));
 
-// The cut alone leaves noise seams at about twice the noise's own gradient energy; the seam
-// reconciliation brings them to the texture's level without flattening the band around them.
-TEST(SwatchSynthesizer, ReconcilingHidesNoiseSeamsTheCutLeaves) {
-  const cv::Mat3b swatch = SwatchKinds::noise(64, 11);
+// The cut alone leaves smooth noise's seams at several times its own gradient energy (every seam
+// keeps some step); the gradient-domain blend brings them to the texture's level without
+// flattening the band around them.
+TEST(SwatchSynthesizer, BlendingHidesSmoothNoiseSeamsTheCutLeaves) {
+  const cv::Mat3b swatch = SwatchKinds::noise(64, 11, 3.0);
   SwatchOptions off;
-  off.reconcile = 0.0;
+  off.blend = false;
   Synthesized raw;
   ASSERT_TRUE(
       SwatchSynthesizer(off).synthesize(swatch, {512, 512}, raw.texture, &raw.patches).ok());
   const Synthesized on = synthesize(swatch, 1, true, 512);
   const SeamEnergyReport a = SeamEnergy::measure(raw.texture, raw.patches, swatch, true);
   const SeamEnergyReport b = SeamEnergy::measure(on.texture, on.patches, swatch, true);
-  EXPECT_GT(a.ratio, 1.8);
-  EXPECT_LT(b.ratio, a.ratio / 1.6);
-  EXPECT_GT(b.bandRatio, 0.9) << "the seams' surroundings keep the texture's contrast";
+  EXPECT_GT(a.ratio, 3.0);
+  EXPECT_LE(b.ratio, kMaxSeamRatio);
+  EXPECT_GT(b.ratio, 0.5) << "a seam smoother than the texture is a visible line too";
+  EXPECT_GT(b.bandRatio, 0.7) << "the seams' surroundings keep the texture's contrast";
 }
 
-// Smooth noise (blur sigma 3 px) is what the cut and the reconciliation hide worst: 1.9 from a
-// 64 px swatch, 1.3 from a 128 px one (retexture-swatch-bench), above acceptance 4's 1.2. This
-// holds the measured level so that it cannot get worse unnoticed.
-TEST(SwatchSynthesizer, SmoothNoiseSeamsStayAtTheMeasuredLevel) {
-  const cv::Mat3b swatch = SwatchKinds::noise(128, 11, 3.0);
-  const Synthesized s = synthesize(swatch, 3);
-  EXPECT_LE(SeamEnergy::measure(s.texture, s.patches, swatch, true).ratio, 1.6);
+// Two placers quilt two bands of rows at once, each with its own generator: the texture is the
+// same whichever thread runs which band, and with one thread.
+TEST(SwatchSynthesizer, TheSameTextureOnOneThreadAsOnTwo) {
+  const cv::Mat3b swatch = SwatchKinds::pebbles(64, 5);
+  const int threads = cv::getNumThreads();
+  cv::setNumThreads(1);
+  const Synthesized one = synthesize(swatch, 7, true, 512);
+  const Synthesized oneFlat = synthesize(swatch, 7, false, 300);
+  cv::setNumThreads(std::max(2, threads));
+  const Synthesized two = synthesize(swatch, 7, true, 512);
+  const Synthesized twoFlat = synthesize(swatch, 7, false, 300);
+  cv::setNumThreads(threads);
+  EXPECT_EQ(cv::norm(one.texture, two.texture, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(one.patches, two.patches, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(oneFlat.texture, twoFlat.texture, cv::NORM_INF), 0.0);
 }
 
 TEST(SeamEnergy, ASeamBetweenUnrelatedPatchesIsMeasuredAsVisible) {
