@@ -13,7 +13,8 @@ struct LightModel {
   double ambient = 0.0;
   double peak = 255.0;
   bool fromContour = false;  // estimated from the occluding contour (else set or the fallback)
-  double contourFit = 0.0;   // R^2 of the contour fit, 0 when not estimated (for reports)
+  double contourFit = 0.0;   // R^2 of the contour fit, 0 when not estimated
+  bool estimated = false;    // from the region (contour or fallback), not set by the user
 };
 
 }  // namespace retexture

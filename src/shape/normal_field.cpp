@@ -64,6 +64,18 @@ cv::Vec3f invert(float s, cv::Vec2f grad, const cv::Vec3d& l, float floor) {
   return cv::Vec3f(n);
 }
 
+// The gradient floor for this light. A light fitted on an occluding contour is known well:
+// the normals lean more (sphere: distortion 0.198 -> 0.183). Otherwise the contour fit's R^2
+// says how far the outline's luma follows its normals at all; where it does not (a cloth's
+// print and folds under an unknown light: R^2 0.25), the shading inside is not read as shape
+// either, and the floor rises as R^2 falls, towards the Poisson map's flat layout (cloth:
+// 0.159 -> 0.1525, Poisson's; the turning cylinder, R^2 0.93: 0.081 -> 0.078; docs/benchmarks.md).
+double leanFloor(const LightModel& light, const ShapeOptions& o) {
+  if (light.fromContour) return o.gradientFloor * o.contourFloorScale;
+  if (!light.estimated) return o.gradientFloor;
+  return o.gradientFloor / std::pow(std::clamp(light.contourFit, 0.05, 1.0), o.fitFloorPower);
+}
+
 }  // namespace
 
 Status ShapeOptions::check() const {
@@ -76,6 +88,9 @@ Status ShapeOptions::check() const {
   if (!(maxContourResidual > 0.0 && maxContourResidual <= 1.0))
     return Status::error("contour residual 0-1");
   if (!(gradientFloor > 0.0 && gradientFloor <= 100.0)) return Status::error("gradient floor");
+  if (!(contourFloorScale > 0.0 && contourFloorScale <= 1.0))
+    return Status::error("contour floor scale 0-1");
+  if (!(fitFloorPower >= 0.0 && fitFloorPower <= 8.0)) return Status::error("fit floor power 0-8");
   return Status::success();
 }
 
@@ -174,6 +189,8 @@ Status NormalField::compute(const cv::Mat1b& luma, const cv::Mat1b& mask, cv::Re
       if (cv::norm(options_.light) > 0) {
         light_.direction = cv::normalize(options_.light);
         light_.fromContour = false;
+      } else {
+        light_.estimated = true;
       }
     }
     cv::Mat1f gx, gy;
@@ -182,7 +199,7 @@ Status NormalField::compute(const cv::Mat1b& luma, const cv::Mat1b& mask, cv::Re
     const double span = std::max(1.0, light_.peak - light_.ambient);
     const cv::Vec3d ld = light_.direction;
     cv::Mat3f raw(box.size(), cv::Vec3f(0.f, 0.f, 1.f));
-    const float floor = static_cast<float>(options_.gradientFloor);
+    const float floor = static_cast<float>(leanFloor(light_, options_));
     for (int y = 0; y < box.height; ++y)
       for (int x = 0; x < box.width; ++x) {
         if (!m(y, x)) continue;

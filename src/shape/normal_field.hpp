@@ -27,6 +27,10 @@ struct ShapeOptions {
   // Luma gradient (levels per px) below which the lean direction is uncertain and the normal
   // leans less: lean scale = |g| / (|g| + floor).
   double gradientFloor = 0.2;
+  // With a light from the occluding contour the floor is this share of gradientFloor.
+  double contourFloorScale = 0.5;
+  // Otherwise it is gradientFloor / R^(2 p) with R^2 the contour fit's (0 = the floor as is).
+  double fitFloorPower = 3.0;
 
   Status check() const;
 };

@@ -121,6 +121,35 @@ TEST(NormalField, CylinderSlantFollowsTheShading) {
   }
 }
 
+// Where the outline's luma varies but not with its normal (here a rectangle cut out of a lit
+// cylinder: its outline is no occluding contour), the shading is not trusted as shape: the
+// normals lean less than with the floor as set. The whole cylinder, whose sides are occluding,
+// keeps its slant with the light estimated.
+TEST(NormalField, AnOutlineThatDoesNotFollowItsNormalsLeansLess) {
+  const Scene s = cylinder({240, 160}, 100, cv::normalize(cv::Vec3d(-0.4, 0, 0.9)));
+  const auto lean = [&](const cv::Mat1b& mask, double power, LightModel* light = nullptr) {
+    ShapeOptions o;
+    o.fitFloorPower = power;
+    NormalField f(o);
+    EXPECT_TRUE(f.compute(s.luma, mask, cv::Rect(0, 0, 240, 160)));
+    if (light) *light = f.light();
+    double sum = 0;
+    for (double k : {-0.5, -0.3, 0.3, 0.5})
+      sum += std::abs(f.at(cv::Point2f(static_cast<float>(119.5 + k * 100), 80.f))[0]);
+    return sum / 4;
+  };
+  LightModel whole;
+  EXPECT_GT(lean(s.mask, 3.0, &whole), 0.25) << "true mean |n_x| 0.4";
+  cv::Mat1b inner(s.mask.size(), uchar(0));
+  inner(cv::Rect(50, 30, 140, 100)).setTo(255);
+  LightModel cut;
+  const double trusted = lean(inner, 0.0), doubted = lean(inner, 3.0, &cut);
+  EXPECT_FALSE(cut.fromContour);
+  EXPECT_LT(cut.contourFit, 0.6);
+  EXPECT_GT(trusted, 0.15);
+  EXPECT_LT(doubted, 0.5 * trusted);
+}
+
 TEST(NormalField, BoundedNeverPastMaxSlantAndFlatOutside) {
   const Scene s = sphere({240, 240}, 90, {0, 0, 1});
   ShapeOptions o;
@@ -160,6 +189,12 @@ TEST(ShapeOptions, Check) {
   EXPECT_FALSE(o.check());
   o = ShapeOptions();
   o.gradientFloor = 0;
+  EXPECT_FALSE(o.check());
+  o = ShapeOptions();
+  o.contourFloorScale = 0;
+  EXPECT_FALSE(o.check());
+  o = ShapeOptions();
+  o.fitFloorPower = -1;
   EXPECT_FALSE(o.check());
 }
 
