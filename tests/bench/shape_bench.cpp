@@ -10,6 +10,7 @@
 #include "generator/scene_renderer.hpp"
 #include "metrics/clip_runner.hpp"
 #include "metrics/code_decoder.hpp"
+#include "metrics/perfect_tracker.hpp"
 #include "metrics/temp_dir.hpp"
 
 namespace retexture::bench {
@@ -60,6 +61,8 @@ void jitterRows(const ShapeBench::Row& row, int frames, uint64_t seed, const Eng
   c.kind = synth::SceneKind::ClothPlain, c.seed = seed;
   c.frames = frames > 0 ? frames : synth::sceneFrames(c.kind);
   metrics::ClipRunner runner(c, true);
+  // The metric's own floor: the code texture painted from the ground truth.
+  runner.add(std::make_unique<metrics::PerfectTracker>());
   runner.add(std::make_unique<EngineMethod>("spring key frame", spring(x)));
   for (double w : {0.0, 0.1, 0.5, 1.0})
     runner.add(
@@ -71,6 +74,7 @@ void jitterRows(const ShapeBench::Row& row, int frames, uint64_t seed, const Eng
   for (const metrics::MethodResult& m : runner.results()) {
     const std::string tag = m.name + (m.error.empty() ? "" : " (" + m.error + ")");
     row("cloth-plain", "jitter mean px, " + tag, m.metrics.jitterMean);
+    row("cloth-plain", "jitter (5x5 mean) px, " + tag, m.metrics.jitterSmoothMean);
     row("cloth-plain", "drift median mean px, " + tag, m.metrics.driftMedianMean);
   }
 }

@@ -252,6 +252,8 @@ TEST_P(EveryScene, PerfectTrackerScoresNoDriftAndFullCoverageStaticPasteDrifts) 
   EXPECT_LT(p.driftMedianMean, 0.2);
   EXPECT_LT(p.driftP90Mean, 0.5);
   EXPECT_LT(p.jitterMean, 0.2);
+  // The code's quantisation is white across pixels: a 5x5 mean of the change all but removes it.
+  EXPECT_LT(p.jitterSmoothMean, 0.05);
   EXPECT_GT(p.measuredMean, 0.5);  // the metric sees most of the region
   EXPECT_GE(still.metrics.driftMedianMean, 10.0);
   EXPECT_LT(still.metrics.iouMin, 0.9);
@@ -283,5 +285,8 @@ TEST(DriftMeter, MeasuresAKnownShiftAndJitter) {
   EXPECT_NEAR(shifted.driftP90Mean, 5.0, 0.3);
   EXPECT_NEAR(shifted.jitterMean, 0.0 + 5.0 / (c.frames - 1), 0.2);  // only frame 1 jumps
   EXPECT_NEAR(alternating.jitterMean, 2.0, 0.15);
+  // A shift is smooth over the surface: the 5x5 mean keeps it whole.
+  EXPECT_NEAR(alternating.jitterSmoothMean, 2.0, 0.1);
+  EXPECT_NEAR(shifted.jitterSmoothMean, 5.0 / (c.frames - 1), 0.1);
   EXPECT_NEAR(alternating.driftMedianLast, 2.0 * ((c.frames - 1) % 2), 0.15);
 }

@@ -10,8 +10,12 @@ struct FrameMetrics {
   int index = 0;
   double driftMedian = 0;  // texture px; NaN when no pixel could be measured
   double driftP90 = 0;
-  double iou = 0;       // retextured (alpha >= 0.5) vs the true region
-  double jitter = 0;    // median frame-to-frame change of a surface point's coordinate; NaN at 0
+  double iou = 0;     // retextured (alpha >= 0.5) vs the true region
+  double jitter = 0;  // median frame-to-frame change of a surface point's coordinate; NaN at 0
+  // The same with the change averaged over 5x5 pixels first: the code's quarter-pixel
+  // quantisation is white from pixel to pixel (a perfect tracker's `jitter` is about 0.1 px),
+  // a tracker's change is smooth over the surface, so the mean keeps the one and not the other.
+  double jitterSmooth = 0;
   double measured = 0;  // fraction of the true region whose drift was measured
   // Occluder pixels (in front of the region, from the ground truth) with alpha >= 0.5, as a
   // fraction of them; NaN when fewer than kMinPixels are occluded.
@@ -29,7 +33,7 @@ struct ClipMetrics {
   double driftMedianMean = 0, driftP90Mean = 0;
   double driftMedianLast = 0, driftP90Last = 0;
   double iouMin = 0, iouMean = 0;  // over every frame
-  double jitterMean = 0;
+  double jitterMean = 0, jitterSmoothMean = 0;
   double measuredMean = 0;
   // Over the frames that have occluder pixels / returning surface (NaN if none has).
   double occluderTexturedMax = 0, occluderTexturedMean = 0;

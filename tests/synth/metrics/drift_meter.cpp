@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <opencv2/imgproc.hpp>
 
 namespace retexture::metrics {
 
@@ -54,6 +55,8 @@ FrameMetrics DriftMeter::add(const synth::ClipFrame& truth, const DecodedFrame& 
 
   drift_.clear();
   jitter_.clear();
+  change_.create(use.size()), changed_.create(use.size());
+  change_.setTo(cv::Scalar::all(0)), changed_.setTo(0.f);
   returned_.clear();
   int region = 0, inter = 0, uni = 0;
   for (int y = 0; y < use.rows; ++y) {
@@ -70,8 +73,10 @@ FrameMetrics DriftMeter::add(const synth::ClipFrame& truth, const DecodedFrame& 
         drift_.push_back(static_cast<float>(cv::norm(c - ref)));
         if (returning_.returned(truth.gt(y, x))) returned_.push_back(drift_.back());
       }
-      if (!first && previous_.lookup(truth.gt(y, x), ref))
+      if (!first && previous_.lookup(truth.gt(y, x), ref)) {
         jitter_.push_back(static_cast<float>(cv::norm(c - ref)));
+        change_(y, x) = c - ref, changed_(y, x) = 1.f;
+      }
     }
   }
   FrameMetrics m;
@@ -81,6 +86,7 @@ FrameMetrics DriftMeter::add(const synth::ClipFrame& truth, const DecodedFrame& 
   m.driftMedian = quantile(drift_, 0.5);
   m.driftP90 = quantile(drift_, 0.9);
   m.jitter = first ? kNan : quantile(jitter_, 0.5);
+  m.jitterSmooth = first ? kNan : smoothedJitter();
   m.returnedPixels = static_cast<int>(returned_.size());
   const bool enough = m.returnedPixels >= FrameMetrics::kMinPixels;
   m.returnedMedian = enough ? quantile(returned_, 0.5) : kNan;
@@ -89,6 +95,19 @@ FrameMetrics DriftMeter::add(const synth::ClipFrame& truth, const DecodedFrame& 
   frames_.push_back(m);
   previous_ = std::move(current);
   return m;
+}
+
+double DriftMeter::smoothedJitter() {
+  cv::Mat2f sum;
+  cv::Mat1f count;
+  cv::boxFilter(change_, sum, -1, cv::Size(5, 5), cv::Point(-1, -1), false, cv::BORDER_CONSTANT);
+  cv::boxFilter(changed_, count, -1, cv::Size(5, 5), cv::Point(-1, -1), false, cv::BORDER_CONSTANT);
+  jitter_.clear();
+  for (int y = 0; y < sum.rows; ++y)
+    for (int x = 0; x < sum.cols; ++x)
+      if (changed_(y, x) > 0.f && count(y, x) >= 13.f)
+        jitter_.push_back(static_cast<float>(cv::norm(sum(y, x) / count(y, x))));
+  return quantile(jitter_, 0.5);
 }
 
 ClipMetrics DriftMeter::summary() const {
@@ -101,6 +120,7 @@ ClipMetrics DriftMeter::summary() const {
   s.driftMedianLast = frames_.back().driftMedian;
   s.driftP90Last = frames_.back().driftP90;
   s.jitterMean = meanOf(frames_, &FrameMetrics::jitter, from);
+  s.jitterSmoothMean = meanOf(frames_, &FrameMetrics::jitterSmooth, from);
   s.measuredMean = meanOf(frames_, &FrameMetrics::measured, from);
   s.iouMean = meanOf(frames_, &FrameMetrics::iou, 0);
   s.iouMin = 1.0;

@@ -28,11 +28,15 @@ class DriftMeter {
  private:
   void measureOccluder(const synth::ClipFrame& truth, const DecodedFrame& decoded,
                        FrameMetrics& m) const;
+  // Median norm of change_ averaged over 5x5 pixels where most of them were measured.
+  double smoothedJitter();
 
   SurfaceLookup key_, previous_;
   ReturningSurface returning_;
   std::vector<FrameMetrics> frames_;
   std::vector<float> drift_, jitter_, returned_;
+  cv::Mat2f change_;   // c_t(p) - c_{t-1}(gt_t(p)) where measured, else 0
+  cv::Mat1f changed_;  // 1 where measured
 };
 
 }  // namespace retexture::metrics
