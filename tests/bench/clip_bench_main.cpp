@@ -29,14 +29,16 @@ void printRow(const char* what, const synth::SceneConfig& s, uint64_t key,
   }
   std::printf(
       "%-10s %-13s %dx%d key %2llu/%d | fwd drift med %.2f p90 %.2f | bwd drift med %.2f p90 %.2f"
-      " | jitter mean %.3f key-1 %.3f key+1 %.3f | iou min %.3f mean %.3f | extra drift med %.2f"
+      " | jitter mean %.3f key-1 %.3f key+1 %.3f (5x5 mean %.3f, %.3f, %.3f) | iou min %.3f mean"
+      " %.3f | extra drift med %.2f"
       " p90 %.2f (%d fr) | track %.1f ms render %.1f ms = %.1f fps (cpu %.1f ms/frame) | untracked "
       "%d\n",
       what, synth::sceneName(s.kind), s.width, s.height, static_cast<unsigned long long>(key),
       s.frames, r.forward.driftMedianMean, r.forward.driftP90Mean, r.backward.driftMedianMean,
-      r.backward.driftP90Mean, r.jitterMean, r.jitterBefore, r.jitterAfter, r.iouMin, r.iouMean,
-      r.extraDriftMedian, r.extraDriftP90, r.extraFrames, r.trackMs, r.renderMs,
-      1000.0 / (r.trackMs + r.renderMs), r.cpuMs, r.untrackedFrames);
+      r.backward.driftP90Mean, r.jitterMean, r.jitterBefore, r.jitterAfter, r.jitterSmoothMean,
+      r.jitterSmoothBefore, r.jitterSmoothAfter, r.iouMin, r.iouMean, r.extraDriftMedian,
+      r.extraDriftP90, r.extraFrames, r.trackMs, r.renderMs, 1000.0 / (r.trackMs + r.renderMs),
+      r.cpuMs, r.untrackedFrames);
   std::fflush(stdout);
 }
 

@@ -71,25 +71,40 @@ class ExtraSurfaceDrift {
   int frames_ = 0;
 };
 
+// Mean of a jitter field over both passes' frames, and its value at key-1 and key+1.
+void jitterOf(const ClipSceneResult& r, double metrics::FrameMetrics::*field, double& mean,
+              double& before, double& after) {
+  double sum = 0;
+  int n = 0;
+  auto take = [&](const std::vector<metrics::FrameMetrics>& frames) {
+    for (size_t i = 1; i < frames.size(); ++i)
+      if (std::isfinite(frames[i].*field)) sum += frames[i].*field, ++n;
+  };
+  take(r.forward.frames);
+  take(r.backward.frames);
+  mean = n ? sum / n : kNan;
+  after = r.forward.frames.size() > 1 ? r.forward.frames[1].*field : kNan;
+  before = r.backward.frames.size() > 1 ? r.backward.frames[1].*field : kNan;
+}
+
 void summarise(const metrics::DriftMeter& fwd, const metrics::DriftMeter& bwd, ClipSceneResult& r) {
   r.forward = fwd.summary();
   r.backward = bwd.summary();
-  double jitter = 0, iou = 0;
-  int nj = 0, ni = 0;
+  double iou = 0;
+  int ni = 0;
   r.iouMin = 1.0;
   auto take = [&](const std::vector<metrics::FrameMetrics>& frames, size_t from) {
     for (size_t i = from; i < frames.size(); ++i) {
-      if (i > 0 && std::isfinite(frames[i].jitter)) jitter += frames[i].jitter, ++nj;
       iou += frames[i].iou, ++ni;
       r.iouMin = std::min(r.iouMin, frames[i].iou);
     }
   };
   take(r.forward.frames, 0);
   take(r.backward.frames, 1);
-  r.jitterMean = nj ? jitter / nj : kNan;
   r.iouMean = ni ? iou / ni : kNan;
-  r.jitterAfter = r.forward.frames.size() > 1 ? r.forward.frames[1].jitter : kNan;
-  r.jitterBefore = r.backward.frames.size() > 1 ? r.backward.frames[1].jitter : kNan;
+  using F = metrics::FrameMetrics;
+  jitterOf(r, &F::jitter, r.jitterMean, r.jitterBefore, r.jitterAfter);
+  jitterOf(r, &F::jitterSmooth, r.jitterSmoothMean, r.jitterSmoothBefore, r.jitterSmoothAfter);
 }
 
 }  // namespace

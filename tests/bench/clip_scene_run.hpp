@@ -30,7 +30,10 @@ struct ClipSceneResult {
   metrics::ClipMetrics forward, backward;
   double jitterMean = 0;  // every frame against its neighbour towards the key frame
   double jitterBefore = 0, jitterAfter = 0;  // frames key-1 and key+1
-  double iouMin = 0, iouMean = 0;            // over every frame
+  // The same from the jitter averaged over 5x5 pixels (FrameMetrics::jitterSmooth), which the
+  // code's quantisation floor does not hide.
+  double jitterSmoothMean = 0, jitterSmoothBefore = 0, jitterSmoothAfter = 0;
+  double iouMin = 0, iouMean = 0;  // over every frame
   // Surface the key frame never saw, against what the last extra key frame showed there: mean
   // over frames (with enough such pixels) of the per-frame median and 90th percentile.
   double extraDriftMedian = 0, extraDriftP90 = 0;
