@@ -107,6 +107,33 @@ TEST(SeamBlender, BothSeamsOfAWrappingCanvasBecomeThePatchesOwn) {
   EXPECT_LE(worstChange(before, t.canvas, [](int x) { return std::abs(x - 32) < 12; }), 1.0);
 }
 
+// A seam that wanders from row to row (so the correction varies down the canvas too), on a
+// wrapping canvas of odd size (the real DFT's packed spectrum then has no Nyquist row or column).
+TEST(SeamBlender, AWanderingSeamOnAnOddWrappingCanvas) {
+  const cv::Size size(127, 25);
+  const auto wave = [](int x) {
+    return 60 + static_cast<int>(std::lround(20 * std::sin(x * 2 * CV_PI / 127)));
+  };
+  TwoPatches t = twoPatches(size, 100, 40, 150, wave);
+  for (int y = 0; y < size.height; ++y) {
+    const int seam = 60 + static_cast<int>(std::lround(20 * std::sin(y * 2 * CV_PI / 25)));
+    for (int x = 0; x < size.width; ++x) {
+      const bool first = x < seam;
+      t.canvas(y, x) = cv::Vec3b::all(cv::saturate_cast<uint8_t>(wave(x) + (first ? 0 : 150)));
+      t.labels(y, x) = first ? 0 : 1;
+    }
+  }
+  ASSERT_TRUE(SeamBlender(1000.0).blend(t.swatch, 100, t.patches, t.labels, true, t.canvas).ok());
+  // Every step, across and along the seam, is the texture's own again.
+  EXPECT_LE(worstStep(t.canvas, true, wave, everywhere), 1.0);
+  double vertical = 0.0;
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x)
+      vertical = std::max(
+          vertical, std::abs(double(t.canvas((y + 1) % size.height, x)[0]) - t.canvas(y, x)[0]));
+  EXPECT_LE(vertical, 1.0);
+}
+
 TEST(SeamBlender, RefusesLabelsOfAnotherSize) {
   cv::Mat3b canvas(16, 16, cv::Vec3b(1, 2, 3));
   const cv::Mat1i labels(8, 8, 0);
