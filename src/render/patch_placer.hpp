@@ -7,7 +7,6 @@
 
 #include "render/overlap_matcher.hpp"
 #include "render/quilt_canvas.hpp"
-#include "render/seam_blender.hpp"
 #include "render/seam_cut.hpp"
 #include "retexture/status.hpp"
 

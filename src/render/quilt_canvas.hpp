@@ -16,6 +16,12 @@ struct QuiltWindow {
   cv::Mat1b state;  // SeamCut's kEmpty / kFilled / kOutside
 };
 
+// Where a patch of the quilt came from: its top-left corner on the canvas and in the swatch.
+struct PatchPlacement {
+  cv::Point at;
+  cv::Point from;
+};
+
 class QuiltCanvas {
  public:
   QuiltCanvas(cv::Size size, bool wrap);

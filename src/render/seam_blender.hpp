@@ -5,15 +5,10 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "render/quilt_canvas.hpp"
 #include "retexture/status.hpp"
 
 namespace retexture {
-
-// Where a patch of the quilt came from: its top-left corner on the canvas and in the swatch.
-struct PatchPlacement {
-  cv::Point at;
-  cv::Point from;
-};
 
 // What a graph cut cannot hide (in a smooth texture every seam leaves some step) is removed in
 // the gradient domain, as in gradient-domain stitching (Levin et al. 2004; Agarwala et al. 2004,
