@@ -16,7 +16,8 @@ void QuiltCanvas::index(int from, int count, int length, std::vector<int>& out) 
   out.resize(count);
   for (int i = 0; i < count; ++i) {
     const int c = from + i;
-    out[i] = wrap_ ? (c % length + length) % length : (c >= 0 && c < length ? c : -1);
+    out[i] =
+        wrap_ ? cv::borderInterpolate(c, length, cv::BORDER_WRAP) : (c >= 0 && c < length ? c : -1);
   }
 }
 

@@ -10,16 +10,14 @@
 namespace retexture {
 namespace {
 
-int wrapped(int v, int n) {
-  v %= n;
-  return v < 0 ? v + n : v;
-}
-
 // Patch p's own pixel at canvas position q, if q is in its footprint.
 bool patchPixel(const PatchPlacement& p, cv::Point q, int side, const cv::Mat3b& swatch,
                 cv::Size canvas, bool wrap, cv::Vec3f& out) {
   int dx = q.x - p.at.x, dy = q.y - p.at.y;
-  if (wrap) dx = wrapped(dx, canvas.width), dy = wrapped(dy, canvas.height);
+  if (wrap) {
+    dx = cv::borderInterpolate(dx, canvas.width, cv::BORDER_WRAP);
+    dy = cv::borderInterpolate(dy, canvas.height, cv::BORDER_WRAP);
+  }
   if (dx < 0 || dy < 0 || dx >= side || dy >= side) return false;
   out = swatch(p.from.y + dy, p.from.x + dx);
   return true;

@@ -39,7 +39,7 @@ uint64_t patchSeed(uint64_t seed, int id) {
 bool touches(int a, int b, int side, int length, bool wrap) {
   int d = b - a;
   if (wrap) {
-    d = (d % length + length) % length;
+    d = cv::borderInterpolate(d, length, cv::BORDER_WRAP);
     if (d > length / 2) d -= length;
   }
   return std::abs(d) <= side + 1;

@@ -55,8 +55,8 @@ FrameMetrics DriftMeter::add(const synth::ClipFrame& truth, const DecodedFrame& 
 
   drift_.clear();
   jitter_.clear();
-  change_.create(use.size()), changed_.create(use.size());
-  change_.setTo(cv::Scalar::all(0)), changed_.setTo(0.f);
+  change_.create(use.size());
+  change_.setTo(cv::Scalar::all(0));
   returned_.clear();
   int region = 0, inter = 0, uni = 0;
   for (int y = 0; y < use.rows; ++y) {
@@ -75,7 +75,8 @@ FrameMetrics DriftMeter::add(const synth::ClipFrame& truth, const DecodedFrame& 
       }
       if (!first && previous_.lookup(truth.gt(y, x), ref)) {
         jitter_.push_back(static_cast<float>(cv::norm(c - ref)));
-        change_(y, x) = c - ref, changed_(y, x) = 1.f;
+        const cv::Vec2f d = c - ref;
+        change_(y, x) = cv::Vec3f(d[0], d[1], 1.f);
       }
     }
   }
@@ -98,15 +99,14 @@ FrameMetrics DriftMeter::add(const synth::ClipFrame& truth, const DecodedFrame& 
 }
 
 double DriftMeter::smoothedJitter() {
-  cv::Mat2f sum;
-  cv::Mat1f count;
+  cv::Mat3f sum;
   cv::boxFilter(change_, sum, -1, cv::Size(5, 5), cv::Point(-1, -1), false, cv::BORDER_CONSTANT);
-  cv::boxFilter(changed_, count, -1, cv::Size(5, 5), cv::Point(-1, -1), false, cv::BORDER_CONSTANT);
   jitter_.clear();
   for (int y = 0; y < sum.rows; ++y)
-    for (int x = 0; x < sum.cols; ++x)
-      if (changed_(y, x) > 0.f && count(y, x) >= 13.f)
-        jitter_.push_back(static_cast<float>(cv::norm(sum(y, x) / count(y, x))));
+    for (int x = 0; x < sum.cols; ++x) {
+      const cv::Vec3f& s = sum(y, x);
+      if (change_(y, x)[2] > 0.f && s[2] >= 13.f) jitter_.push_back(std::hypot(s[0], s[1]) / s[2]);
+    }
   return quantile(jitter_, 0.5);
 }
 

@@ -35,8 +35,8 @@ class DriftMeter {
   ReturningSurface returning_;
   std::vector<FrameMetrics> frames_;
   std::vector<float> drift_, jitter_, returned_;
-  cv::Mat2f change_;   // c_t(p) - c_{t-1}(gt_t(p)) where measured, else 0
-  cv::Mat1f changed_;  // 1 where measured
+  // Where measured: (c_t(p) - c_{t-1}(gt_t(p)), 1), else 0: one box filter sums both.
+  cv::Mat3f change_;
 };
 
 }  // namespace retexture::metrics
