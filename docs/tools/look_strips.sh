@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # Before/after strips into docs/: the look (issue 20) on a rendered cloth clip and two clips from
 # Debian's opencv-doc (apt-get install opencv-doc; decoded with gst-launch-1.0), and the mapping
-# (issue 17, Poisson | spring) on the opencv-doc sweater.
+# (issue 17, Poisson | spring) on the opencv-doc sweater and, when extracted, a real hoodie.
 # Usage: docs/tools/look_strips.sh [BUILD_DIR]   (after cmake --build BUILD_DIR)
 set -eu
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -35,3 +35,14 @@ decode "$data/Megamind.avi" megamind 160
 "$strip" --input "$tmp/megamind" --first 120 --crop 300,180,420,348 --rect 125,140,150,200 \
   --tartan --frames 0,12,24 --panel-width 240 --before mapping=poisson --after mapping=spring \
   --out "$root/docs/spring_megamind.png"
+
+# Real shirt: the plain orange hoodie of tests/real/clips.txt's "signer" (CC BY 4.0, Intel IoT
+# DevKit sample-videos), when it has been extracted: tests/real/extract_clip.sh signer GIT_DIR.
+signer=${RETEXTURE_REAL_CACHE:-$build/real-cache}/signer
+if [ -f "$signer/frame_0030.png" ]; then
+  "$strip" --input "$signer" --crop 150,120,320,360 --rect 38,72,244,262 --tartan \
+    --frames 0,15,30 --panel-width 240 --before mapping=poisson --after mapping=spring \
+    --out "$root/docs/spring_signer.png"
+else
+  echo "look_strips.sh: no $signer (tests/real/extract_clip.sh signer): spring_signer.png kept"
+fi
