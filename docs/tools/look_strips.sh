@@ -38,10 +38,13 @@ decode "$data/Megamind.avi" megamind 160
 
 # Real shirt: the plain orange hoodie of tests/real/clips.txt's "signer" (CC BY 4.0, Intel IoT
 # DevKit sample-videos), when it has been extracted: tests/real/extract_clip.sh signer GIT_DIR.
+# Its outline does not explain its luma (the light's contour fit has R^2 0.07), so an estimated
+# light gives flat normals and spring = Poisson; the strip sets the office's ceiling light.
 signer=${RETEXTURE_REAL_CACHE:-$build/real-cache}/signer
 if [ -f "$signer/frame_0030.png" ]; then
   "$strip" --input "$signer" --crop 150,120,320,360 --rect 38,72,244,262 --tartan \
-    --frames 0,15,30 --panel-width 240 --before mapping=poisson --after mapping=spring \
+    --frames 0,15,30 --panel-width 240 --before mapping=poisson \
+    --after mapping=spring,light-x=0,light-y=-0.5,light-z=0.866 \
     --out "$root/docs/spring_signer.png"
 else
   echo "look_strips.sh: no $signer (tests/real/extract_clip.sh signer): spring_signer.png kept"
