@@ -124,6 +124,10 @@ struct EngineConfig {
   // mesh nodes, w = temporalSmoothing (0 = off). It needs the next frame, so the engine then
   // holds one frame: Engine::latencyFrames() is 1.
   double temporalSmoothing = 0.1;
+  // With temporal smoothing, the mesh nodes' motion about the frame's global homography (LK's
+  // per-node noise) takes eq. 4 with this weight instead; the homography's motion (a hand-held
+  // camera's shake, which is real) keeps w. 0.5 = the [1 2 1] / 4 filter.
+  double nodeSmoothing = 0.5;
 
   // Initial texture placement.
   double textureScale = 1.0;    // texture px per image px, > 0

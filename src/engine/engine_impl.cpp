@@ -5,7 +5,6 @@
 #include <chrono>
 #include <new>
 #include <opencv2/imgproc.hpp>
-#include <unordered_map>
 
 #include "engine/key_frame_builder.hpp"
 #include "mapping/poisson_mapper.hpp"
@@ -919,26 +918,17 @@ void EngineImpl::outputHeld(FrameView& out, FrameStats& stats, bool haveNext) {
     const cv::Vec2d b = next && next->v.size() == v.size() ? next->v[i] : j.v[i];
     v[i] += w * (a - 2.0 * j.v[i] + b);
   }
-  std::vector<cv::Point2f> p = j.positions;
-  const float wf = static_cast<float>(w);
-  // A node's neighbours in time by its identity (visibility edits add, drop and renumber nodes).
-  auto indexOf = [](const Job* o) {
-    std::unordered_map<int, size_t> m;
-    if (o)
-      for (size_t k = 0; k < o->ids.size() && k < o->positions.size(); ++k) m[o->ids[k]] = k;
-    return m;
+  // The nodes: their neighbours in time by identity (visibility edits renumber nodes).
+  auto nodesOf = [](const Job* o) {
+    NodeFrame f;
+    if (o) f.positions = &o->positions, f.ids = &o->ids, f.global = o->global;
+    f.hasGlobal = o && o->hasGlobal;
+    return f;
   };
-  const std::unordered_map<int, size_t> prevIndex = indexOf(prev), nextIndex = indexOf(next);
-  auto positionOf = [](const Job* o, const std::unordered_map<int, size_t>& index, int id,
-                       cv::Point2f fallback) {
-    const auto it = index.find(id);
-    return it == index.end() ? fallback : o->positions[it->second];
-  };
-  for (size_t i = 0; i < p.size() && i < j.ids.size(); ++i) {
-    const cv::Point2f a = positionOf(prev, prevIndex, j.ids[i], p[i]);
-    const cv::Point2f b = positionOf(next, nextIndex, j.ids[i], p[i]);
-    p[i] += wf * (a - 2.f * j.positions[i] + b);
-  }
+  const NodeFrame pf = nodesOf(prev), cf = nodesOf(&j), nf = nodesOf(next);
+  std::vector<cv::Point2f>& p = smoothedNodes_;
+  nodeFilter_.smooth(prev ? &pf : nullptr, cf, next ? &nf : nullptr, j.keyPositions,
+                     config_.temporalSmoothing, config_.nodeSmoothing, p);
   buildFrameMap(v);
   UvMap map;
   warper_.warp(frameMap_, j.keyPositions, p, j.triangles, size_, map, j.map.box);
@@ -962,6 +952,7 @@ void EngineImpl::render(FrameView& frame, FrameStats& stats, const UvMap& map) {
     job_.positions = positions_;
     job_.ids = mesh_.ids;
     job_.keyPositions = mesh_.positions;
+    job_.hasGlobal = NodeTimeFilter::fitGlobal(job_.keyPositions, job_.positions, job_.global);
     job_.triangles = drawnTriangles();
     job_.map.box = map.box;
     job_.map.coverage = map.coverage.clone();

@@ -24,6 +24,7 @@
 #include "tracking/key_anchor.hpp"
 #include "tracking/key_matcher.hpp"
 #include "tracking/mesh_stabilizer.hpp"
+#include "tracking/node_time_filter.hpp"
 #include "tracking/node_tracker.hpp"
 #include "tracking/outline_snap.hpp"
 #include "tracking/patch_sampler.hpp"
@@ -194,11 +195,15 @@ class EngineImpl {
     std::vector<cv::Vec2d> v;
     std::vector<cv::Point2f> positions, keyPositions;
     std::vector<int> ids;  // the nodes' identities: mesh edits between frames renumber them
+    cv::Matx33d global = cv::Matx33d::eye();  // key -> these nodes (NodeTimeFilter::fitGlobal)
+    bool hasGlobal = false;
     std::vector<cv::Vec3i> triangles;
     UvMap map;  // coverage (after visibility) and box, as it would have been rendered
   };
   bool deferRender_ = false;
   Job job_, heldJob_, before_;
+  NodeTimeFilter nodeFilter_;
+  std::vector<cv::Point2f> smoothedNodes_;  // scratch
   FrameHold held_;
   uint64_t heldIndex_ = 0, epoch_ = 0;
   double keyArea_ = 0.0;

@@ -168,6 +168,11 @@ std::vector<EngineOption> springAndSwatchRows() {
             "Per-frame spring: weight w of X += w/2 (X(t-1) - 2X + X(t+1)); holds one frame "
             "(0: off)",
             G::Mapping, &C::temporalSmoothing, 0.0, 1.0),
+      field("node-smoothing", "Node smoothing",
+            "With temporal-smoothing: weight of X += w/2 (...) on the mesh nodes' motion about "
+            "the frame's homography (tracking noise); the homography's own motion keeps "
+            "temporal-smoothing",
+            G::Mapping, &C::nodeSmoothing, 0.0, 1.0),
       field("swatch-seed", "Swatch seed",
             "Seed of the texture synthesis from texture-swatch (the same seed: the same texture)",
             G::Look, &C::swatchSeed, 0, 9007199254740992.0),

@@ -5,17 +5,11 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <opencv2/calib3d.hpp>
 
 namespace retexture {
 namespace {
-
-cv::Point2f apply(const cv::Matx33d& h, cv::Point2f p) {
-  const double x = h(0, 0) * p.x + h(0, 1) * p.y + h(0, 2);
-  const double y = h(1, 0) * p.x + h(1, 1) * p.y + h(1, 2);
-  const double w = h(2, 0) * p.x + h(2, 1) * p.y + h(2, 2);
-  return cv::Point2f(static_cast<float>(x / w), static_cast<float>(y / w));
-}
 
 bool isInlier(const cv::Matx33d& h, cv::Point2f p, cv::Point2f q, double threshold2) {
   const double w = h(2, 0) * p.x + h(2, 1) * p.y + h(2, 2);
@@ -172,6 +166,27 @@ bool MotionSmoother::fourPoint(const cv::Point2f* src, const cv::Point2f* dst, c
 // Hand-written rather than cv::findHomography: that one ran up to 2000 rounds and a
 // Levenberg-Marquardt polish, over half of the stabiliser's budget at 720p. Here the points are
 // mesh nodes moving nearly rigidly between two frames, so few rounds and a linear refit suffice.
+cv::Point2f MotionSmoother::apply(const cv::Matx33d& h, cv::Point2f p) {
+  const double x = h(0, 0) * p.x + h(0, 1) * p.y + h(0, 2);
+  const double y = h(1, 0) * p.x + h(1, 1) * p.y + h(1, 2);
+  const double w = h(2, 0) * p.x + h(2, 1) * p.y + h(2, 2);
+  return cv::Point2f(static_cast<float>(x / w), static_cast<float>(y / w));
+}
+
+bool MotionSmoother::fitLeastSquares(const std::vector<cv::Point2f>& from,
+                                     const std::vector<cv::Point2f>& to, cv::Matx33d& h) {
+  if (from.size() < 4 || to.size() != from.size()) return false;
+  std::vector<int> use(from.size());
+  std::iota(use.begin(), use.end(), 0);
+  const cv::Matx33d t1 = normaliser(from, use), t2 = normaliser(to, use);
+  std::vector<cv::Vec4d> pq;
+  normalise(from, to, use, t1, t2, pq);
+  Params x;
+  if (!algebraicFit(pq, x)) return false;
+  gaussNewtonStep(pq, x);  // a failed step keeps the algebraic fit
+  return toPixels(x, t1, t2, h);
+}
+
 bool MotionSmoother::fitHomography(const std::vector<cv::Point2f>& from,
                                    const std::vector<cv::Point2f>& to, double threshold,
                                    cv::Matx33d& h) {

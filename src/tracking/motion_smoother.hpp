@@ -36,11 +36,20 @@ class MotionSmoother {
   bool smooth(const std::vector<cv::Point2f>& previous, std::vector<cv::Point2f>& current,
               const std::vector<float>& confidence);
 
+  // h applied to p (with the perspective divide).
+  static cv::Point2f apply(const cv::Matx33d& h, cv::Point2f p);
+
   // RANSAC homography from -> to: 4-point hypotheses scored by reprojection error < threshold,
   // then least squares on the inliers of a subset, then one Gauss-Newton step on the reprojection
   // error of all inliers. Deterministic. False when no model has 4+ inliers.
   static bool fitHomography(const std::vector<cv::Point2f>& from,
                             const std::vector<cv::Point2f>& to, double threshold, cv::Matx33d& h);
+
+  // Least squares on every point (algebraic, then one Gauss-Newton step on the reprojection
+  // error), no outlier rejection: a model that moves smoothly with its points. False when the
+  // points are too few or degenerate.
+  static bool fitLeastSquares(const std::vector<cv::Point2f>& from,
+                              const std::vector<cv::Point2f>& to, cv::Matx33d& h);
 
   // The homography taking src[k] to dst[k], k = 0..3, with h22 = 1, as cv::getPerspectiveTransform
   // gives it but without its allocations and 8x8 solve. False for a degenerate configuration.

@@ -98,6 +98,29 @@ TEST(FitHomography, FailsWithoutEnoughPoints) {
   EXPECT_FALSE(MotionSmoother::fitHomography(three, three, 1.5, h));
 }
 
+// The least-squares fit keeps every point: with noise it is OpenCV's least-squares fit (method 0,
+// Levenberg-Marquardt polished), and one outlier pulls it, as it should for a smooth model.
+TEST(FitLeastSquares, MatchesOpenCVsLeastSquaresFit) {
+  const cv::Matx33d truth(1.02, 0.03, 12.0, -0.02, 0.98, -7.0, 2e-5, -1e-5, 1.0);
+  std::vector<cv::Point2f> from, to;
+  cv::RNG rng(3);
+  for (int i = 0; i < 300; ++i) {
+    from.emplace_back(rng.uniform(0.f, 640.f), rng.uniform(0.f, 480.f));
+    to.push_back(map(truth, from.back()) + cv::Point2f(rng.gaussian(0.7), rng.gaussian(0.7)));
+  }
+  cv::Matx33d h;
+  ASSERT_TRUE(MotionSmoother::fitLeastSquares(from, to, h));
+  const cv::Matx33d cvH(cv::findHomography(from, to, 0));
+  double worst = 0.0;
+  for (const cv::Point2f& p : from) worst = std::max(worst, cv::norm(map(h, p) - map(cvH, p)));
+  EXPECT_LT(worst, 0.02);
+  to[0] += cv::Point2f(200.f, 0.f);
+  ASSERT_TRUE(MotionSmoother::fitLeastSquares(from, to, h));
+  EXPECT_GT(cv::norm(map(h, from[0]) - map(truth, from[0])), 0.3);
+  const std::vector<cv::Point2f> three = {{0, 0}, {10, 0}, {0, 10}};
+  EXPECT_FALSE(MotionSmoother::fitLeastSquares(three, three, h));
+}
+
 std::vector<std::pair<int, int>> edgesOf(const Grid& g) {
   std::set<std::pair<int, int>> edges;
   for (const cv::Vec3i& t : g.tris)
