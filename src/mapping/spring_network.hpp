@@ -49,11 +49,14 @@ class SpringNetwork {
                const Eigen::SparseMatrix<double>* basis = nullptr);
   double energy(const std::vector<cv::Vec2d>& u, const std::vector<SpringAnchor>& anchors) const;
 
- private:
   struct Spring {
     int a, b;
     double rest, weight;
   };
+  // The springs as set (for a solver comparison: tests/bench/spring_solver_bench.cpp).
+  const std::vector<Spring>& springs() const { return springs_; }
+
+ private:
   void buildPattern();
   // Gauss-Newton normal equations at u into hessian_ (values only) and gradient_.
   void assemble(const std::vector<cv::Vec2d>& u, const std::vector<SpringAnchor>& anchors);

@@ -80,3 +80,12 @@ target_link_libraries(retexture-clip-bench PRIVATE retexture_bench_support)
 add_executable(test_clip_gate test_clip_gate.cpp)
 target_link_libraries(test_clip_gate PRIVATE retexture_bench_support GTest::gtest_main)
 gtest_discover_tests(test_clip_gate DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gate TIMEOUT 600)
+
+# build/tests/bench/retexture-spring-solver-bench: the spring network's fine stage by our Eigen
+# Gauss-Newton and by Ceres on the same springs (the README's solver choice). Built only where
+# Ceres is installed (apt-get install libceres-dev); neither the engine nor CI needs it.
+find_package(Ceres QUIET)
+if(Ceres_FOUND)
+  add_executable(retexture-spring-solver-bench spring_solver_bench.cpp)
+  target_link_libraries(retexture-spring-solver-bench PRIVATE retexture_internal Ceres::ceres)
+endif()
