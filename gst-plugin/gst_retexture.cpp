@@ -27,6 +27,10 @@
  * and when one takes effect (event initialised or rekeyed, with passed-through = the frames left
  * untouched meanwhile).
  *
+ * With #GstRetexture:spring-per-frame and #GstRetexture:temporal-smoothing > 0 the smoothing needs
+ * the next frame: the element holds one frame (each buffer leaves with the next one, the last
+ * at EOS, with its own timestamps) and adds one frame time to the latency query's answer.
+ *
  * ## Example launch line
  * |[
  * gst-launch-1.0 v4l2src ! videoconvert ! retexture texture=cloth.png region-rect=200,120,240,240 !
@@ -178,18 +182,14 @@ void postEngineError(GstRetexture* self, const retexture::Status& st, const Engi
   }
 }
 
-// The engine's look-ahead (temporal-smoothing with spring-per-frame) holds one frame; the element
-// streams live and does not hold frames yet, so it runs the per-frame spring unsmoothed and says
-// so once (retexture-clip smooths with the whole clip ahead).
-void withoutLookAhead(GstRetexture* self, EngineConfig& config) {
-  if (!config.springPerFrame || config.temporalSmoothing <= 0.0) return;
-  config.temporalSmoothing = 0.0;
-  if (self->state->warnedLookAhead) return;
-  self->state->warnedLookAhead = true;
-  GST_ELEMENT_WARNING(self, RESOURCE, SETTINGS,
-                      ("temporal-smoothing needs one frame of look-ahead, which the live element "
-                       "does not hold: the per-frame spring mapping runs unsmoothed"),
-                      ("use retexture-clip for smoothed offline retexturing"));
+// The engine holds one frame when spring-per-frame has temporal-smoothing (the smoothing needs
+// the next frame): the latency query then adds a frame, and a latency message says it changed.
+void updateLatency(GstRetexture* self) {
+  RetextureState& s = *self->state;
+  const int frames = s.engine ? s.engine->latencyFrames() : 0;
+  if (s.latencyFrames.exchange(frames) == frames) return;
+  GST_DEBUG_OBJECT(self, "the engine holds %d frame(s)", frames);
+  gst_element_post_message(GST_ELEMENT(self), gst_message_new_latency(GST_OBJECT(self)));
 }
 
 // Asks upstream whether the stream is live (a camera) for key-frame-mode=auto.
@@ -203,13 +203,12 @@ bool upstreamLive(GstRetexture* self) {
 }
 
 // The element's settings as the engine takes them: a mask of another size is scaled (with a
-// warning), no look-ahead, the element counts frames up to key-frame itself, and auto's key frame
+// warning), the element counts frames up to key-frame itself, and auto's key frame
 // is async exactly when the stream is live: a camera must not stall, a file must stay
 // deterministic.
 void forEngine(GstRetexture* self, EngineConfig& config) {
   RetextureState& s = *self->state;
   config.scaleMismatchedMask = true;
-  withoutLookAhead(self, config);
   config.keyFrame = 0;
   if (config.keyFrameMode == retexture::KeyFrameMode::Auto)
     config.keyFrameMode = s.live ? retexture::KeyFrameMode::Async : retexture::KeyFrameMode::Sync;
@@ -462,7 +461,29 @@ static gboolean gst_retexture_stop(GstBaseTransform* trans) {
   GstRetexture* self = GST_RETEXTURE(trans);
   self->state->engine.reset();
   self->state->keyTaken = false;
+  self->state->held.valid = false;
+  self->state->latencyFrames = 0;
   return TRUE;
+}
+
+// The latency query adds the frame that the engine holds (spring-per-frame with
+// temporal-smoothing) to what upstream reports.
+static gboolean gst_retexture_query(GstBaseTransform* trans, GstPadDirection direction,
+                                    GstQuery* query) {
+  GstRetexture* self = GST_RETEXTURE(trans);
+  const gboolean ok =
+      GST_BASE_TRANSFORM_CLASS(gst_retexture_parent_class)->query(trans, direction, query);
+  if (!ok || direction != GST_PAD_SRC || GST_QUERY_TYPE(query) != GST_QUERY_LATENCY) return ok;
+  const int frames = self->state->latencyFrames;
+  const GstClockTime frame = self->state->frameDuration;
+  if (frames <= 0 || !GST_CLOCK_TIME_IS_VALID(frame)) return ok;
+  gboolean live = FALSE;
+  GstClockTime min = 0, max = GST_CLOCK_TIME_NONE;
+  gst_query_parse_latency(query, &live, &min, &max);
+  min += frames * frame;
+  if (GST_CLOCK_TIME_IS_VALID(max)) max += frames * frame;
+  gst_query_set_latency(query, live, min, max);
+  return ok;
 }
 
 // Nothing to rebuild on a caps change: the engine takes a new key frame when the frame size or
@@ -543,7 +564,10 @@ static void gst_retexture_before_transform(GstBaseTransform* trans, GstBuffer* b
   // (no copy), so that the engine can copy its luma for the catch-up.
   const bool aside = !pending && s.keyTaken && s.engine && s.engine->initialising();
   if (aside) passAside(trans, buffer, s);
-  gst_base_transform_set_passthrough(trans, aside || passesThrough(s, pending, source, keyFrame));
+  const bool pass = aside || passesThrough(s, pending, source, keyFrame);
+  // A held result must not come out after a buffer that passed it: it is dropped.
+  if (pass) s.held.valid = false;
+  gst_base_transform_set_passthrough(trans, pass);
 }
 
 namespace {
@@ -575,12 +599,14 @@ void applyPending(GstRetexture* self) {
     if (!st)
       GST_ELEMENT_WARNING(self, RESOURCE, SETTINGS, ("%s", st.message().c_str()),
                           ("frames pass through until the settings are fixed"));
+    updateLatency(self);
     return;
   }
   if (!s.engine) return;
   if (dirty) {
     forEngine(self, config);
     const retexture::Status st = s.engine->update(config);
+    updateLatency(self);
     if (st.ok())
       resetWarnings(s);
     else
@@ -592,6 +618,59 @@ void applyPending(GstRetexture* self) {
     resetWarnings(s);
   }
   if (resync && s.keyTaken) s.engine->resync();
+}
+
+// One frame's duration: from the caps' frame rate, else the buffer's own.
+GstClockTime frameDuration(GstVideoFilter* filter, GstBuffer* buffer) {
+  const GstVideoInfo& info = filter->in_info;
+  if (info.fps_n > 0 && info.fps_d > 0)
+    return gst_util_uint64_scale_int(GST_SECOND, info.fps_d, info.fps_n);
+  return GST_BUFFER_DURATION(buffer);
+}
+
+// With the one-frame hold the buffer now carries the previous buffer's result: it leaves with
+// that buffer's times. The first one (nothing held yet, or a result from before a flush or a
+// passed-through buffer) is dropped.
+GstFlowReturn releaseHeld(RetextureState& s, GstBuffer* buffer,
+                          const retexture::FrameStats& stats) {
+  RetextureState::HeldTimes in;
+  in.valid = true;
+  in.pts = GST_BUFFER_PTS(buffer);
+  in.dts = GST_BUFFER_DTS(buffer);
+  in.duration = GST_BUFFER_DURATION(buffer);
+  const RetextureState::HeldTimes out = s.held;
+  s.held = in;
+  if (stats.outputFrame < 0 || !out.valid) return GST_BASE_TRANSFORM_FLOW_DROPPED;
+  GST_BUFFER_PTS(buffer) = out.pts;
+  GST_BUFFER_DTS(buffer) = out.dts;
+  GST_BUFFER_DURATION(buffer) = out.duration;
+  return GST_FLOW_OK;
+}
+
+// At EOS the held frame's result is pushed in a buffer of its own, with its times.
+void drainHeld(GstRetexture* self) {
+  RetextureState& s = *self->state;
+  if (!s.engine || !s.held.valid) return;
+  s.held.valid = false;
+  GstVideoFilter* filter = GST_VIDEO_FILTER(self);
+  if (!filter->negotiated) return;
+  GstBuffer* out = gst_buffer_new_allocate(nullptr, GST_VIDEO_INFO_SIZE(&filter->in_info), nullptr);
+  GstVideoFrame frame;
+  retexture::FrameStats stats;
+  if (gst_video_frame_map(&frame, &filter->in_info, out, GST_MAP_WRITE)) {
+    retexture::FrameView view;
+    if (retexture_gst::toFrameView(&frame, &view)) stats = s.engine->flush(view);
+    gst_video_frame_unmap(&frame);
+  }
+  if (stats.outputFrame < 0) {
+    gst_buffer_unref(out);
+    return;
+  }
+  GST_BUFFER_PTS(out) = s.held.pts;
+  GST_BUFFER_DTS(out) = s.held.dts;
+  GST_BUFFER_DURATION(out) = s.held.duration;
+  const GstFlowReturn flow = gst_pad_push(GST_BASE_TRANSFORM_SRC_PAD(self), out);
+  GST_DEBUG_OBJECT(self, "pushed the held frame at EOS: %s", gst_flow_get_name(flow));
 }
 
 GstFlowReturn processFrame(GstRetexture* self, GstVideoFrame* frame) {
@@ -607,10 +686,13 @@ GstFlowReturn processFrame(GstRetexture* self, GstVideoFrame* frame) {
 
   retexture::FrameView view;
   if (!retexture_gst::toFrameView(frame, &view)) return GST_FLOW_NOT_NEGOTIATED;
+  const bool held = s.engine->latencyFrames() > 0;
+  s.frameDuration = frameDuration(GST_VIDEO_FILTER(self), frame->buffer);
   retexture::FrameStats stats = s.engine->process(view);
   stats.frameIndex = s.frameNumber;
   s.lastState = stats.state;
   if (!report(self, stats)) return GST_FLOW_ERROR;
+  const GstFlowReturn flow = held ? releaseHeld(s, frame->buffer, stats) : GST_FLOW_OK;
 
   if (statsInterval > 0 && ++s.framesSinceStats >= statsInterval) {
     s.framesSinceStats = 0;
@@ -618,7 +700,7 @@ GstFlowReturn processFrame(GstRetexture* self, GstVideoFrame* frame) {
         GST_ELEMENT(self),
         gst_message_new_element(GST_OBJECT(self), retexture_gst::statsStructure(stats)));
   }
-  return GST_FLOW_OK;
+  return flow;
 }
 
 }  // namespace
@@ -646,6 +728,7 @@ static gboolean gst_retexture_sink_event(GstBaseTransform* trans, GstEvent* even
       s.resyncRequested = true;
       GST_OBJECT_UNLOCK(self);
       s.counted = 0;
+      s.held.valid = false;
       break;
     case GST_EVENT_SEGMENT:
       s.counted = 0;
@@ -662,6 +745,7 @@ static gboolean gst_retexture_sink_event(GstBaseTransform* trans, GstEvent* even
              keyFrame),
             ("%" G_GUINT64_FORMAT " buffers, the last one stream frame %" G_GUINT64_FORMAT,
              s.buffers, s.frameNumber));
+      drainHeld(self);
       break;
     }
     default:
@@ -748,6 +832,7 @@ static void gst_retexture_class_init(GstRetextureClass* klass) {
   trans_class->stop = GST_DEBUG_FUNCPTR(gst_retexture_stop);
   trans_class->before_transform = GST_DEBUG_FUNCPTR(gst_retexture_before_transform);
   trans_class->sink_event = GST_DEBUG_FUNCPTR(gst_retexture_sink_event);
+  trans_class->query = GST_DEBUG_FUNCPTR(gst_retexture_query);
   // Passthrough means the element does nothing: no region, before the key frame, idle.
   trans_class->transform_ip_on_passthrough = FALSE;
   filter_class->set_info = GST_DEBUG_FUNCPTR(gst_retexture_set_info);

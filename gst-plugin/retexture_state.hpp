@@ -4,6 +4,7 @@
 
 #include <gst/video/video.h>
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -31,7 +32,17 @@ struct RetextureState {
   uint64_t buffers = 0;      // since start, for the EOS report
   bool warnedEmpty = false;  // warnings are posted once, until reinit or a new config
   bool warnedError = false;
-  bool warnedLookAhead = false;  // temporal-smoothing was turned off, once per element
+  // The engine's one-frame look-ahead (spring-per-frame with temporal-smoothing): the times of
+  // the buffer that went in last, whose result leaves with the next buffer or at EOS. Not valid
+  // after a flush or a passed-through buffer: the engine's held result is then dropped.
+  struct HeldTimes {
+    bool valid = false;
+    GstClockTime pts = GST_CLOCK_TIME_NONE, dts = GST_CLOCK_TIME_NONE;
+    GstClockTime duration = GST_CLOCK_TIME_NONE;
+  } held;
+  // Read by latency queries on any thread: frames held (0 or 1) and one frame's duration.
+  std::atomic<int> latencyFrames{0};
+  std::atomic<GstClockTime> frameDuration{GST_CLOCK_TIME_NONE};
   // key-frame-mode=auto: whether upstream is live (latency query), asked at the first buffer.
   bool liveKnown = false;
   bool live = false;

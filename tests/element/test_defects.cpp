@@ -269,23 +269,40 @@ TEST_F(DefectTest, EosAfterTheKeyFrameIsQuiet) {
   gst_harness_teardown(h);
 }
 
-// The per-frame spring mapping's temporal smoothing holds a frame in the engine; the live element
-// does not hold frames, so it runs unsmoothed, says so once, and every frame comes out in time.
-TEST_F(DefectTest, SpringPerFrameRunsWithoutLookAheadAndWarnsOnce) {
+// The per-frame spring mapping's temporal smoothing needs the next frame: the element holds one,
+// so each buffer leaves with the next one and the last at EOS, every one with its own timestamp
+// and in order, and the latency query reports one frame more than upstream's.
+TEST_F(DefectTest, SpringPerFrameHoldsOneFrameAndReportsItsLatency) {
   GstElement* e = makeElement({{"texture", texture_},
                                {"region-rect", rectAround(0, 10)},
                                {"mapping", "spring"},
                                {"spring-per-frame", "true"}});
   ASSERT_NE(e, nullptr);
   GstHarness* h = harness(e, info_);
-  for (int i = 0; i < 4; ++i) {
-    GstBuffer* out = pushFrame(h, i);
-    ASSERT_NE(out, nullptr) << "frame " << i << " was held back";
-    EXPECT_EQ(GST_BUFFER_PTS(out), i * gst_util_uint64_scale_int(GST_SECOND, 1, 30)) << i;
-    gst_buffer_unref(out);
+  const GstClockTime frame = gst_util_uint64_scale_int(GST_SECOND, 1, 30);
+  gst_harness_set_upstream_latency(h, 0);
+  const int n = 5;
+  std::vector<GstClockTime> out;
+  // Each output is frame i's own result: retextured where frame i's square is.
+  auto take = [&](GstBuffer* b) {
+    const int i = static_cast<int>(out.size());
+    out.push_back(GST_BUFFER_PTS(b));
+    GstBuffer* in = bufferFromBgr(square_.frame(i), info_, i);
+    const cv::Rect r = square_.rect(i);
+    EXPECT_GT(cv::countNonZero(changedPixels(in, b, info_)(r)), r.area() / 2) << "output " << i;
+    gst_buffer_unref(in);
+    gst_buffer_unref(b);
+  };
+  for (int i = 0; i < n; ++i) {
+    ASSERT_EQ(gst_harness_push(h, bufferFromBgr(square_.frame(i), info_, i)), GST_FLOW_OK) << i;
+    while (GstBuffer* b = gst_harness_try_pull(h)) take(b);
+    EXPECT_EQ(out.size(), static_cast<size_t>(i)) << "after frame " << i;
   }
-  const auto warnings = ofType(GST_MESSAGE_WARNING);
-  ASSERT_EQ(warnings.size(), 1u);
-  EXPECT_NE(warnings[0]->text.find("temporal-smoothing"), std::string::npos) << warnings[0]->text;
+  EXPECT_EQ(gst_harness_query_latency(h), frame);
+  ASSERT_TRUE(gst_harness_push_event(h, gst_event_new_eos()));
+  while (GstBuffer* b = gst_harness_try_pull(h)) take(b);
+  ASSERT_EQ(out.size(), static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) EXPECT_EQ(out[i], i * frame) << i;
+  EXPECT_TRUE(ofType(GST_MESSAGE_WARNING).empty());
   gst_harness_teardown(h);
 }
