@@ -188,6 +188,7 @@ void updateLatency(GstRetexture* self) {
   RetextureState& s = *self->state;
   const int frames = s.engine ? s.engine->latencyFrames() : 0;
   if (s.latencyFrames.exchange(frames) == frames) return;
+  s.held.valid = false;  // a result held under the other setting is not shown
   GST_DEBUG_OBJECT(self, "the engine holds %d frame(s)", frames);
   gst_element_post_message(GST_ELEMENT(self), gst_message_new_latency(GST_OBJECT(self)));
 }
