@@ -629,22 +629,30 @@ GstClockTime frameDuration(GstVideoFilter* filter, GstBuffer* buffer) {
   return GST_BUFFER_DURATION(buffer);
 }
 
+RetextureState::HeldTimes timesOf(GstBuffer* buffer) {
+  RetextureState::HeldTimes t;
+  t.valid = true;
+  t.pts = GST_BUFFER_PTS(buffer);
+  t.dts = GST_BUFFER_DTS(buffer);
+  t.duration = GST_BUFFER_DURATION(buffer);
+  return t;
+}
+
+void stamp(GstBuffer* buffer, const RetextureState::HeldTimes& t) {
+  GST_BUFFER_PTS(buffer) = t.pts;
+  GST_BUFFER_DTS(buffer) = t.dts;
+  GST_BUFFER_DURATION(buffer) = t.duration;
+}
+
 // With the one-frame hold the buffer now carries the previous buffer's result: it leaves with
 // that buffer's times. The first one (nothing held yet, or a result from before a flush or a
 // passed-through buffer) is dropped.
 GstFlowReturn releaseHeld(RetextureState& s, GstBuffer* buffer,
                           const retexture::FrameStats& stats) {
-  RetextureState::HeldTimes in;
-  in.valid = true;
-  in.pts = GST_BUFFER_PTS(buffer);
-  in.dts = GST_BUFFER_DTS(buffer);
-  in.duration = GST_BUFFER_DURATION(buffer);
   const RetextureState::HeldTimes out = s.held;
-  s.held = in;
+  s.held = timesOf(buffer);
   if (stats.outputFrame < 0 || !out.valid) return GST_BASE_TRANSFORM_FLOW_DROPPED;
-  GST_BUFFER_PTS(buffer) = out.pts;
-  GST_BUFFER_DTS(buffer) = out.dts;
-  GST_BUFFER_DURATION(buffer) = out.duration;
+  stamp(buffer, out);
   return GST_FLOW_OK;
 }
 
@@ -667,9 +675,7 @@ void drainHeld(GstRetexture* self) {
     gst_buffer_unref(out);
     return;
   }
-  GST_BUFFER_PTS(out) = s.held.pts;
-  GST_BUFFER_DTS(out) = s.held.dts;
-  GST_BUFFER_DURATION(out) = s.held.duration;
+  stamp(out, s.held);
   const GstFlowReturn flow = gst_pad_push(GST_BASE_TRANSFORM_SRC_PAD(self), out);
   GST_DEBUG_OBJECT(self, "pushed the held frame at EOS: %s", gst_flow_get_name(flow));
 }
