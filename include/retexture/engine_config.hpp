@@ -145,6 +145,11 @@ struct EngineConfig {
   // Trilinear: a still 60-degree panel with a 1-texel checker at texture-scale 2 shimmers with a
   // temporal luma std of 20.5 levels bilinear, 0.13 trilinear (input noise: 0.75).
   TextureFilter textureFilter = TextureFilter::Trilinear;
+  // Where no visibility cut draws the outline (visibility off, or turned off for a key frame whose
+  // colours do not separate), the drawn outline is the mesh's: refine its coverage within a few
+  // px from the colours on either side of each outline edge (OutlineMatte). Edges whose two
+  // sides look alike keep the mesh's outline.
+  bool outlineMatte = true;
 
   TrackerKind tracker = TrackerKind::Lk;
 

@@ -39,6 +39,7 @@ struct StageTimes {
   int64_t recover = 0;     // while Lost: registration of the frame to the key frame
   int64_t visibility = 0;  // trimap + graph cut + mesh update + occluder mask
   int64_t warp = 0;        // UV transfer from the key frame
+  int64_t matte = 0;       // within warp: the outline matte (drawn without a visibility cut)
   int64_t composite = 0;   // texture sampling + YCbCr compositing
   int64_t mapping = 0;     // key frame: the texture coordinates (Poisson, or normals + spring)
   int64_t spring = 0;      // per-frame spring mode: normals + solve + smoothing + new key map

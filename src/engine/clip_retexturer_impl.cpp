@@ -234,6 +234,7 @@ void ClipRetexturerImpl::renderFrame(uint64_t index, FrameView& frame, FrameStat
   for (size_t p = 0, v = 0; p < propagations_.size(); ++p)
     if (v < views.size() && views[v].seen == &seen_[p]) {
       propagations_[p].engine->warpState(*views[v].state, size, seen_[p]);
+      propagations_[p].engine->matteState(frame, *views[v].state, seen_[p]);
       if (seen_[p].empty())
         views.erase(views.begin() + static_cast<long>(v));
       else

@@ -709,9 +709,18 @@ void EngineImpl::finishFrame(FrameView& frame, FrameStats& stats) {
   if (trackOnly_) return;
   const bool perFrame = springFrame(frame, stats);
   const Clock::time_point t = Clock::now();
+  const bool matte = !cut && config_.outlineMatte;
   warper_.warp(perFrame ? frameMap_ : keyMap_, mesh_.positions, positions_, drawn, size_,
-               currentMap_, cut ? visibility_.coverageBox() : cv::Rect());
+               currentMap_,
+               cut     ? visibility_.coverageBox()
+               : matte ? outlineMatte_.box(positions_, size_)
+                       : cv::Rect());
   if (cut) visibility_.applyCoverage(currentMap_);
+  if (matte) {
+    const Clock::time_point m = Clock::now();
+    outlineMatte_.refine(frame, positions_, drawn, currentMap_);
+    stats.us.matte = since(m);
+  }
   if (occluded) occluder_.apply(currentMap_);
   stats.us.warp = since(t);
   render(frame, stats, currentMap_);
@@ -1016,9 +1025,18 @@ void EngineImpl::warpState(const MeshFrame& state, cv::Size size, UvMap& out) {
   out = UvMap();
   if (!state.tracked || !state.topology || !state.keyMap) return;
   const MeshTopology& topology = *state.topology;
+  const bool matte = state.coverage.empty() && config_.outlineMatte;
   warper_.warp(*state.keyMap, topology.keyPositions, state.positions,
                state.drawn.empty() ? topology.triangles : state.drawn, size, out,
-               state.coverage.empty() ? cv::Rect() : state.coverageBox);
+               !state.coverage.empty() ? state.coverageBox
+               : matte                 ? outlineMatte_.box(state.positions, size)
+                                       : cv::Rect());
+}
+
+void EngineImpl::matteState(const FrameView& frame, const MeshFrame& state, UvMap& map) {
+  if (!state.coverage.empty() || !config_.outlineMatte || !state.topology) return;
+  outlineMatte_.refine(frame, state.positions,
+                       state.drawn.empty() ? state.topology->triangles : state.drawn, map);
 }
 
 void EngineImpl::applyCut(const MeshFrame& state, UvMap& map) {
@@ -1044,6 +1062,7 @@ void EngineImpl::renderState(FrameView& frame, const MeshFrame& state, FrameStat
   if (!state.tracked) return;
   const Clock::time_point t = Clock::now();
   warpState(state, cv::Size(frame.width, frame.height), currentMap_);
+  matteState(frame, state, currentMap_);
   applyCut(state, currentMap_);
   stats.us.warp = since(t);
   compositeMap(frame, currentMap_, stats);

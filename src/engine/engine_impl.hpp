@@ -16,6 +16,7 @@
 #include "mapping/uv_map.hpp"
 #include "mesh/mesh.hpp"
 #include "render/compositor.hpp"
+#include "render/outline_matte.hpp"
 #include "render/texture.hpp"
 #include "render/uv_warper.hpp"
 #include "retexture/engine.hpp"
@@ -72,8 +73,10 @@ class EngineImpl {
   // Warps the frame's key map through `state` and composites the texture onto `frame`.
   void renderState(FrameView& frame, const MeshFrame& state, FrameStats& stats);
   // The key map warped through `state`: coverage is the key region's (what the key frame saw);
-  // the box reaches the cut's box too. Empty if the state is not tracked.
+  // the box reaches the cut's box too, or the outline matte's. Empty if the state is not tracked.
   void warpState(const MeshFrame& state, cv::Size frameSize, UvMap& out);
+  // Without a cut in `state`, the outline matte's coverage from `frame`'s colours (config).
+  void matteState(const FrameView& frame, const MeshFrame& state, UvMap& map);
   // Replaces map.coverage by the state's visibility cut, if it has one.
   static void applyCut(const MeshFrame& state, UvMap& map);
   void compositeMap(FrameView& frame, const UvMap& map, FrameStats& stats);
@@ -182,6 +185,7 @@ class EngineImpl {
   MeshStabilizer stabilizer_;
   KeyAnchor anchor_;
   OutlineSnap outlineSnap_;
+  OutlineMatte outlineMatte_;
   UvMap keyMap_, currentMap_;
   std::unique_ptr<SpringMapper> spring_;  // mapping=spring: the key frame's normals and lattice
   bool drawNormals_ = false;              // overlay: the key frame's normal field (key frame only)

@@ -80,6 +80,10 @@ std::vector<EngineOption> regionAndLookRows() {
              &C::textureFilter,
              {{"bilinear", "Bilinear at full resolution (aliases where the texture is minified)"},
               {"trilinear", "Trilinear in a mip pyramid at the texture's footprint"}}),
+      field(
+          "outline-matte", "Outline matte",
+          "Without the visibility cut, draw the outline's edge from the colours either side of it",
+          G::Look, &C::outlineMatte, 0, 1),
       field("texture-scale", "Texture scale", "Texture pixels per image pixel", G::Look,
             &C::textureScale, 0.01, 100.0, true),
       field("texture-angle", "Texture angle",

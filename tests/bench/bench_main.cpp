@@ -297,6 +297,9 @@ void lookCost(const Options& o, const LookRow& row) {
       row(name, "warp+comp ms, ratio shading alone", r.ratioMs);
       row(name, "warp+comp ms, trilinear filter alone", r.trilinearMs);
       row(name, "warp+comp ms, after (ratio, trilinear)", r.afterMs);
+      row(name, "visibility=false: warp+comp ms, before (guo, bilinear, no matte)",
+          r.noCutBeforeMs);
+      row(name, "visibility=false: warp+comp ms, after (ratio, trilinear, matte)", r.noCutAfterMs);
     }
   }
 }

@@ -217,26 +217,30 @@ ShimmerResult LookMeter::shimmer(const std::vector<synth::ClipFrame>& frames, Te
 }
 
 CostResult LookMeter::cost(const std::vector<synth::ClipFrame>& frames, bool i420) {
-  // Four engines on the same frames, alternately, so that load hits them alike.
-  std::vector<EngineConfig> configs(4);
+  // Six engines on the same frames, alternately, so that load hits them alike: the four
+  // combinations of shading and filter, then before and after without visibility.
+  std::vector<EngineConfig> configs(6);
   for (size_t e = 0; e < configs.size(); ++e) {
-    configs[e].shading = (e & 1) ? ShadingModel::Ratio : ShadingModel::Guo;
-    configs[e].textureFilter = (e & 2) ? TextureFilter::Trilinear : TextureFilter::Bilinear;
+    const bool ratio = e < 4 ? (e & 1) : e == 5, trilinear = e < 4 ? (e & 2) : e == 5;
+    configs[e].shading = ratio ? ShadingModel::Ratio : ShadingModel::Guo;
+    configs[e].textureFilter = trilinear ? TextureFilter::Trilinear : TextureFilter::Bilinear;
+    configs[e].visibility = e < 4;
+    configs[e].outlineMatte = e != 4;
   }
-  double sums[4] = {0, 0, 0, 0};
+  double sums[6] = {0, 0, 0, 0, 0, 0};
   int n = 0;
   const Status st = runEngines(
       frames, blobTexture(512), configs,
       [&](size_t i, const std::vector<cv::Mat3b>&, const std::vector<FrameStats>& s) {
         if (i == 0) return;
-        for (int e = 0; e < 4; ++e) sums[e] += (s[e].us.warp + s[e].us.composite) / 1000.0;
+        for (int e = 0; e < 6; ++e) sums[e] += (s[e].us.warp + s[e].us.composite) / 1000.0;
         ++n;
       },
       i420);
   CostResult r;
   if (st && n)
     r.beforeMs = sums[0] / n, r.ratioMs = sums[1] / n, r.trilinearMs = sums[2] / n,
-    r.afterMs = sums[3] / n;
+    r.afterMs = sums[3] / n, r.noCutBeforeMs = sums[4] / n, r.noCutAfterMs = sums[5] / n;
   return r;
 }
 

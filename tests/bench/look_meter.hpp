@@ -35,6 +35,9 @@ struct CostResult {
   // Mean warp + composite per frame, frames 1..N-1: before (guo, bilinear), each change alone
   // (ratio shading, trilinear filtering), and both (the defaults).
   double beforeMs = -1, ratioMs = -1, trilinearMs = -1, afterMs = -1;
+  // The same with visibility=false, before (guo, bilinear, no outline matte) and after (defaults:
+  // ratio, trilinear and the outline matte, which runs only without a visibility cut).
+  double noCutBeforeMs = -1, noCutAfterMs = -1;
 };
 
 class LookMeter {

@@ -10,9 +10,9 @@
 namespace retexture::bench {
 
 const std::vector<std::string>& StageTiming::stages() {
-  static const std::vector<std::string> names = {"pyramid", "track",     "stabilize",
-                                                 "anchor",  "tracking",  "visibility",
-                                                 "warp",    "composite", "total"};
+  static const std::vector<std::string> names = {"pyramid",   "track",      "stabilize", "anchor",
+                                                 "tracking",  "visibility", "warp",      "matte",
+                                                 "composite", "total"};
   return names;
 }
 
@@ -20,8 +20,8 @@ void StageTiming::add(const FrameStats& s) {
   if (s.state != EngineState::Tracking || s.event != FrameEvent::None) return;
   const StageTimes& u = s.us;
   const int64_t values[] = {
-      u.pyramid,    u.track, u.stabilize, u.anchor, u.pyramid + u.track + u.stabilize + u.anchor,
-      u.visibility, u.warp,  u.composite, u.total};
+      u.pyramid,    u.track, u.stabilize, u.anchor,    u.pyramid + u.track + u.stabilize + u.anchor,
+      u.visibility, u.warp,  u.matte,     u.composite, u.total};
   samples_.resize(stages().size());
   for (size_t i = 0; i < samples_.size(); ++i) samples_[i].push_back(values[i] / 1000.0);
 }

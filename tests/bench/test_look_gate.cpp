@@ -49,10 +49,9 @@ TEST_P(LookScene, RatioShadingFollowsTheTrueShade) {
 }
 
 // Acceptance 2: outline coverage MAE <= 0.15 on the key frame and tracked frames, visibility on
-// and off. Measured (12 frames): key 0.01-0.06; tracked with visibility 0.06-0.07, without it
-// 0.07-0.15. The cylinder without visibility is measured but not held to it: its outline is an
-// occluding contour that the surface turns across, which only the visibility cut follows (0.36,
-// the same thresholded: the error is where the outline is, not its anti-aliasing).
+// and off. Measured (12 frames): key 0.007-0.056; tracked with visibility 0.056-0.069, without it
+// (the outline matte) 0.009-0.015, and 0.107 on the turning cylinder, whose limbs LK lets slide
+// 1-2 px a frame (0.36 without the matte).
 TEST_P(LookScene, OutlineCoverageIsFractional) {
   const auto& frames = clip(GetParam());
   for (const bool visibility : {true, false}) {
@@ -63,21 +62,38 @@ TEST_P(LookScene, OutlineCoverageIsFractional) {
     ASSERT_GE(r.keyMae, 0.0);
     ASSERT_GE(r.trackedMae, 0.0);
     EXPECT_LE(r.keyMae, 0.15);
-    if (visibility || GetParam() != SceneKind::Cylinder) {
-      EXPECT_LE(r.trackedMae, 0.15);
-    }
+    EXPECT_LE(r.trackedMae, 0.15);
   }
 }
 
-// Without visibility, outline-snap keeps the outline nodes on the key frame's edge: on the plain
-// cloth and the turning cylinder, whose outline LK lets slide, the tracked outline error falls
-// (12 frames: cloth-plain 0.149 -> 0.104, cylinder 0.360 -> 0.178).
+// Without visibility, the outline matte draws the outline where the colours either side of it
+// change, not where the mesh put it: on the plain cloth and the turning cylinder, whose outline LK
+// lets slide, the tracked outline error falls (12 frames: cloth-plain 0.149 -> 0.011, cylinder
+// 0.360 -> 0.107).
+TEST(LookOutlineMatte, DrawsTheEdgeTheMeshMissed) {
+  for (const SceneKind kind : {SceneKind::ClothPlain, SceneKind::Cylinder}) {
+    const auto& frames = clip(kind);
+    const OutlineResult off =
+        LookMeter::outline(frames, false, [](EngineConfig& c) { c.outlineMatte = false; });
+    const OutlineResult on = LookMeter::outline(frames, false);
+    std::printf("%s visibility=0: tracked outline MAE %.3f, with the outline matte %.3f\n",
+                synth::sceneName(kind), off.trackedMae, on.trackedMae);
+    ASSERT_GE(on.trackedMae, 0.0);
+    EXPECT_LT(on.trackedMae, 0.4 * off.trackedMae);
+  }
+}
+
+// outline-snap keeps the outline nodes themselves on the key frame's edge (the matte off, to see
+// the snap's own effect; 12 frames: cloth-plain 0.149 -> 0.104, cylinder 0.360 -> 0.178).
 TEST(LookOutlineSnap, KeepsTheOutlineWithoutVisibility) {
   for (const SceneKind kind : {SceneKind::ClothPlain, SceneKind::Cylinder}) {
     const auto& frames = clip(kind);
-    const OutlineResult off = LookMeter::outline(frames, false);
-    const OutlineResult on =
-        LookMeter::outline(frames, false, [](EngineConfig& c) { c.outlineSnap = true; });
+    const OutlineResult off =
+        LookMeter::outline(frames, false, [](EngineConfig& c) { c.outlineMatte = false; });
+    const OutlineResult on = LookMeter::outline(frames, false, [](EngineConfig& c) {
+      c.outlineMatte = false;
+      c.outlineSnap = true;
+    });
     std::printf("%s visibility=0: tracked outline MAE %.3f, with outline-snap %.3f\n",
                 synth::sceneName(kind), off.trackedMae, on.trackedMae);
     ASSERT_GE(on.trackedMae, 0.0);
