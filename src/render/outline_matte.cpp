@@ -247,9 +247,12 @@ void OutlineMatte::locate(const FrameView& frame, const UvMap& map, Edge& e) con
   e.offset = e.confidence * fine;
 }
 
-OutlineMatte::Slab OutlineMatte::drawSlab(const Edge& e) const {
-  const float reach = static_cast<float>(options_.reach);
-  return {-1.f, e.length + 1.f, -reach, reach};
+OutlineMatte::Slab OutlineMatte::drawSlab(const Edge& e) {
+  // From the mesh's line to the moved one, and the transition beyond each: further in and out
+  // the mesh's coverage is already 1 and 0.
+  const float lo = std::min({0.f, e.offset0, e.offset1}),
+              hi = std::max({0.f, e.offset0, e.offset1});
+  return {-1.f, e.length + 1.f, lo - kTransition - 0.5f, hi + kTransition + 0.5f};
 }
 
 void OutlineMatte::drawRow(const FrameView& frame, const Edge& e, int y, UvMap& map) {

@@ -66,7 +66,7 @@ class OutlineMatte {
   // The pixels [x0, x1] of row y in the slab, within [xLo, xHi]; false if none.
   static bool span(const Edge& e, int y, const Slab& slab, int xLo, int xHi, int& x0, int& x1);
   static void rows(const Edge& e, const Slab& slab, int& y0, int& y1);
-  Slab drawSlab(const Edge& e) const;
+  static Slab drawSlab(const Edge& e);
   void findOutline(const std::vector<cv::Vec3i>& triangles);
   void collectEdges(const std::vector<cv::Point2f>& positions,
                     const std::vector<cv::Vec3i>& triangles);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "owned_frame.hpp"
+#include "polygon_coverage.hpp"
 #include "render/compositor.hpp"
 #include "render/mip_sampler.hpp"
 #include "render/shade_field.hpp"
@@ -43,16 +44,6 @@ UvMap identityMap(cv::Rect box, float scale, uint8_t coverage = 255) {
     for (int x = 0; x < box.width; ++x) m.uv(y, x) = cv::Vec2f(x * scale, y * scale);
   m.coverage = cv::Mat1b(box.size(), coverage);
   return m;
-}
-
-// The fraction of pixel (x, y) inside `poly`, from 16 x 16 sub-samples.
-float trueCoverage(const std::vector<cv::Point2f>& poly, int x, int y) {
-  int in = 0;
-  for (int j = 0; j < 16; ++j)
-    for (int i = 0; i < 16; ++i)
-      in += cv::pointPolygonTest(poly, {x - 0.5f + (i + 0.5f) / 16, y - 0.5f + (j + 0.5f) / 16},
-                                 false) >= 0;
-  return in / 256.f;
 }
 
 }  // namespace
@@ -284,7 +275,7 @@ TEST(OutlineCoverage, FeatheredPolygonMatchesItsArea) {
   for (int y = 0; y < mask.rows; ++y)
     for (int x = 0; x < mask.cols; ++x) {
       mask(y, x) = cv::pointPolygonTest(poly, cv::Point2f(x, y), false) >= 0 ? 255 : 0;
-      truth(y, x) = trueCoverage(poly, x, y);
+      truth(y, x) = polygonCoverage(poly, x, y);
     }
   ASSERT_TRUE(Feather().apply(mask, coverage));
   double feathered = 0, hard = 0;
@@ -323,7 +314,7 @@ TEST(OutlineCoverage, WarpedCoverageFollowsASubPixelShift) {
   int n = 0;
   for (int y = out.box.y; y < out.box.br().y; ++y)
     for (int x = out.box.x; x < out.box.br().x; ++x) {
-      const float t = trueCoverage(square, x, y);
+      const float t = polygonCoverage(square, x, y);
       if (t <= 0.f || t >= 1.f) continue;
       err += std::abs(out.coverage(y - out.box.y, x - out.box.x) / 255.f - t);
       ++n;

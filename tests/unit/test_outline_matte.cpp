@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "owned_frame.hpp"
+#include "polygon_coverage.hpp"
 #include "render/outline_matte.hpp"
 #include "render/pixel_row.hpp"
 
@@ -26,20 +27,10 @@ cv::Point2f centroid(const std::vector<cv::Point2f>& poly) {
   return c / static_cast<float>(poly.size());
 }
 
-// The fraction of pixel (x, y) inside `poly`, from 8 x 8 sub-samples.
-float areaIn(const std::vector<cv::Point2f>& poly, int x, int y) {
-  int in = 0;
-  for (int j = 0; j < 8; ++j)
-    for (int i = 0; i < 8; ++i)
-      in += cv::pointPolygonTest(poly, {x - 0.5f + (i + 0.5f) / 8, y - 0.5f + (j + 0.5f) / 8},
-                                 false) >= 0;
-  return in / 64.f;
-}
-
 cv::Mat1f coverageOf(const std::vector<cv::Point2f>& poly) {
   cv::Mat1f c(kSize);
   for (int y = 0; y < kSize.height; ++y)
-    for (int x = 0; x < kSize.width; ++x) c(y, x) = areaIn(poly, x, y);
+    for (int x = 0; x < kSize.width; ++x) c(y, x) = polygonCoverage(poly, x, y, 8);
   return c;
 }
 
@@ -122,8 +113,8 @@ UvMap meshMap(const OutlineMatte& matte, const Fan& mesh) {
   m.coverage.create(m.box.size());
   for (int y = 0; y < m.box.height; ++y)
     for (int x = 0; x < m.box.width; ++x)
-      m.coverage(y, x) =
-          cv::saturate_cast<uint8_t>(255.f * areaIn(mesh.polygon, x + m.box.x, y + m.box.y));
+      m.coverage(y, x) = cv::saturate_cast<uint8_t>(
+          255.f * polygonCoverage(mesh.polygon, x + m.box.x, y + m.box.y, 8));
   return m;
 }
 
