@@ -150,6 +150,13 @@ struct EngineConfig {
   // px from the colours on either side of each outline edge (OutlineMatte). Edges whose two
   // sides look alike keep the mesh's outline.
   bool outlineMatte = true;
+  // With the outline matte, LK: pull the outline nodes half-way each frame to where the matte
+  // found the colour edge the frame before, so that they stay within its reach. Off by default:
+  // it holds the texture (rendered cylinder over 30 frames: outline MAE 0.202 -> 0.103; real
+  // clips' loop closure p90: blazer 55 -> 3.9 px, blanket 34 -> 7.4, and with visibility=false
+  // vest 45 -> 9.6, printed 25 -> 15), but the blazer's coverage grows to 1.17 of the shirt with
+  // a jagged edge by the collar, and the hoodie's IoU falls 0.79 -> 0.75 (docs/benchmarks.md).
+  bool outlinePull = false;
 
   TrackerKind tracker = TrackerKind::Lk;
 

@@ -27,6 +27,9 @@ using Clock = std::chrono::steady_clock;
 // Dense tracker. The prediction carries this share of the last frame's motion: a hand-held camera
 // decelerates as often as it accelerates, and the coarse search absorbs the rest.
 constexpr float kVelocityShare = 0.8f;
+// outline-pull: the share of the colour edge's offset the outline nodes move by per frame (0.25:
+// the cylinder's 30-frame outline MAE 0.107, 0.5: 0.103, 1: 0.134, overshooting).
+constexpr float kOutlinePull = 0.5f;
 // Below this share of its pixels inside the frame, the region has left it.
 constexpr double kMinVisible = 0.2;
 // A recovery is accepted only on a clearly better fit than the one that keeps tracking, and with
@@ -443,6 +446,7 @@ bool EngineImpl::adoptKeyFrame(KeyFrame& key, FrameStats& stats) {
   const bool lk = config_.tracker == TrackerKind::Lk;
   if (lk) anchor_ = std::move(key.anchor);
   outlineSnap_ = std::move(key.outlineSnap);  // not ready() unless lk and outline-snap
+  outlineMatte_.forgetNodes();                // they were the old mesh's
   meshChanged();
   stabilizer_.setStiffness(config_.stiffness);
   visibility_ = std::move(key.visibility);
@@ -636,6 +640,9 @@ bool EngineImpl::trackLk(const cv::Mat1b& luma, FrameView& frame, FrameStats& st
   // Without the cut, the drawn outline is the mesh's: keep it on the key frame's edge.
   if (config_.outlineSnap && !(config_.visibility && visibility_.ready()))
     outlineSnap_.refine(luma, result.positions);
+  // The outline matte's colour edge of the last frame, as a pull on the outline nodes.
+  if (config_.outlinePull && config_.outlineMatte && !(config_.visibility && visibility_.ready()))
+    outlineMatte_.pullNodes(result.positions, kOutlinePull);
   positions_ = result.positions;
   return true;
 }
@@ -780,7 +787,9 @@ bool EngineImpl::updateOccluder(const FrameView& frame, FrameStats& stats) {
 
 void EngineImpl::remapNodes(const std::vector<int>& source) {
   const size_t n = source.size();
-  outlineSnap_.reset();  // its nodes are the key mesh's; an edited mesh has the cut's outline
+  // Their nodes are the key mesh's; an edited mesh has the cut's outline.
+  outlineSnap_.reset();
+  outlineMatte_.forgetNodes();
   std::vector<uint8_t> stable(n, 1), flags(n, kStable), trackable(n, 0);
   std::vector<cv::Point2f> fresh;
   std::vector<size_t> freshIndex;

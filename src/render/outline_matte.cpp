@@ -296,20 +296,34 @@ void OutlineMatte::drawRows(const FrameView& frame, int r0, int r1, UvMap& map) 
 void OutlineMatte::joinOffsets(size_t nodes) {
   // Each node takes the mean of its outline edges' offsets, so that the moved outline stays one
   // line through it.
-  nodeOffset_.assign(nodes, cv::Vec2f(0.f, 0.f));
+  nodes_.assign(nodes, OutlineNode());
   for (const Edge& e : edges_)
-    for (const int i : {e.i, e.j}) nodeOffset_[i] += cv::Vec2f(e.offset, 1.f);
+    for (const int i : {e.i, e.j}) {
+      OutlineNode& o = nodes_[i];
+      o.offset += e.offset, ++o.edges, o.normal += e.n, o.seen = o.seen || e.confidence > 0.f;
+    }
+  for (OutlineNode& o : nodes_)
+    if (o.edges) o.offset /= static_cast<float>(o.edges);
   for (Edge& e : edges_) {
-    e.offset0 = nodeOffset_[e.i][0] / nodeOffset_[e.i][1];
-    e.offset1 = nodeOffset_[e.j][0] / nodeOffset_[e.j][1];
+    e.offset0 = nodes_[e.i].offset, e.offset1 = nodes_[e.j].offset;
     e.drawn = e.confidence > 0.f || e.offset0 != 0.f || e.offset1 != 0.f;
     if (e.drawn) rows(e, drawSlab(e), e.y0, e.y1);
+  }
+}
+
+void OutlineMatte::pullNodes(std::vector<cv::Point2f>& positions, float rate) const {
+  if (positions.size() != nodes_.size()) return;  // another mesh than the last refine()'s
+  for (size_t i = 0; i < nodes_.size(); ++i) {
+    const OutlineNode& o = nodes_[i];
+    const float len = std::sqrt(o.normal.dot(o.normal));
+    if (o.seen && len > 1e-3f) positions[i] += o.normal * (rate * o.offset / len);
   }
 }
 
 void OutlineMatte::refine(const FrameView& frame, const std::vector<cv::Point2f>& positions,
                           const std::vector<cv::Vec3i>& triangles, UvMap& map) {
   used_ = 0;
+  nodes_.clear();
   if (map.empty() || !frame.valid() || map.coverage.size() != map.box.size()) return;
   collectEdges(positions, triangles);
   const int n = static_cast<int>(edges_.size());

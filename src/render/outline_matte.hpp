@@ -43,6 +43,12 @@ class OutlineMatte {
 
   int edgesUsed() const { return used_; }
 
+  // Moves the outline nodes of the last refine()'s mesh `rate` of the way to the colour edge
+  // found there, along their outward normals (for the tracker: it keeps the nodes within reach).
+  // Nothing if `positions` is another mesh's.
+  void pullNodes(std::vector<cv::Point2f>& positions, float rate) const;
+  void forgetNodes() { nodes_.clear(); }  // the mesh changed: nothing to pull until refine()
+
  private:
   // One outline edge, its two-colour model alpha(I) = w . (I - background), and how far the
   // colour edge lies outside it.
@@ -86,8 +92,15 @@ class OutlineMatte {
   std::vector<uint64_t> keys_;        // per triangle side: (min node, max node, third node)
   std::vector<cv::Vec3i> outline_;    // outline sides: their nodes, then the inside node
   std::vector<Edge> edges_;
-  std::vector<cv::Vec2f> nodeOffset_;  // per node: the sum of its edges' offsets, their count
-  cv::Mat1w nearestBuffer_;            // only grows; nearest_ is a box-sized view of it
+  // Per node of the last refine(): what its outline edges say of it.
+  struct OutlineNode {
+    float offset = 0.f;            // the mean of its edges' offsets
+    int edges = 0;                 // outline edges it is on
+    cv::Point2f normal{0.f, 0.f};  // the sum of their outward normals
+    bool seen = false;             // one of them has a colour model
+  };
+  std::vector<OutlineNode> nodes_;
+  cv::Mat1w nearestBuffer_;  // only grows; nearest_ is a box-sized view of it
   // Per box pixel: (stamp << 8) | 8 x |d| of the edge that drew it in the call with that stamp.
   cv::Mat1w nearest_;
   int stamp_ = 0;

@@ -83,6 +83,25 @@ TEST(LookOutlineMatte, DrawsTheEdgeTheMeshMissed) {
   }
 }
 
+// Over 30 frames LK drags the turning cylinder's limb nodes beyond the matte's reach (0.202);
+// outline-pull keeps them on the colour edge the matte found (0.103).
+TEST(LookOutlinePull, KeepsTheTurningCylindersOutlineOver30Frames) {
+  synth::SceneConfig c;
+  c.kind = SceneKind::Cylinder;
+  c.frames = 30;
+  std::vector<synth::ClipFrame> frames;
+  ASSERT_TRUE(LookMeter::render(c, frames));
+  const OutlineResult matte = LookMeter::outline(frames, false);
+  const OutlineResult pull =
+      LookMeter::outline(frames, false, [](EngineConfig& e) { e.outlinePull = true; });
+  std::printf(
+      "cylinder, 30 frames, visibility=0: tracked outline MAE %.3f, with outline-pull %.3f\n",
+      matte.trackedMae, pull.trackedMae);
+  ASSERT_GE(pull.trackedMae, 0.0);
+  EXPECT_LE(pull.trackedMae, 0.15);
+  EXPECT_LT(pull.trackedMae, 0.7 * matte.trackedMae);
+}
+
 // outline-snap keeps the outline nodes themselves on the key frame's edge (the matte off, to see
 // the snap's own effect; 12 frames: cloth-plain 0.149 -> 0.104, cylinder 0.360 -> 0.178).
 TEST(LookOutlineSnap, KeepsTheOutlineWithoutVisibility) {

@@ -166,6 +166,35 @@ TEST(OutlineMatte, ReadsI420AsItReadsBgr) {
   EXPECT_LT(outlineError(map, truth), 0.15);
 }
 
+TEST(OutlineMatte, PullsTheOutlineNodesToTheEdge) {
+  // The mesh's outline 2.5 px inside the region: pulled all the way, its nodes land on the true
+  // outline (0.25 px on average; the corners' normals are their two edges' mean); the inner node
+  // stays; another mesh's positions are left alone.
+  const cv::Mat1f truth = coverageOf(kRegion);
+  cv::Mat3b img = sceneImage(truth, kSalmon, kTeal);
+  const Fan mesh = fanMesh(offsetRegion(-2.5f));
+  OutlineMatte matte;
+  UvMap map = meshMap(matte, mesh);
+  matte.refine(bgrView(img), mesh.positions, mesh.triangles, map);
+  std::vector<cv::Point2f> pulled = mesh.positions;
+  matte.pullNodes(pulled, 1.f);
+  EXPECT_EQ(pulled[0], mesh.positions[0]);
+  double before = 0, after = 0, worst = 0;
+  for (size_t i = 1; i < pulled.size(); ++i) {
+    before += std::abs(cv::pointPolygonTest(kRegion, mesh.positions[i], true));
+    const double d = std::abs(cv::pointPolygonTest(kRegion, pulled[i], true));
+    after += d, worst = std::max(worst, d);
+  }
+  const double n = static_cast<double>(pulled.size() - 1);
+  EXPECT_GT(before / n, 1.5);
+  EXPECT_LT(after / n, 0.25);
+  EXPECT_LT(worst, 0.6);
+  std::vector<cv::Point2f> other(mesh.positions.begin(), mesh.positions.end() - 1);
+  const std::vector<cv::Point2f> kept = other;
+  matte.pullNodes(other, 1.f);
+  EXPECT_EQ(other, kept);
+}
+
 TEST(OutlineMatte, KeepsTheMeshWhereTheSidesLookAlike) {
   // Inside and outside the same colour (only the noise differs): nothing tells the edge, so the
   // mesh's outline stays as it is.
