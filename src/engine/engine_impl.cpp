@@ -408,7 +408,7 @@ void EngineImpl::initialise(FrameView& frame, FrameStats& stats, const cv::Mat1b
   stats.us.init = since(start);
 
   drawNormals_ = true;
-  if (!trackOnly_) render(frame, stats, keyMap_);
+  if (!trackOnly_) render(frame, stats, keyFrameMap(frame));
   drawNormals_ = false;
   lastTracked_ = true;
   stats.nodes = static_cast<int>(positions_.size());
@@ -959,6 +959,18 @@ void EngineImpl::outputHeld(FrameView& out, FrameStats& stats, bool haveNext) {
   FrameView hv = held_.view();
   renderAt(hv, stats, map, p, j.triangles);
   held_.copyTo(out);
+}
+
+const UvMap& EngineImpl::keyFrameMap(const FrameView& frame) {
+  // Without a cut the tracked frames' outline is the matte's: the key frame's too, so that the
+  // outline does not jump at the first tracked frame where the region mask missed the edge.
+  if (!config_.outlineMatte || (config_.visibility && visibility_.ready())) return keyMap_;
+  currentMap_.box = keyMap_.box;
+  currentMap_.uv = keyMap_.uv;  // read only
+  currentMap_.placementCentre = keyMap_.placementCentre;
+  keyMap_.coverage.copyTo(currentMap_.coverage);
+  outlineMatte_.refine(frame, mesh_.positions, mesh_.triangles, currentMap_);
+  return currentMap_;
 }
 
 void EngineImpl::render(FrameView& frame, FrameStats& stats, const UvMap& map) {

@@ -141,6 +141,8 @@ class EngineImpl {
   const std::vector<uint8_t>& hiddenNodes() const;
   // Per-mesh state that follows from mesh_ (rings, key areas, stabilizer and anchor topology).
   void meshChanged();
+  // The key map, with the outline matte's coverage where it runs (kept in currentMap_).
+  const UvMap& keyFrameMap(const FrameView& frame);
   void render(FrameView& frame, FrameStats& stats, const UvMap& map);
   // Composites and draws the overlay for these node positions and triangles.
   void renderAt(FrameView& frame, FrameStats& stats, const UvMap& map,
