@@ -300,6 +300,8 @@ void lookCost(const Options& o, const LookRow& row) {
       row(name, "visibility=false: warp+comp ms, before (guo, bilinear, no matte)",
           r.noCutBeforeMs);
       row(name, "visibility=false: warp+comp ms, after (ratio, trilinear, matte)", r.noCutAfterMs);
+      row(name, "added ms, median of per-frame after - before", r.addedMs);
+      row(name, "visibility=false: added ms, median of per-frame after - before", r.noCutAddedMs);
     }
   }
 }

@@ -228,19 +228,26 @@ CostResult LookMeter::cost(const std::vector<synth::ClipFrame>& frames, bool i42
     configs[e].outlineMatte = e != 4;
   }
   double sums[6] = {0, 0, 0, 0, 0, 0};
-  int n = 0;
+  // Per frame, after minus before: the engines ran on it one after the other, so that the median
+  // of these differences leaves out what load did to a frame, which a difference of means keeps.
+  std::vector<float> added, noCutAdded;
   const Status st = runEngines(
       frames, blobTexture(512), configs,
       [&](size_t i, const std::vector<cv::Mat3b>&, const std::vector<FrameStats>& s) {
         if (i == 0) return;
-        for (int e = 0; e < 6; ++e) sums[e] += (s[e].us.warp + s[e].us.composite) / 1000.0;
-        ++n;
+        double ms[6];
+        for (int e = 0; e < 6; ++e) ms[e] = (s[e].us.warp + s[e].us.composite) / 1000.0;
+        for (int e = 0; e < 6; ++e) sums[e] += ms[e];
+        added.push_back(static_cast<float>(ms[3] - ms[0]));
+        noCutAdded.push_back(static_cast<float>(ms[5] - ms[4]));
       },
       i420);
   CostResult r;
-  if (st && n)
-    r.beforeMs = sums[0] / n, r.ratioMs = sums[1] / n, r.trilinearMs = sums[2] / n,
-    r.afterMs = sums[3] / n, r.noCutBeforeMs = sums[4] / n, r.noCutAfterMs = sums[5] / n;
+  const double n = static_cast<double>(added.size());
+  if (!st || added.empty()) return r;
+  r.beforeMs = sums[0] / n, r.ratioMs = sums[1] / n, r.trilinearMs = sums[2] / n,
+  r.afterMs = sums[3] / n, r.noCutBeforeMs = sums[4] / n, r.noCutAfterMs = sums[5] / n;
+  r.addedMs = median(added), r.noCutAddedMs = median(noCutAdded);
   return r;
 }
 

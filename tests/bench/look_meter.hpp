@@ -38,6 +38,8 @@ struct CostResult {
   // The same with visibility=false, before (guo, bilinear, no outline matte) and after (defaults:
   // ratio, trilinear and the outline matte, which runs only without a visibility cut).
   double noCutBeforeMs = -1, noCutAfterMs = -1;
+  // Median over frames 1..N-1 of each frame's after minus before, with and without visibility.
+  double addedMs = -1, noCutAddedMs = -1;
 };
 
 class LookMeter {
