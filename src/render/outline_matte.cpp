@@ -19,9 +19,9 @@ constexpr float kSampleReach = 2.f;  // px beyond an edge's ends that its sample
 constexpr float kVarianceFloor = 2.f;
 constexpr float kChromaBlock = 1.f / 8;  // of the step^2: subsampled chroma's error at an edge
 constexpr int kMinSamples = 6;           // per side
-// Every other row of the colour samples and of the first offset estimate: means over a hundred
-// pixels or more, which half of them give as well at half the cost.
-constexpr int kSampleRowStep = 2;
+// Every other row and column of the colour samples and of the first offset estimate: means over
+// a hundred pixels or more, which a quarter of them give as well at a quarter of the cost.
+constexpr int kSampleStep = 2;
 constexpr float kFineHalf = 2.5f;   // px either side of the first estimate, for the second
 constexpr float kTransition = 1.f;  // px either side of the located edge drawn from colour
 constexpr int kSteps = 8;           // distance steps per px in nearest_ (its low byte)
@@ -31,6 +31,16 @@ constexpr int kMaxReach = 16;       // OutlineMatteOptions::check()'s bound
 
 bool finite(const cv::Point2f& p) {
   return std::isfinite(p.x) && std::isfinite(p.y);
+}
+
+// The finite positions' box as (x0, y0, x1, y1); x0 > x1 if there are none.
+cv::Vec4f bounds(const std::vector<cv::Point2f>& positions) {
+  cv::Vec4f b(1e9f, 1e9f, -1e9f, -1e9f);
+  for (const cv::Point2f& p : positions)
+    if (finite(p))
+      b[0] = std::min(b[0], p.x), b[1] = std::min(b[1], p.y), b[2] = std::max(b[2], p.x),
+      b[3] = std::max(b[3], p.y);
+  return b;
 }
 
 // Running mean and variance of a side's colours.
@@ -59,19 +69,20 @@ Status OutlineMatteOptions::check() const {
 }
 
 cv::Rect OutlineMatte::box(const std::vector<cv::Point2f>& positions, cv::Size frameSize) const {
-  float x0 = 1e9f, y0 = 1e9f, x1 = -1e9f, y1 = -1e9f;
-  for (const cv::Point2f& p : positions)
-    if (finite(p))
-      x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x),
-      y1 = std::max(y1, p.y);
-  if (x0 > x1) return {};
-  const float g = static_cast<float>(options_.reach + 2);
-  const cv::Rect frame(cv::Point(), frameSize);
+  const cv::Vec4f b = bounds(positions);
+  if (b[0] > b[2]) return {};
+  // Growing by the whole reach on every side cost 0.15-0.3 ms of warp and composite per 720p
+  // frame (the margin's pixels are warped and composited like the region's); the last frame's
+  // growth is mostly 2-3 px.
+  const float reach = static_cast<float>(options_.reach + 2);
+  cv::Vec4f g;
+  for (int k = 0; k < 4; ++k) g[k] = grown_ ? std::min(growth_[k] + 1.f, reach) : reach;
   const float lo = -1.f, hiX = static_cast<float>(frameSize.width) + 1.f,
               hiY = static_cast<float>(frameSize.height) + 1.f;
-  const cv::Point tl(cvFloor(std::max(x0 - g, lo)), cvFloor(std::max(y0 - g, lo)));
-  const cv::Point br(cvCeil(std::min(x1 + g, hiX)) + 1, cvCeil(std::min(y1 + g, hiY)) + 1);
-  return cv::Rect(tl, br) & frame;
+  const cv::Point tl(cvFloor(std::max(b[0] - g[0], lo)), cvFloor(std::max(b[1] - g[1], lo)));
+  const cv::Point br(cvCeil(std::min(b[2] + g[2], hiX)) + 1,
+                     cvCeil(std::min(b[3] + g[3], hiY)) + 1);
+  return cv::Rect(tl, br) & cv::Rect(cv::Point(), frameSize);
 }
 
 void OutlineMatte::findOutline(const std::vector<cv::Vec3i>& triangles) {
@@ -165,13 +176,13 @@ bool OutlineMatte::learnModel(const FrameView& frame, const UvMap& map, Edge& e)
     int y0, y1;
     rows(e, slab, y0, y1);
     y0 = std::max(y0, 0), y1 = std::min(y1, frame.height - 1);
-    for (int y = y0; y <= y1; y += kSampleRowStep) {
+    for (int y = y0; y <= y1; y += kSampleStep) {
       int x0, x1;
       if (!span(e, y, slab, 0, frame.width - 1, x0, x1)) continue;
       const PixelRow colour(frame, y);
       const int r = y - map.box.y;
       const bool rowInBox = r >= 0 && r < map.box.height;
-      for (int x = x0; x <= x1; ++x) {
+      for (int x = x0 + (y / kSampleStep) % kSampleStep; x <= x1; x += kSampleStep) {
         // Only pixels the mesh has wholly in (out): a thin part's far side is not this edge's.
         const int c = x - map.box.x;
         const uint8_t cov = rowInBox && c >= 0 && c < map.box.width ? map.coverage(r, c) : 0;
@@ -204,8 +215,8 @@ bool OutlineMatte::learnModel(const FrameView& frame, const UvMap& map, Edge& e)
   return true;
 }
 
-double OutlineMatte::offsetFrom(const FrameView& frame, const UvMap& map, const Edge& e,
-                                float centre, float half, int rowStep) const {
+double OutlineMatte::offsetFrom(const FrameView& frame, const Edge& e, float centre, float half,
+                                int sampleStep) const {
   // Over a strip [centre - half, centre + half] across the edge, sum(alpha - step) is how far the
   // colour edge lies beyond the line at `centre` times the edge's length (a step moved by delta
   // adds delta per unit of length), whatever the pixels' noise, which averages out: alpha is not
@@ -214,35 +225,38 @@ double OutlineMatte::offsetFrom(const FrameView& frame, const UvMap& map, const 
   const Slab slab{0.f, e.length, centre - half, centre + half};
   int y0, y1;
   rows(e, slab, y0, y1);
-  y0 = std::max(y0, map.box.y), y1 = std::min(y1, map.box.br().y - 1);
+  // The frame's pixels, not only the warped box's: the box may end short of the colour edge.
+  y0 = std::max(y0, 0), y1 = std::min(y1, frame.height - 1);
   const float width = 1.f / (std::abs(e.n.x) + std::abs(e.n.y));
   double sum = 0.0;
   long n = 0;
-  for (int y = y0; y <= y1; y += rowStep) {
+  for (int y = y0; y <= y1; y += sampleStep) {
     int x0, x1;
-    if (!span(e, y, slab, map.box.x, map.box.br().x - 1, x0, x1)) continue;
+    if (!span(e, y, slab, 0, frame.width - 1, x0, x1)) continue;
     const PixelRow colour(frame, y);
     const float dy = static_cast<float>(y) - e.a.y;
-    for (int x = x0; x <= x1; ++x) {
+    // Columns staggered from row to row, so that the samples cover the strip evenly.
+    const int first = x0 + (y / sampleStep) % sampleStep;
+    for (int x = first; x <= x1; x += sampleStep) {
       const float d = (static_cast<float>(x) - e.a.x) * e.n.x + dy * e.n.y;
       const float step = std::min(std::max((centre - d) * width + 0.5f, 0.f), 1.f);
       const float alpha = std::min(std::max((colour.at(x) - e.background).dot(e.w), -0.5f), 1.5f);
       sum += alpha - step;
     }
-    n += x1 - x0 + 1;
+    if (first <= x1) n += (x1 - first) / sampleStep + 1;
   }
   return n < kMinSamples ? 0.0 : sum * 2.0 * half / static_cast<double>(n);
 }
 
-void OutlineMatte::locate(const FrameView& frame, const UvMap& map, Edge& e) const {
+void OutlineMatte::locate(const FrameView& frame, Edge& e) const {
   // Over the whole band first, then over a narrower strip about that line, which leaves out the
   // noise of the pixels far from the edge.
   const float reach = static_cast<float>(options_.reach), limit = reach - 1.f;
   auto clamp = [&](double o) {
     return static_cast<float>(std::min<double>(std::max<double>(o, -limit), limit));
   };
-  const float coarse = clamp(offsetFrom(frame, map, e, 0.f, reach + 0.5f, kSampleRowStep));
-  const float fine = clamp(coarse + offsetFrom(frame, map, e, coarse, kFineHalf, 1));
+  const float coarse = clamp(offsetFrom(frame, e, 0.f, reach + 0.5f, kSampleStep));
+  const float fine = clamp(coarse + offsetFrom(frame, e, coarse, kFineHalf, 1));
   // Shrunk towards the mesh's outline as the colours separate less (the shape prior).
   e.offset = e.confidence * fine;
 }
@@ -311,6 +325,25 @@ void OutlineMatte::joinOffsets(size_t nodes) {
   }
 }
 
+void OutlineMatte::measureGrowth(const std::vector<cv::Point2f>& positions) {
+  // How far each drawn edge's slab reaches beyond the nodes' box, per side.
+  const cv::Vec4f b = bounds(positions);
+  growth_ = cv::Vec4f(0.f, 0.f, 0.f, 0.f);
+  grown_ = true;
+  for (const Edge& e : edges_) {
+    if (!e.drawn) continue;
+    const Slab slab = drawSlab(e);
+    for (const float s : {slab.s0, slab.s1})
+      for (const float d : {slab.d0, slab.d1}) {
+        const cv::Point2f p = e.a + s * e.t + d * e.n;
+        growth_[0] = std::max(growth_[0], b[0] - p.x),
+        growth_[1] = std::max(growth_[1], b[1] - p.y);
+        growth_[2] = std::max(growth_[2], p.x - b[2]),
+        growth_[3] = std::max(growth_[3], p.y - b[3]);
+      }
+  }
+}
+
 void OutlineMatte::pullNodes(std::vector<cv::Point2f>& positions, float rate) const {
   if (positions.size() != nodes_.size()) return;  // another mesh than the last refine()'s
   for (size_t i = 0; i < nodes_.size(); ++i) {
@@ -334,11 +367,15 @@ void OutlineMatte::refine(const FrameView& frame, const std::vector<cv::Point2f>
       static_cast<long>(length * (2 * options_.depth + 2 * options_.reach + 1) * kPixelWeight);
   ParallelRows::forEach(n, ParallelRows::chunks(n, samples), [&](int k, int) {
     Edge& e = edges_[k];
-    if (learnModel(frame, map, e)) locate(frame, map, e);
+    if (learnModel(frame, map, e)) locate(frame, e);
   });
   for (const Edge& e : edges_) used_ += e.confidence > 0.f;
-  if (!used_) return;
+  if (!used_) {
+    growth_ = cv::Vec4f(0.f, 0.f, 0.f, 0.f), grown_ = true;  // nothing drawn beyond the mesh
+    return;
+  }
   joinOffsets(positions.size());
+  measureGrowth(positions);
   // A new stamp per call marks what nearestBuffer_ holds from earlier calls as unset, so that it
   // is cleared only when it grows or the stamps wrap around.
   const cv::Size had = nearestBuffer_.size();

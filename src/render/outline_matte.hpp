@@ -27,7 +27,10 @@ class OutlineMatte {
  public:
   explicit OutlineMatte(const OutlineMatteOptions& options = {}) : options_(options) {}
 
-  // The box the warp must cover so that every pixel the matte may draw has texture coordinates.
+  // The box the warp must cover so that the pixels the matte may draw have texture coordinates:
+  // the nodes' box grown on each side by as far as the last refine() drew beyond it (plus a
+  // pixel), or by the whole reach before the first one. A colour edge that moves out faster than
+  // a pixel a frame is drawn up to the box's border that frame and wholly the next.
   cv::Rect box(const std::vector<cv::Point2f>& positions, cv::Size frameSize) const;
 
   // Without a visibility cut the drawn outline is the mesh's, off the true edge by what the
@@ -47,7 +50,11 @@ class OutlineMatte {
   // found there, along their outward normals (for the tracker: it keeps the nodes within reach).
   // Nothing if `positions` is another mesh's.
   void pullNodes(std::vector<cv::Point2f>& positions, float rate) const;
-  void forgetNodes() { nodes_.clear(); }  // the mesh changed: nothing to pull until refine()
+  // The mesh changed: nothing to pull until refine(), and box() grows by the whole reach.
+  void forgetNodes() {
+    nodes_.clear();
+    grown_ = false;
+  }
 
  private:
   // One outline edge, its two-colour model alpha(I) = w . (I - background), and how far the
@@ -77,10 +84,11 @@ class OutlineMatte {
   void collectEdges(const std::vector<cv::Point2f>& positions,
                     const std::vector<cv::Vec3i>& triangles);
   bool learnModel(const FrameView& frame, const UvMap& map, Edge& e) const;
-  double offsetFrom(const FrameView& frame, const UvMap& map, const Edge& e, float centre,
-                    float half, int rowStep) const;
-  void locate(const FrameView& frame, const UvMap& map, Edge& e) const;
+  double offsetFrom(const FrameView& frame, const Edge& e, float centre, float half,
+                    int sampleStep) const;
+  void locate(const FrameView& frame, Edge& e) const;
   void joinOffsets(size_t nodes);
+  void measureGrowth(const std::vector<cv::Point2f>& positions);
   // Rows [r0, r1) of map.box (box coordinates): every edge's pixels there, nearest edge first.
   void drawRows(const FrameView& frame, int r0, int r1, UvMap& map);
   void drawRow(const FrameView& frame, const Edge& e, int y, UvMap& map);
@@ -100,6 +108,9 @@ class OutlineMatte {
     bool seen = false;             // one of them has a colour model
   };
   std::vector<OutlineNode> nodes_;
+  // Px the last refine() drew beyond its nodes' box: left, top, right, bottom.
+  cv::Vec4f growth_{0.f, 0.f, 0.f, 0.f};
+  bool grown_ = false;       // growth_ holds a refine()'s measure
   cv::Mat1w nearestBuffer_;  // only grows; nearest_ is a box-sized view of it
   // Per box pixel: (stamp << 8) | 8 x |d| of the edge that drew it in the call with that stamp.
   cv::Mat1w nearest_;
