@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "render/frame_buffer.hpp"
 #include "render/parallel_rows.hpp"
 #include "render/pixel_row.hpp"
 
@@ -28,6 +27,14 @@ constexpr int kSteps = 8;           // distance steps per px in nearest_ (its lo
 constexpr int kBandRows = 16;       // rows drawn together
 constexpr int kPixelWeight = 8;     // a matte pixel's cost in ParallelRows' simple pixels
 constexpr int kMaxReach = 16;       // OutlineMatteOptions::check()'s bound
+constexpr int kPrefetchRows = 4;    // rows ahead whose pixels a walk along an edge asks for
+
+// Prefetches row y's pixels [x0, x1] (both ends: the span is a line or two) if y is in [0, y1].
+void prefetchRow(const FrameView& frame, int y, int y1, int x0, int x1) {
+  if (y > y1) return;
+  const PixelRow row(frame, y);
+  row.prefetch(x0), row.prefetch(x1);
+}
 
 bool finite(const cv::Point2f& p) {
   return std::isfinite(p.x) && std::isfinite(p.y);
@@ -179,6 +186,7 @@ bool OutlineMatte::learnModel(const FrameView& frame, const UvMap& map, Edge& e)
     for (int y = y0; y <= y1; y += kSampleStep) {
       int x0, x1;
       if (!span(e, y, slab, 0, frame.width - 1, x0, x1)) continue;
+      prefetchRow(frame, y + kPrefetchRows * kSampleStep, y1, x0, x1);
       const PixelRow colour(frame, y);
       const int r = y - map.box.y;
       const bool rowInBox = r >= 0 && r < map.box.height;
@@ -233,6 +241,7 @@ double OutlineMatte::offsetFrom(const FrameView& frame, const Edge& e, float cen
   for (int y = y0; y <= y1; y += sampleStep) {
     int x0, x1;
     if (!span(e, y, slab, 0, frame.width - 1, x0, x1)) continue;
+    prefetchRow(frame, y + kPrefetchRows * sampleStep, y1, x0, x1);
     const PixelRow colour(frame, y);
     const float dy = static_cast<float>(y) - e.a.y;
     // Columns staggered from row to row, so that the samples cover the strip evenly.
@@ -269,13 +278,13 @@ OutlineMatte::Slab OutlineMatte::drawSlab(const Edge& e) {
   return {-1.f, e.length + 1.f, lo - kTransition - 0.5f, hi + kTransition + 0.5f};
 }
 
-void OutlineMatte::drawRow(const FrameView& frame, const Edge& e, int y, UvMap& map) {
+void OutlineMatte::drawRow(const FrameView& frame, const Edge& e, int y, UvMap& map,
+                           uint16_t* nearest, int stamp) const {
   int x0, x1;
   if (!span(e, y, drawSlab(e), map.box.x, map.box.br().x - 1, x0, x1)) return;
   const int r = y - map.box.y, maxQ = kSteps * options_.reach;
-  uint16_t* nearest = nearest_[r];
   uint8_t* value = map.coverage[r];
-  const int stamp = stamp_ << 8;
+  const int stamped = stamp << 8;
   // The outline moved by the offsets: 0 or 1 beyond kTransition of it, and within, where a pixel
   // is part region and part background, the pixel's own two-colour alpha, which places the edge
   // to a fraction of a pixel (the offset, a mean over the edge, to about a quarter).
@@ -286,8 +295,8 @@ void OutlineMatte::drawRow(const FrameView& frame, const Edge& e, int y, UvMap& 
     const float d = px * e.n.x + dy * e.n.y;
     const int q = std::min(static_cast<int>(std::abs(d) * kSteps + 0.5f), maxQ);
     const int bx = x - map.box.x;
-    if (nearest[bx] >> 8 == stamp_ && q >= (nearest[bx] & 0xff)) continue;
-    nearest[bx] = static_cast<uint16_t>(stamp | q);
+    if (nearest[bx] >> 8 == stamp && q >= (nearest[bx] & 0xff)) continue;
+    nearest[bx] = static_cast<uint16_t>(stamped | q);
     const float s = std::min(std::max(px * e.t.x + dy * e.t.y, 0.f), e.length);
     const float inside = e.offset0 + slope * s - d;  // px inside the moved outline
     if (std::abs(inside) > kTransition) {
@@ -299,11 +308,18 @@ void OutlineMatte::drawRow(const FrameView& frame, const Edge& e, int y, UvMap& 
   }
 }
 
-void OutlineMatte::drawRows(const FrameView& frame, int r0, int r1, UvMap& map) {
+void OutlineMatte::drawRows(const FrameView& frame, int r0, int r1, UvMap& map,
+                            DrawScratch& scratch) const {
+  // A new stamp per band marks what the buffer holds from earlier bands as unset, so that it is
+  // cleared only when it grows or the stamps wrap around.
+  if (scratch.nearest.cols < map.box.width || scratch.nearest.rows < kBandRows)
+    scratch.nearest.create(kBandRows, map.box.width), scratch.stamp = 255;
+  if (++scratch.stamp > 255) scratch.nearest.setTo(0), scratch.stamp = 1;
   const int y0 = map.box.y + r0, y1 = map.box.y + r1 - 1;
   for (const Edge& e : edges_) {
     if (!e.drawn || e.y1 < y0 || e.y0 > y1) continue;
-    for (int y = std::max(y0, e.y0); y <= std::min(y1, e.y1); ++y) drawRow(frame, e, y, map);
+    for (int y = std::max(y0, e.y0); y <= std::min(y1, e.y1); ++y)
+      drawRow(frame, e, y, map, scratch.nearest[y - y0], scratch.stamp);
   }
 }
 
@@ -376,16 +392,14 @@ void OutlineMatte::refine(const FrameView& frame, const std::vector<cv::Point2f>
   }
   joinOffsets(positions.size());
   measureGrowth(positions);
-  // A new stamp per call marks what nearestBuffer_ holds from earlier calls as unset, so that it
-  // is cleared only when it grows or the stamps wrap around.
-  const cv::Size had = nearestBuffer_.size();
-  nearest_ = FrameBuffer::viewOf(nearestBuffer_, map.box.size());
-  if (nearestBuffer_.size() != had || ++stamp_ > 255) nearestBuffer_.setTo(0), stamp_ = 1;
   // Bands of rows own their pixels, so that they can be drawn at once, the same on any thread.
   const int bands = (map.box.height + kBandRows - 1) / kBandRows;
   const long pixels = static_cast<long>(length * (2 * options_.reach + 1) * kPixelWeight);
-  ParallelRows::forEach(bands, ParallelRows::chunks(bands, pixels), [&](int b, int) {
-    drawRows(frame, b * kBandRows, std::min((b + 1) * kBandRows, map.box.height), map);
+  const int chunks = ParallelRows::chunks(bands, pixels);
+  if (drawScratch_.size() < static_cast<size_t>(chunks)) drawScratch_.resize(chunks);
+  ParallelRows::forEach(bands, chunks, [&](int b, int chunk) {
+    drawRows(frame, b * kBandRows, std::min((b + 1) * kBandRows, map.box.height), map,
+             drawScratch_[chunk]);
   });
 }
 

@@ -90,8 +90,11 @@ class OutlineMatte {
   void joinOffsets(size_t nodes);
   void measureGrowth(const std::vector<cv::Point2f>& positions);
   // Rows [r0, r1) of map.box (box coordinates): every edge's pixels there, nearest edge first.
-  void drawRows(const FrameView& frame, int r0, int r1, UvMap& map);
-  void drawRow(const FrameView& frame, const Edge& e, int y, UvMap& map);
+  struct DrawScratch;
+  void drawRows(const FrameView& frame, int r0, int r1, UvMap& map, DrawScratch& scratch) const;
+  // nearest: the row's entries in the band's nearest-edge buffer, stamp that band's stamp.
+  void drawRow(const FrameView& frame, const Edge& e, int y, UvMap& map, uint16_t* nearest,
+               int stamp) const;
 
   OutlineMatteOptions options_;
   int used_ = 0;
@@ -110,11 +113,16 @@ class OutlineMatte {
   std::vector<OutlineNode> nodes_;
   // Px the last refine() drew beyond its nodes' box: left, top, right, bottom.
   cv::Vec4f growth_{0.f, 0.f, 0.f, 0.f};
-  bool grown_ = false;       // growth_ holds a refine()'s measure
-  cv::Mat1w nearestBuffer_;  // only grows; nearest_ is a box-sized view of it
-  // Per box pixel: (stamp << 8) | 8 x |d| of the edge that drew it in the call with that stamp.
-  cv::Mat1w nearest_;
-  int stamp_ = 0;
+  bool grown_ = false;  // growth_ holds a refine()'s measure
+  // Per thread's chunk of bands: per pixel of the band being drawn, (stamp << 8) | 8 x |d| of the
+  // edge that drew it in the band with that stamp. A band-sized buffer stays in cache; a
+  // box-sized one, touched only along the outline, missed it on nearly every row (most of the
+  // matte's time).
+  struct DrawScratch {
+    cv::Mat1w nearest;  // kBandRows x (at least) the box's width; only grows
+    int stamp = 0;
+  };
+  std::vector<DrawScratch> drawScratch_;
 };
 
 }  // namespace retexture

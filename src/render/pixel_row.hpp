@@ -48,6 +48,15 @@ class PixelRow {
     return f == PixelFormat::I420 || f == PixelFormat::NV12 || f == PixelFormat::YUY2;
   }
 
+  // Asks the cache for pixel x's bytes ahead of at(x): a walk along an outline reads a few pixels
+  // per row, a row apart, which the hardware prefetcher does not foresee.
+  void prefetch(int x) const {
+    const int c = x >> shift_;
+    __builtin_prefetch(p_[0] + x * step_[0]);
+    __builtin_prefetch(p_[1] + c * step_[1]);
+    __builtin_prefetch(p_[2] + c * step_[2]);
+  }
+
   cv::Vec3f at(int x) const {
     const int c = x >> shift_;
     return {static_cast<float>(p_[0][x * step_[0]]), static_cast<float>(p_[1][c * step_[1]]),
