@@ -122,11 +122,7 @@ void remapLevel(const std::vector<cv::Mat>& levels, int lv, const cv::Mat2f& uv,
   cv::remap(tex, cols, fold, cv::noArray(), cv::INTER_LINEAR, borderFor(wrap));
 }
 
-// Within a quarter level of a whole level, a block reads that level alone; in between, the blend
-// ramps over the middle half ("brilinear": f' = clamp(2 (f - 1/4), 0, 1), continuous in lambda).
-// The quarter is the tolerance level 0 already has (blocks minified by at most 2^(1/4) read it
-// alone), and it halves the blocks that need two remaps: trilinear's cost is those remaps.
-constexpr float kPureBand = 0.25f;
+constexpr float kPureBand = MipSampler::kPureBand;  // continuous in lambda (see the header)
 
 // The level lambda of squared footprint q (0 below one texel per pixel), its lower level a in
 // [0, top] and the blend fraction towards a + 1; a block that reads a + 1 alone gets a + 1, 0.

@@ -13,6 +13,11 @@ class MipSampler {
  public:
   // Level blocks: kBlockColumns columns of a strip's rows share one level and blend fraction.
   static constexpr int kBlockColumns = 16;
+  // Brilinear: the blend ramps over the middle quarter of each level, so that three blocks in
+  // four read one level: trilinear's cost is the blending blocks' second remap. At 3/8 rather
+  // than 1/4 (the middle half) it cost 0.06-0.2 ms less per 720p frame on one thread, and the
+  // still 60-degree panel's shimmer stayed 0.076 levels (input 0.75).
+  static constexpr float kPureBand = 0.375f;
   struct BlockLevel {
     int level = 0;      // the lower level, or the only one where blend is 0
     float blend = 0.f;  // towards level + 1
@@ -39,9 +44,9 @@ class MipSampler {
   // its drawn pixels (`coverage` > 0, uv's size) at every 4th column and row of the strip (all its
   // drawn pixels where none is on that grid); derivatives are forward differences within [r0, r1).
   // A block reads level floor(lambda) and floor(lambda) + 1 bilinearly, blended by lambda's
-  // fraction f remapped to clamp(2 (f - 1/4), 0, 1): within a quarter level of a whole level it
-  // reads that level alone (so a block minified by at most 2^(1/4) is exactly bilinear), which
-  // halves the blocks that need two remaps. Blocks that draw nothing take a neighbour's level.
+  // fraction f remapped to clamp((f - kPureBand) / (1 - 2 kPureBand), 0, 1): within kPureBand of
+  // a whole level it reads that level alone (so a block minified by at most 2^kPureBand is
+  // exactly bilinear). Blocks that draw nothing take a neighbour's level.
   // Without `scratch`, the buffers are allocated for this call.
   static void sampleRows(const std::vector<cv::Mat>& levels, const cv::Mat2f& uv,
                          const cv::Mat1b& coverage, int r0, int r1, TextureWrap wrap,

@@ -446,9 +446,11 @@ TEST(MipLevel, EveryDrawnPixelBlendsTheTwoLevelsAroundItsBlocksFootprint) {
       if (!coverage(y, x)) continue;
       const float lambda = blockLambda[x / block];
       const int a = std::min(static_cast<int>(lambda), static_cast<int>(levels.size()) - 2);
-      // The blend ramps over the middle half of a level: a quarter level around a whole level
-      // reads that level alone.
-      const float f = std::min(std::max(2.f * (std::min(lambda - a, 1.f) - 0.25f), 0.f), 1.f);
+      // The blend ramps over the middle of a level: kPureBand around a whole level reads that
+      // level alone.
+      const float band = MipSampler::kPureBand;
+      const float f =
+          std::min(std::max((std::min(lambda - a, 1.f) - band) / (1.f - 2.f * band), 0.f), 1.f);
       cv::Vec4f sample[2];
       for (int k = 0; k < 2; ++k) {
         const cv::Mat& lv = levels[a + k];
@@ -470,7 +472,7 @@ TEST(MipLevel, EveryDrawnPixelBlendsTheTwoLevelsAroundItsBlocksFootprint) {
   int pure = 0, blending = 0;
   for (const float lambda : blockLambda) {
     const float frac = lambda - std::floor(lambda);
-    (frac > 0.25f && frac < 0.75f ? blending : pure) += 1;
+    (frac > MipSampler::kPureBand && frac < 1.f - MipSampler::kPureBand ? blending : pure) += 1;
   }
   EXPECT_GE(pure, 2);
   EXPECT_GE(blending, 2);
