@@ -22,6 +22,7 @@ constexpr int kMinSamples = 6;           // per side
 // a hundred pixels or more, which a quarter of them give as well at a quarter of the cost.
 constexpr int kSampleStep = 2;
 constexpr float kFineHalf = 2.5f;   // px either side of the first estimate, for the second
+constexpr int kFineStep = 2;        // its rows and columns: the outline MAE stayed within 0.0003
 constexpr float kTransition = 1.f;  // px either side of the located edge drawn from colour
 constexpr int kSteps = 8;           // distance steps per px in nearest_ (its low byte)
 constexpr int kBandRows = 16;       // rows drawn together
@@ -139,6 +140,8 @@ void OutlineMatte::collectEdges(const std::vector<cv::Point2f>& positions,
     edge.t = ab / edge.length;
     edge.n = cv::Point2f(edge.t.y, -edge.t.x);
     if ((positions[k] - edge.a).dot(edge.n) > 0.f) edge.n = -edge.n;
+    edge.inverseTx = std::abs(edge.t.x) < 1e-6f ? 0.f : 1.f / edge.t.x;
+    edge.inverseNx = std::abs(edge.n.x) < 1e-6f ? 0.f : 1.f / edge.n.x;
     edges_.push_back(edge);
   }
 }
@@ -148,17 +151,17 @@ bool OutlineMatte::span(const Edge& e, int y, const Slab& slab, int xLo, int xHi
   // s and d are linear in x along a row: intersect the two intervals they allow.
   const float dy = static_cast<float>(y) - e.a.y;
   float lo = static_cast<float>(xLo), hi = static_cast<float>(xHi);
-  auto clip = [&](float slope, float at0, float from, float to) {
-    if (std::abs(slope) < 1e-6f) {
+  auto clip = [&](float inverse, float at0, float from, float to) {
+    if (inverse == 0.f) {  // constant along the row
       if (at0 < from || at0 > to) lo = 1.f, hi = 0.f;
       return;
     }
-    float p = (from - at0) / slope, q = (to - at0) / slope;
+    float p = (from - at0) * inverse, q = (to - at0) * inverse;
     if (p > q) std::swap(p, q);
     lo = std::max(lo, p), hi = std::min(hi, q);
   };
-  clip(e.t.x, dy * e.t.y - e.a.x * e.t.x, slab.s0, slab.s1);
-  clip(e.n.x, dy * e.n.y - e.a.x * e.n.x, slab.d0, slab.d1);
+  clip(e.inverseTx, dy * e.t.y - e.a.x * e.t.x, slab.s0, slab.s1);
+  clip(e.inverseNx, dy * e.n.y - e.a.x * e.n.x, slab.d0, slab.d1);
   x0 = static_cast<int>(std::ceil(lo)), x1 = static_cast<int>(std::floor(hi));
   return x0 <= x1;
 }
@@ -265,7 +268,7 @@ void OutlineMatte::locate(const FrameView& frame, Edge& e) const {
     return static_cast<float>(std::min<double>(std::max<double>(o, -limit), limit));
   };
   const float coarse = clamp(offsetFrom(frame, e, 0.f, reach + 0.5f, kSampleStep));
-  const float fine = clamp(coarse + offsetFrom(frame, e, coarse, kFineHalf, 1));
+  const float fine = clamp(coarse + offsetFrom(frame, e, coarse, kFineHalf, kFineStep));
   // Shrunk towards the mesh's outline as the colours separate less (the shape prior).
   e.offset = e.confidence * fine;
 }

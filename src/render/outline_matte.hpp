@@ -63,6 +63,7 @@ class OutlineMatte {
     int i = 0, j = 0;     // its nodes
     cv::Point2f a, t, n;  // node i, unit tangent, unit outward normal (frame coordinates)
     float length = 0.f;
+    float inverseTx = 0.f, inverseNx = 0.f;  // 1 / t.x and 1 / n.x, 0 where that is ~0 (span())
     cv::Vec3f background, w;
     float confidence = 0.f;              // 0 (the colours do not separate: no model) to 1
     float offset = 0.f;                  // px, along n, of this edge's colour edge from the mesh's
