@@ -235,6 +235,7 @@ FrameStats EngineImpl::process(FrameView& frame) {
   const Clock::time_point start = Clock::now();
   stats.frameIndex = frameIndex_++;
   lastTracked_ = false;
+  frameLuma_.release();
   if (!error_.ok()) {
     stats.state = EngineState::Idle;
     stats.event = FrameEvent::Error;
@@ -268,6 +269,7 @@ FrameStats EngineImpl::process(FrameView& frame) {
     stats.warning += (stats.warning.empty() ? "" : "; ") + pendingWarning_;
     pendingWarning_.clear();
   }
+  frameLuma_.release();  // it may view the caller's frame
   stats.state = state_;
   stats.us.total = since(start);
   return stats;
@@ -339,7 +341,7 @@ void EngineImpl::catchUpLk(FrameView& frame, FrameStats& stats) {
   wide.maxMotion *= std::max(1, stats.passedThrough);
   stabilizer_.setOptions(wide);
   std::vector<cv::Point2f> registered;
-  const cv::Mat1b luma = FrameLuma::luma(frame, lumaScratch_);
+  const cv::Mat1b& luma = lumaOf(frame);
   const bool found = registerLk(luma, registered, stats);
   // LK from the key frame's pyramid (the tracker's previous frame) straight to this frame,
   // starting where the registration put the nodes: LK's precision, the registration's reach.
@@ -560,7 +562,7 @@ Status EngineImpl::synthesizeTexture(const EngineConfig& config, const UvMap& ma
 
 void EngineImpl::track(FrameView& frame, FrameStats& stats) {
   const Clock::time_point t = Clock::now();
-  const cv::Mat1b luma = FrameLuma::luma(frame, lumaScratch_);
+  const cv::Mat1b& luma = lumaOf(frame);
   stats.us.pyramid = since(t);
   const bool found =
       config_.tracker == TrackerKind::Dense ? trackDense(luma, stats) : trackLk(luma, frame, stats);
@@ -859,7 +861,7 @@ void EngineImpl::anchorNodes(const cv::Mat1b& luma, std::vector<cv::Point2f>& po
 bool EngineImpl::springFrame(const FrameView& frame, FrameStats& stats) {
   if (!config_.springPerFrame || !frameSpring_.ready()) return false;
   const Clock::time_point t = Clock::now();
-  const cv::Mat1b luma = FrameLuma::luma(frame, lumaScratch_);
+  const cv::Mat1b& luma = lumaOf(frame);
   // The region's coverage as the last frame showed it: this frame's is known only after the warp.
   const UvMap& cover = currentMap_.empty() ? keyMap_ : currentMap_;
   const Status st = frameSpring_.solve(luma, cover.coverage, cover.box, positions_, stable_);
@@ -957,7 +959,7 @@ void EngineImpl::outputHeld(FrameView& out, FrameStats& stats, bool haveNext) {
   map.coverage = coverage;
   stats.us.spring += since(t);
   FrameView hv = held_.view();
-  renderAt(hv, stats, map, p, j.triangles);
+  renderAt(hv, stats, map, p, j.triangles, nullptr);  // the held frame: its luma is not kept
   held_.copyTo(out);
 }
 
@@ -988,14 +990,20 @@ void EngineImpl::render(FrameView& frame, FrameStats& stats, const UvMap& map) {
     job_.map.coverage = map.coverage.clone();
     return;
   }
-  renderAt(frame, stats, map, positions_, drawnTriangles());
+  renderAt(frame, stats, map, positions_, drawnTriangles(),
+           frameLuma_.empty() ? nullptr : &frameLuma_);
+}
+
+const cv::Mat1b& EngineImpl::lumaOf(const FrameView& frame) {
+  if (frameLuma_.empty()) frameLuma_ = FrameLuma::luma(frame, lumaScratch_);
+  return frameLuma_;
 }
 
 void EngineImpl::renderAt(FrameView& frame, FrameStats& stats, const UvMap& map,
                           const std::vector<cv::Point2f>& positions,
-                          const std::vector<cv::Vec3i>& triangles) {
+                          const std::vector<cv::Vec3i>& triangles, const cv::Mat1b* luma) {
   const Clock::time_point t = Clock::now();
-  compositor_.composite(map, texture_, compositeOptions(config_), frame);
+  compositor_.composite(map, texture_, compositeOptions(config_), frame, luma);
   stats.us.composite = since(t);
   stats.modified = true;
   if (config_.debugOverlay) {
@@ -1099,7 +1107,7 @@ void EngineImpl::enterLost(FrameStats& stats, const char* why) {
 
 bool EngineImpl::tryRecover(FrameView& frame, FrameStats& stats) {
   const Clock::time_point start = Clock::now();
-  const cv::Mat1b luma = FrameLuma::luma(frame, lumaScratch_);
+  const cv::Mat1b& luma = lumaOf(frame);
   const uint64_t lostFor = stats.frameIndex - lostAt_;
   const uint64_t interval = static_cast<uint64_t>(config_.reacquireInterval);
   // Where it was lost first (a hand passing), then where the key frame's features say it is.

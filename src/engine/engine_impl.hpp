@@ -145,8 +145,12 @@ class EngineImpl {
   const UvMap& keyFrameMap(const FrameView& frame);
   void render(FrameView& frame, FrameStats& stats, const UvMap& map);
   // Composites and draws the overlay for these node positions and triangles.
+  // luma: the frame's whole luma if it is made already (the ratio shading reads it), or null.
   void renderAt(FrameView& frame, FrameStats& stats, const UvMap& map,
-                const std::vector<cv::Point2f>& positions, const std::vector<cv::Vec3i>& triangles);
+                const std::vector<cv::Point2f>& positions, const std::vector<cv::Vec3i>& triangles,
+                const cv::Mat1b* luma);
+  // This frame's luma, made once per process() (for RGB and YUY2 a conversion of the frame).
+  const cv::Mat1b& lumaOf(const FrameView& frame);
   // Per-frame spring: solves this frame and, unless its render is deferred, builds frameMap_
   // from the result; true when frameMap_ is this frame's.
   bool springFrame(const FrameView& frame, FrameStats& stats);
@@ -227,6 +231,7 @@ class EngineImpl {
   UvWarper warper_;
   Compositor compositor_;
   cv::Mat1b lumaScratch_;
+  cv::Mat1b frameLuma_;  // lumaOf()'s, during process() only: a view of lumaScratch_ or the frame
 
   bool trackOnly_ = false;
   cv::Matx23d uvTransform_{1, 0, 0, 0, 1, 0};

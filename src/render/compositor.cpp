@@ -647,7 +647,7 @@ void Compositor::composite(const UvMap& map, Texture& texture, TextureWrap wrap,
 }
 
 void Compositor::composite(const UvMap& map, Texture& texture, const CompositeOptions& options,
-                           FrameView& frame) {
+                           FrameView& frame, const cv::Mat1b* frameLuma) {
   if (map.empty() || texture.empty() || !frame.valid()) return;
   if (map.uv.size() != map.box.size() || map.coverage.size() != map.box.size()) return;
   const cv::Rect roi = map.box & cv::Rect(0, 0, frame.width, frame.height);
@@ -676,7 +676,10 @@ void Compositor::composite(const UvMap& map, Texture& texture, const CompositeOp
     RatioShade ratio{shade_, p.m, 0.f};
     if (options.shading == ShadingModel::Ratio && p.m < 1.f) {
       const int black = p.yuv && frame.limitedRange ? 16 : 0;
-      shade_.estimate(roiLuma(frame, roi, lumaScratch_), p.coverage, black);
+      const bool given =
+          frameLuma && frameLuma->cols == frame.width && frameLuma->rows == frame.height;
+      shade_.estimate(given ? (*frameLuma)(roi) : roiLuma(frame, roi, lumaScratch_), p.coverage,
+                      black);
       ratio.black = static_cast<float>(black);
       if (shade_.valid()) p.ratio = &ratio;
     }

@@ -45,8 +45,10 @@ class Compositor {
   // equally to R, G and B, eq. 12 gives RGB_t + (1 - m) * (Yi - Yt) and ratio gives
   // f * RGB_t + (1 - m) * h, blended by alpha (BT.601), with the texture's chroma scaled into the
   // gamut. GRAY8: luma only. Samples with zero coverage are never written.
+  // frameLuma (optional, borrowed): the frame's whole luma, when the caller has made it already,
+  // so that ratio shading does not convert the box again.
   void composite(const UvMap& map, Texture& texture, const CompositeOptions& options,
-                 FrameView& frame);
+                 FrameView& frame, const cv::Mat1b* frameLuma = nullptr);
   // shading=guo with bilinear sampling.
   void composite(const UvMap& map, Texture& texture, TextureWrap wrap, double shadingWeight,
                  FrameView& frame);
