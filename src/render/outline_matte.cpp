@@ -24,11 +24,17 @@ constexpr int kSampleStep = 2;
 constexpr float kFineHalf = 2.5f;   // px either side of the first estimate, for the second
 constexpr int kFineStep = 2;        // its rows and columns: the outline MAE stayed within 0.0003
 constexpr float kTransition = 1.f;  // px either side of the located edge drawn from colour
-constexpr int kSteps = 8;           // distance steps per px in nearest_ (its low byte)
-constexpr int kBandRows = 16;       // rows drawn together
-constexpr int kPixelWeight = 8;     // a matte pixel's cost in ParallelRows' simple pixels
-constexpr int kMaxReach = 16;       // OutlineMatteOptions::check()'s bound
-constexpr int kPrefetchRows = 4;    // rows ahead whose pixels a walk along an edge asks for
+// The pixels' noise about 0 and 1 drawn as 0 and 1, so that whole blocks of 16 take the
+// compositor's fast paths; the ramp between is steepened to keep the edge where it is. At 0.05
+// the outline MAE fell too (panel key 0.013 -> 0.003, cloth 0.008 -> 0.007); at 0.1 the cloth's
+// rose to 0.013.
+constexpr float kDeadAlpha = 0.05f;
+constexpr float kAlphaGain = 1.f / (1.f - 2.f * kDeadAlpha);
+constexpr int kSteps = 8;         // distance steps per px in nearest_ (its low byte)
+constexpr int kBandRows = 16;     // rows drawn together
+constexpr int kPixelWeight = 8;   // a matte pixel's cost in ParallelRows' simple pixels
+constexpr int kMaxReach = 16;     // OutlineMatteOptions::check()'s bound
+constexpr int kPrefetchRows = 4;  // rows ahead whose pixels a walk along an edge asks for
 
 // Prefetches row y's pixels [x0, x1] (both ends: the span is a line or two) if y is in [0, y1].
 void prefetchRow(const FrameView& frame, int y, int y1, int x0, int x1) {
@@ -306,7 +312,7 @@ void OutlineMatte::drawRow(const FrameView& frame, const Edge& e, int y, UvMap& 
       value[bx] = inside > 0.f ? 255 : 0;
       continue;
     }
-    const float alpha = (colour.at(x) - e.background).dot(e.w);
+    const float alpha = ((colour.at(x) - e.background).dot(e.w) - kDeadAlpha) * kAlphaGain;
     value[bx] = static_cast<uint8_t>(std::min(std::max(alpha, 0.f), 1.f) * 255.f + 0.5f);
   }
 }
