@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
@@ -150,6 +151,40 @@ TEST(OutlineMatte, FindsTheEdgeTheMeshMissed) {
     EXPECT_GT(matte.edgesUsed(), 30) << offset;
     EXPECT_GT(before, 0.4) << offset;
     EXPECT_LT(after, 0.1) << offset;
+  }
+}
+
+TEST(OutlineMatte, TheWarpBoxGrowsAsFarAsTheMatteDrew) {
+  // Before any refine() the box takes the whole reach beyond the nodes; after one it grows by
+  // what the matte drew beyond them: a few px where the mesh is on the edge, more where the edge
+  // lies 3 px outside it; forgetNodes() (a new mesh) takes it back to the whole reach.
+  const cv::Mat1f truth = coverageOf(kRegion);
+  cv::Mat3b img = sceneImage(truth, kSalmon, kTeal);
+  const OutlineMatteOptions options;
+  const int reach = options.reach + 2;
+  for (const float offset : {0.f, -3.f}) {
+    const Fan mesh = fanMesh(offsetRegion(offset));
+    const cv::Rect nodes = cv::boundingRect(mesh.positions);
+    OutlineMatte matte(options);
+    const cv::Rect first = matte.box(mesh.positions, kSize);
+    EXPECT_LE(first.x, nodes.x - reach + 1) << offset;
+    EXPECT_GE(first.br().x, nodes.br().x + reach - 1) << offset;
+    UvMap map = meshMap(matte, mesh);
+    matte.refine(bgrView(img), mesh.positions, mesh.triangles, map);
+    const cv::Rect grown = matte.box(mesh.positions, kSize);
+    const int left = nodes.x - grown.x, right = grown.br().x - nodes.br().x;
+    std::printf("edge %.0f px out: grown %d px left, %d px right (reach %d)\n", std::abs(offset),
+                left, right, reach);
+    if (offset == 0.f) {  // on the edge: the transition and a pixel
+      EXPECT_LE(left, 4);
+      EXPECT_LE(right, 5);
+    } else {  // the colour edge 3 px out: drawn to it and a transition beyond
+      EXPECT_GE(left, 4);
+      EXPECT_GE(right, 4);
+    }
+    EXPECT_TRUE(grown.contains(nodes.tl()) && grown.contains(nodes.br() - cv::Point(1, 1)));
+    matte.forgetNodes();
+    EXPECT_EQ(matte.box(mesh.positions, kSize), first) << offset;
   }
 }
 
