@@ -30,7 +30,7 @@ constexpr float kTransition = 1.f;  // px either side of the located edge drawn 
 // rose to 0.013.
 constexpr float kDeadAlpha = 0.05f;
 constexpr float kAlphaGain = 1.f / (1.f - 2.f * kDeadAlpha);
-constexpr int kSteps = 8;         // distance steps per px in nearest_ (its low byte)
+constexpr int kSteps = 8;         // distance steps per px in the nearest-edge stamps (low byte)
 constexpr int kBandRows = 16;     // rows drawn together
 constexpr int kPixelWeight = 8;   // a matte pixel's cost in ParallelRows' simple pixels
 constexpr int kMaxReach = 16;     // OutlineMatteOptions::check()'s bound
